@@ -1,0 +1,24 @@
+# drift_engine: the planning library. Eigen and OpenCV only; no networking, JSON or threads.
+add_library(drift_engine STATIC
+  core/engine_error.cpp
+  core/file_io.cpp
+  grid/occupancy_grid.cpp
+  grid/distance_field.cpp
+  grid/roadway_width.cpp
+  grid/inflation.cpp
+  grid/ros_map_io.cpp
+  grid/movingai_io.cpp
+  grid/map_file.cpp
+  grid/roadway_layout.cpp
+  grid/roadway_generator.cpp
+  global/heuristic.cpp
+  global/search_params.cpp
+  global/astar.cpp
+  global/width_penalty.cpp
+  global/planning_map.cpp
+  global/route_planner.cpp
+  metrics/path_metrics.cpp
+)
+target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
+target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,28 @@
+#pragma once
+// Value types that carry their unit: Cell is a grid index, Point2 and Pose2 are metres.
+#include <cstdint>
+
+namespace drift {
+
+// A grid index: x is the column, y the row (row 0 is the bottom of the map in world terms).
+struct Cell {
+  int x = 0;
+  int y = 0;
+  friend bool operator==(const Cell&, const Cell&) = default;
+};
+
+// A point in world coordinates [m].
+struct Point2 {
+  double x = 0.0;
+  double y = 0.0;
+  friend bool operator==(const Point2&, const Point2&) = default;
+};
+
+// A pose in world coordinates: position [m] and heading theta [rad], counter-clockwise from +x.
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+};
+
+}  // namespace drift
