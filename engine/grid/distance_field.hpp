@@ -1,0 +1,36 @@
+#pragma once
+// DistanceField: for every cell, the clearance [m], the Euclidean distance from the cell's
+// centre to the centre of the nearest non-free cell. Cells beyond the map edge count as
+// non-free, so a free cell on the border has a clearance of one cell. Non-free cells are 0.
+#include <vector>
+
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift {
+
+class DistanceField {
+ public:
+  DistanceField() = default;
+  // Computed with OpenCV's exact Euclidean distance transform.
+  explicit DistanceField(const OccupancyGrid& grid);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution() const { return resolution_; }
+  float at(Cell c) const { return values_[static_cast<std::size_t>(c.y) * width_ + c.x]; }
+  const std::vector<float>& values() const { return values_; }
+
+  // A conservative clearance [m] for an arbitrary point inside the map: the clearance of the
+  // cell holding p, less the farthest p can be from that cell's centre and the farthest an
+  // obstacle cell's boundary reaches from its centre (each half a cell diagonal).
+  // Points outside the map give 0.
+  float point_clearance(const OccupancyGrid& grid, Point2 p) const;
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_ = 1.0;
+  std::vector<float> values_;
+};
+
+}  // namespace drift

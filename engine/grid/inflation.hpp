@@ -1,0 +1,14 @@
+#pragma once
+// Inflation by the robot radius: the grid a robot's centre may occupy.
+#include "engine/grid/distance_field.hpp"
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift {
+
+// A free cell stays free when its clearance is at least radius + half a cell, i.e. a disc of
+// the robot's radius [m] at the cell's centre stays clear of the nearest obstacle cell's
+// side. Every other cell (occupied, unknown, or too close) becomes Occupied.
+// Throws EngineError for a negative or non-finite radius.
+OccupancyGrid inflate(const OccupancyGrid& grid, const DistanceField& clearance, double radius);
+
+}  // namespace drift

@@ -1,0 +1,55 @@
+#include "engine/grid/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift {
+
+OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 origin,
+                             CellState fill, std::int64_t max_cells)
+    : width_(width), height_(height), resolution_(resolution), origin_(origin) {
+  if (width <= 0 || height <= 0) {
+    throw EngineError(ErrorCode::InvalidArgument,
+                      "grid size must be positive, got " + std::to_string(width) + " x " +
+                          std::to_string(height));
+  }
+  if (!std::isfinite(resolution) || resolution <= 0.0) {
+    throw EngineError(ErrorCode::InvalidArgument,
+                      "resolution must be a finite number > 0 [m/cell], got " +
+                          std::to_string(resolution));
+  }
+  if (!std::isfinite(origin.x) || !std::isfinite(origin.y)) {
+    throw EngineError(ErrorCode::InvalidArgument, "grid origin must be finite");
+  }
+  if (cell_count() > max_cells) {
+    throw EngineError(ErrorCode::TooLarge, "grid of " + std::to_string(width) + " x " +
+                                               std::to_string(height) + " cells exceeds the limit of " +
+                                               std::to_string(max_cells) + " cells");
+  }
+  cells_.assign(static_cast<std::size_t>(cell_count()), fill);
+}
+
+Cell OccupancyGrid::cell_at(Point2 p) const {
+  return {static_cast<int>(std::floor((p.x - origin_.x) / resolution_)),
+          static_cast<int>(std::floor((p.y - origin_.y) / resolution_))};
+}
+
+Point2 OccupancyGrid::centre_of(Cell c) const {
+  return {origin_.x + (c.x + 0.5) * resolution_, origin_.y + (c.y + 0.5) * resolution_};
+}
+
+bool OccupancyGrid::contains_point(Point2 p) const {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  const double gx = (p.x - origin_.x) / resolution_;
+  const double gy = (p.y - origin_.y) / resolution_;
+  return gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_;
+}
+
+std::int64_t OccupancyGrid::count(CellState s) const {
+  return std::count(cells_.begin(), cells_.end(), s);
+}
+
+}  // namespace drift

@@ -1,0 +1,62 @@
+#pragma once
+// OccupancyGrid: a 2D grid of free / occupied / unknown cells with a resolution [m/cell]
+// and the world position of its lower-left corner. Cell (0, 0) is the lower-left cell;
+// this class holds the one world <-> cell conversion of the engine.
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/geometry.hpp"
+
+namespace drift {
+
+enum class CellState : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
+
+// The largest grid the engine accepts by default [cells]; callers may pass their own limit.
+inline constexpr std::int64_t kDefaultMaxCells = 64LL * 1024 * 1024;
+
+class OccupancyGrid {
+ public:
+  OccupancyGrid() = default;
+  // Throws EngineError for a non-positive size, a resolution that is not finite and > 0,
+  // a non-finite origin, or more than max_cells cells.
+  OccupancyGrid(int width, int height, double resolution, Point2 origin = {},
+                CellState fill = CellState::Free, std::int64_t max_cells = kDefaultMaxCells);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::int64_t cell_count() const { return static_cast<std::int64_t>(width_) * height_; }
+  double resolution() const { return resolution_; }  // [m/cell]
+  Point2 origin() const { return origin_; }            // lower-left corner of cell (0,0) [m]
+  double origin_yaw() const { return origin_yaw_; }    // [rad], kept for ROS round trips
+  void set_origin_yaw(double yaw) { origin_yaw_ = yaw; }
+
+  bool contains(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
+  std::int64_t index(Cell c) const { return static_cast<std::int64_t>(c.y) * width_ + c.x; }
+  Cell cell_of_index(std::int64_t i) const {
+    return {static_cast<int>(i % width_), static_cast<int>(i / width_)};
+  }
+
+  CellState at(Cell c) const { return cells_[static_cast<std::size_t>(index(c))]; }
+  void set(Cell c, CellState s) { cells_[static_cast<std::size_t>(index(c))] = s; }
+  bool is_free(Cell c) const { return contains(c) && at(c) == CellState::Free; }
+
+  // World <-> cell: the cell whose square contains p, and the centre of a cell.
+  Cell cell_at(Point2 p) const;
+  Point2 centre_of(Cell c) const;
+  bool contains_point(Point2 p) const;
+
+  const std::vector<CellState>& cells() const { return cells_; }
+  std::vector<CellState>& cells() { return cells_; }
+
+  std::int64_t count(CellState s) const;
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_ = 1.0;
+  Point2 origin_{};
+  double origin_yaw_ = 0.0;
+  std::vector<CellState> cells_;
+};
+
+}  // namespace drift

@@ -1,0 +1,37 @@
+#pragma once
+// RoadwayWidth: the width information W(n) of paper 2.3 for every free cell.
+//
+// Through each free cell n we take the four free chords along the grid lines (horizontal,
+// vertical and the two diagonals): maximal runs of free cells through n. The roadway's
+// cross-section at n is the shortest of the four; W(n) is its length [m], wall to wall,
+// and the roadway centre at n is that chord's midpoint, so the centre offset o(n) [m] is
+// the distance from n to that midpoint. In a straight roadway this is the perpendicular
+// width (within 8% at any heading) and the distance to the centre line.
+// Non-free cells have W = 0 and o = 0.
+#include <vector>
+
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift {
+
+class RoadwayWidth {
+ public:
+  RoadwayWidth() = default;
+  explicit RoadwayWidth(const OccupancyGrid& grid);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  float width_at(Cell c) const { return width_m_[idx(c)]; }          // W(n) [m]
+  float centre_offset_at(Cell c) const { return offset_m_[idx(c)]; }  // o(n) [m]
+  const std::vector<float>& widths() const { return width_m_; }
+  const std::vector<float>& centre_offsets() const { return offset_m_; }
+
+ private:
+  std::size_t idx(Cell c) const { return static_cast<std::size_t>(c.y) * width_ + c.x; }
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<float> width_m_;
+  std::vector<float> offset_m_;
+};
+
+}  // namespace drift

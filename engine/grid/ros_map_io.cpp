@@ -1,0 +1,286 @@
+#include "engine/grid/ros_map_io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <vector>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+
+namespace drift {
+
+namespace {
+
+constexpr std::uint64_t kMaxYamlBytes = 64 * 1024;
+
+[[noreturn]] void bad_yaml(const std::string& what) {
+  throw EngineError(ErrorCode::InvalidFormat, "map YAML: " + what);
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::string unquote(const std::string& s) {
+  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front()) {
+    return s.substr(1, s.size() - 2);
+  }
+  return s;
+}
+
+// Strips a comment that starts with '#' outside quotes.
+std::string strip_comment(const std::string& line) {
+  char quote = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      return line.substr(0, i);
+    }
+  }
+  return line;
+}
+
+double parse_number(const std::string& key, const std::string& text) {
+  const std::string t = trim(unquote(trim(text)));
+  if (t.empty()) bad_yaml("'" + key + "' has no value");
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(t, &used);
+  } catch (const std::exception&) {
+    bad_yaml("'" + key + "' is not a number: '" + t + "'");
+  }
+  if (used != t.size() || !std::isfinite(v)) bad_yaml("'" + key + "' is not a finite number: '" + t + "'");
+  return v;
+}
+
+void parse_origin(const std::string& text, double out[3]) {
+  const std::string t = trim(text);
+  if (t.size() < 2 || t.front() != '[' || t.back() != ']') {
+    bad_yaml("'origin' must be a list [x, y, yaw], got '" + t + "'");
+  }
+  std::stringstream items(t.substr(1, t.size() - 2));
+  std::string item;
+  int n = 0;
+  while (std::getline(items, item, ',')) {
+    if (n == 3) bad_yaml("'origin' has more than three values");
+    out[n++] = parse_number("origin", item);
+  }
+  if (n != 3) bad_yaml("'origin' needs three values [x, y, yaw]");
+}
+
+CellState trinary(std::uint8_t value, const RosMapInfo& info) {
+  const double occ = info.negate ? value / 255.0 : (255.0 - value) / 255.0;
+  if (occ > info.occupied_thresh) return CellState::Occupied;
+  if (occ < info.free_thresh) return CellState::Free;
+  return CellState::Unknown;
+}
+
+// Reads width and height from a PNG's IHDR or a binary/ascii PGM header before decoding,
+// so an image that claims a huge size is refused without allocating it.
+bool sniff_dimensions(const std::string& bytes, std::int64_t& w, std::int64_t& h) {
+  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() >= 24 && std::equal(png_sig, png_sig + 8, bytes.begin(),
+                                       [](unsigned char a, char b) { return a == static_cast<unsigned char>(b); })) {
+    auto be32 = [&](std::size_t off) {
+      std::int64_t v = 0;
+      for (int i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[off + i]);
+      return v;
+    };
+    w = be32(16);
+    h = be32(20);
+    return true;
+  }
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
+    std::size_t i = 2;
+    std::int64_t vals[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      while (i < bytes.size()) {  // skip whitespace and comments
+        if (bytes[i] == '#') {
+          while (i < bytes.size() && bytes[i] != '\n') ++i;
+        } else if (std::isspace(static_cast<unsigned char>(bytes[i]))) {
+          ++i;
+        } else {
+          break;
+        }
+      }
+      if (i >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[i]))) return false;
+      while (i < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[i])) &&
+             vals[k] < (1LL << 40)) {
+        vals[k] = vals[k] * 10 + (bytes[i++] - '0');
+      }
+    }
+    w = vals[0];
+    h = vals[1];
+    return true;
+  }
+  return false;
+}
+
+// The shortest text that reads back as exactly v.
+std::string format_double(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+RosMapInfo parse_ros_map_yaml(const std::string& text) {
+  RosMapInfo info;
+  bool has_image = false, has_resolution = false, has_origin = false;
+  std::stringstream lines(text);
+  std::string raw;
+  int line_no = 0;
+  while (std::getline(lines, raw)) {
+    ++line_no;
+    const std::string line = trim(strip_comment(raw));
+    if (line.empty() || line == "---") continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) {
+      bad_yaml("line " + std::to_string(line_no) + " is not 'key: value'");
+    }
+    const std::string key = trim(line.substr(0, colon));
+    const std::string value = trim(line.substr(colon + 1));
+    if (key == "image") {
+      info.image = unquote(value);
+      if (info.image.empty()) bad_yaml("'image' is empty");
+      has_image = true;
+    } else if (key == "resolution") {
+      info.resolution = parse_number(key, value);
+      has_resolution = true;
+    } else if (key == "origin") {
+      parse_origin(value, info.origin);
+      has_origin = true;
+    } else if (key == "negate") {
+      const std::string v = unquote(value);
+      if (v == "0" || v == "false") info.negate = false;
+      else if (v == "1" || v == "true") info.negate = true;
+      else bad_yaml("'negate' must be 0 or 1, got '" + v + "'");
+    } else if (key == "occupied_thresh") {
+      info.occupied_thresh = parse_number(key, value);
+    } else if (key == "free_thresh") {
+      info.free_thresh = parse_number(key, value);
+    } else if (key == "mode") {
+      info.mode = unquote(value);
+    }
+    // Other keys (ROS tolerates extras) are ignored.
+  }
+  if (!has_image) bad_yaml("missing 'image'");
+  if (!has_resolution) bad_yaml("missing 'resolution'");
+  if (!has_origin) bad_yaml("missing 'origin'");
+  if (info.resolution <= 0.0) bad_yaml("'resolution' must be > 0 [m/cell]");
+  if (info.mode != "trinary" && info.mode != "scale") {
+    bad_yaml("mode '" + info.mode + "' is not supported (trinary or scale)");
+  }
+  if (info.free_thresh < 0.0 || info.occupied_thresh > 1.0 || info.free_thresh > info.occupied_thresh) {
+    bad_yaml("thresholds must satisfy 0 <= free_thresh <= occupied_thresh <= 1");
+  }
+  return info;
+}
+
+OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int height,
+                                  const RosMapInfo& info, std::int64_t max_cells) {
+  OccupancyGrid grid(width, height, info.resolution, {info.origin[0], info.origin[1]},
+                     CellState::Unknown, max_cells);
+  grid.set_origin_yaw(info.origin[2]);
+  for (int j = 0; j < height; ++j) {
+    const std::uint8_t* row = pixels + static_cast<std::size_t>(j) * width;
+    for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, trinary(row[x], info));
+  }
+  return grid;
+}
+
+OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells) {
+  const RosMapInfo info = parse_ros_map_yaml(read_file(yaml_path, kMaxYamlBytes));
+  std::filesystem::path image_path(info.image);
+  if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
+  // A PNG/PGM compresses at best ~1000:1 for a map; allow that much above the cell limit.
+  const std::string bytes = read_file(image_path.string(), static_cast<std::uint64_t>(max_cells) + 4096);
+  std::int64_t w = 0, h = 0;
+  if (!sniff_dimensions(bytes, w, h)) {
+    throw EngineError(ErrorCode::InvalidFormat,
+                      "map image '" + image_path.string() + "' is not a PGM or PNG file");
+  }
+  if (w <= 0 || h <= 0) {
+    throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' has no pixels");
+  }
+  if (w * h > max_cells) {
+    throw EngineError(ErrorCode::TooLarge, "map image of " + std::to_string(w) + " x " +
+                                               std::to_string(h) + " exceeds the limit of " +
+                                               std::to_string(max_cells) + " cells");
+  }
+  const std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
+  cv::Mat img;
+  try {
+    img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' cannot be decoded");
+  }
+  if (img.empty() || img.cols != w || img.rows != h) {
+    throw EngineError(ErrorCode::InvalidFormat,
+                      "map image '" + image_path.string() + "' is truncated or corrupt");
+  }
+  if (img.depth() != CV_8U) {
+    throw EngineError(ErrorCode::InvalidFormat, "map image must have 8-bit pixels");
+  }
+  // map_server averages the colour channels of a colour image (alpha is not a colour).
+  cv::Mat gray(img.rows, img.cols, CV_8U);
+  const int ch = img.channels();
+  const int colour = ch == 4 ? 3 : (ch == 2 ? 1 : ch);
+  for (int y = 0; y < img.rows; ++y) {
+    const std::uint8_t* src = img.ptr<std::uint8_t>(y);
+    std::uint8_t* dst = gray.ptr<std::uint8_t>(y);
+    for (int x = 0; x < img.cols; ++x) {
+      int sum = 0;
+      for (int c = 0; c < colour; ++c) sum += src[x * ch + c];
+      dst[x] = static_cast<std::uint8_t>(sum / colour);
+    }
+  }
+  return grid_from_ros_image(gray.ptr<std::uint8_t>(0), gray.cols, gray.rows, info, max_cells);
+}
+
+void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_ext) {
+  if (image_ext != ".pgm" && image_ext != ".png") {
+    throw EngineError(ErrorCode::InvalidArgument, "map image must be .pgm or .png");
+  }
+  const std::filesystem::path yaml(yaml_path);
+  const std::filesystem::path image = std::filesystem::path(yaml).replace_extension(image_ext);
+  cv::Mat img(grid.height(), grid.width(), CV_8U);
+  for (int j = 0; j < grid.height(); ++j) {
+    auto* row = img.ptr<std::uint8_t>(j);
+    for (int x = 0; x < grid.width(); ++x) {
+      const CellState s = grid.at({x, grid.height() - 1 - j});
+      row[x] = s == CellState::Free ? 254 : (s == CellState::Occupied ? 0 : 205);
+    }
+  }
+  std::string image_bytes;
+  if (image_ext == ".pgm") {
+    image_bytes = "P5\n" + std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
+    image_bytes.append(reinterpret_cast<const char*>(img.data), img.total());
+  } else {
+    std::vector<std::uint8_t> png;
+    if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
+    image_bytes.assign(png.begin(), png.end());
+  }
+  const std::string text = "image: " + image.filename().string() +
+                           "\nmode: trinary\nresolution: " + format_double(grid.resolution()) +
+                           "\norigin: [" + format_double(grid.origin().x) + ", " +
+                           format_double(grid.origin().y) + ", " + format_double(grid.origin_yaw()) +
+                           "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  // The image first: a YAML that exists always names a complete image.
+  write_file_atomically(image.string(), image_bytes);
+  write_file_atomically(yaml.string(), text);
+}
+
+}  // namespace drift

@@ -1,0 +1,43 @@
+#pragma once
+// ROS map_server files: a YAML description plus a PGM or PNG image (trinary mode).
+//
+// Reading follows map_server: occ = (255 - v) / 255, or v / 255 with `negate: 1`;
+// occ > occupied_thresh is occupied, occ < free_thresh is free, anything else unknown.
+// Image row 0 is the top of the map, so grid row H-1-j holds image row j.
+// Writing follows map_saver: 254 free, 0 occupied, 205 unknown, thresholds 0.65 / 0.196.
+#include <cstdint>
+#include <string>
+
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift {
+
+struct RosMapInfo {
+  std::string image;  // path as written in the YAML
+  double resolution = 0.0;         // [m/cell]
+  double origin[3] = {0, 0, 0};    // [m, m, rad]
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  std::string mode = "trinary";
+};
+
+// Parses the YAML text of a map description; throws EngineError(InvalidFormat) naming the
+// offending key or line.
+RosMapInfo parse_ros_map_yaml(const std::string& text);
+
+// Loads the YAML file and the image it names (relative to the YAML's folder).
+// Throws EngineError: NotFound, InvalidFormat, InvalidArgument or TooLarge.
+OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells = kDefaultMaxCells);
+
+// Builds a grid from decoded 8-bit image bytes (row 0 = top) and the description.
+OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int height,
+                                  const RosMapInfo& info,
+                                  std::int64_t max_cells = kDefaultMaxCells);
+
+// Writes YAML + image next to each other; the image format follows image_ext (".pgm" or
+// ".png"). Each file is written to a temporary name and renamed into place.
+void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path,
+                   const std::string& image_ext = ".pgm");
+
+}  // namespace drift
