@@ -1,0 +1,239 @@
+#include "engine/global/astar.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/global/width_penalty.hpp"
+
+namespace drift {
+
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr std::uint8_t kNoParent = 255;
+// Directions 0-3 orthogonal, 4-7 diagonal.
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+constexpr int kCheckEvery = 1024;  // expansions between cancel / clock checks
+
+// Pops the lowest f first; among equal f the deepest (largest g), which reaches the goal
+// with fewer expansions.
+struct HeapOrder {
+  bool operator()(const AStar::HeapEntry& a, const AStar::HeapEntry& b) const {
+    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  }
+};
+
+struct OctileH {
+  double res;
+  double operator()(int dx, int dy) const {
+    const int mn = std::min(dx, dy);
+    return res * (dx + dy + (kSqrt2 - 2.0) * mn);
+  }
+};
+struct EuclideanH {
+  double res;
+  double operator()(int dx, int dy) const { return res * std::sqrt(double(dx) * dx + double(dy) * dy); }
+};
+struct ManhattanH {
+  double res;
+  double operator()(int dx, int dy) const { return res * (dx + dy); }
+};
+struct ChebyshevH {
+  double res;
+  double operator()(int dx, int dy) const { return res * std::max(dx, dy); }
+};
+
+}  // namespace
+
+const char* to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::Found: return "found";
+    case SearchStatus::NoPath: return "no_path";
+    case SearchStatus::StartOutsideMap: return "start_outside_map";
+    case SearchStatus::GoalOutsideMap: return "goal_outside_map";
+    case SearchStatus::StartBlocked: return "start_blocked";
+    case SearchStatus::GoalBlocked: return "goal_blocked";
+    case SearchStatus::Cancelled: return "cancelled";
+    case SearchStatus::LimitReached: return "limit_reached";
+  }
+  return "no_path";
+}
+
+AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty)
+    : grid_(&grid), padded_width_(grid.width() + 2) {
+  if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != grid.cell_count()) {
+    throw EngineError(ErrorCode::InvalidArgument, "width penalty size does not match the grid");
+  }
+  const std::size_t n = static_cast<std::size_t>(padded_width_) * (grid.height() + 2);
+  nodes_.assign(n, Node{0.0, 0, kNoParent, 0});
+  if (!penalty.empty()) penalty_.assign(n, 0.0f);
+  for (int y = 0; y < grid.height(); ++y) {
+    for (int x = 0; x < grid.width(); ++x) {
+      const std::size_t p = padded({x, y});
+      nodes_[p].passable = grid.at({x, y}) == CellState::Free ? 1 : 0;
+      if (!penalty.empty()) penalty_[p] = penalty[static_cast<std::size_t>(grid.index({x, y}))];
+    }
+  }
+}
+
+std::size_t AStar::state_bytes() const {
+  return nodes_.capacity() * sizeof(Node) + penalty_.capacity() * sizeof(float) +
+         heap_.capacity() * sizeof(HeapEntry);
+}
+
+SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params,
+                           SearchObserver* observer, const CancelToken* cancel) {
+  params.validate();
+  if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && penalty_.empty()) {
+    throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
+  }
+  const double res = grid_->resolution();
+  switch (params.heuristic) {
+    case Heuristic::Octile: return run(start, goal, params, OctileH{res}, observer, cancel);
+    case Heuristic::Euclidean: return run(start, goal, params, EuclideanH{res}, observer, cancel);
+    case Heuristic::Manhattan: return run(start, goal, params, ManhattanH{res}, observer, cancel);
+    case Heuristic::Chebyshev: return run(start, goal, params, ChebyshevH{res}, observer, cancel);
+  }
+  return {};
+}
+
+template <class HeuristicFn>
+SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
+                        SearchObserver* observer, const CancelToken* cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchResult result;
+  auto finish = [&](SearchStatus status) {
+    result.status = status;
+    result.counters.time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  };
+  if (!grid_->contains(start)) return finish(SearchStatus::StartOutsideMap);
+  if (!grid_->contains(goal)) return finish(SearchStatus::GoalOutsideMap);
+  if (!nodes_[padded(start)].passable) return finish(SearchStatus::StartBlocked);
+  if (!nodes_[padded(goal)].passable) return finish(SearchStatus::GoalBlocked);
+  if (cancel && cancel->cancelled()) return finish(SearchStatus::Cancelled);
+
+  // A new generation invalidates every cell's state without touching it.
+  if (generation_ >= 0x7ffffffe) {
+    for (Node& node : nodes_) node.stamp = 0;
+    generation_ = 0;
+  }
+  ++generation_;
+  const std::uint32_t seen = 2 * generation_;
+  const std::uint32_t closed = seen + 1;
+
+  const double res = grid_->resolution();
+  const bool in_g = params.width_term == WidthTerm::InCost && params.lambda > 0.0;
+  const bool in_h = params.width_term == WidthTerm::InHeuristic && params.lambda > 0.0;
+  const double lambda = params.lambda;
+  const double step_len[8] = {res, res, res, res, res * kSqrt2, res * kSqrt2, res * kSqrt2, res * kSqrt2};
+  std::ptrdiff_t offset[8];
+  for (int d = 0; d < 8; ++d) offset[d] = kDy[d] * static_cast<std::ptrdiff_t>(padded_width_) + kDx[d];
+
+  auto estimate = [&](int x, int y, std::size_t p) {
+    double e = h(std::abs(x - goal.x), std::abs(y - goal.y));
+    if (in_h) e += lambda * penalty_[p];
+    return e;
+  };
+
+  std::vector<Cell> opened_batch, closed_batch;
+  const auto batch = static_cast<std::size_t>(params.batch_size);
+  auto flush = [&] {
+    observer->on_batch(opened_batch, closed_batch);
+    opened_batch.clear();
+    closed_batch.clear();
+  };
+
+  heap_.clear();
+  const std::size_t ps = padded(start);
+  const std::size_t pg = padded(goal);
+  nodes_[ps].g = 0.0;
+  nodes_[ps].parent = kNoParent;
+  nodes_[ps].stamp = seen;
+  heap_.push_back({estimate(start.x, start.y, ps), 0.0, start.x, start.y});
+  result.counters.opened = 1;
+  if (observer) opened_batch.push_back(start);
+
+  SearchStatus status = SearchStatus::NoPath;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), HeapOrder{});
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    const std::size_t p = padded({top.x, top.y});
+    if (nodes_[p].stamp == closed) continue;  // a stale duplicate
+    nodes_[p].stamp = closed;
+    ++result.counters.closed;
+    if (observer) {
+      closed_batch.push_back({top.x, top.y});
+      if (closed_batch.size() >= batch || opened_batch.size() >= batch) flush();
+    }
+    if (p == pg) {
+      status = SearchStatus::Found;
+      break;
+    }
+    if (params.max_expansions > 0 && result.counters.closed >= params.max_expansions) {
+      status = SearchStatus::LimitReached;
+      break;
+    }
+    if (result.counters.closed % kCheckEvery == 0) {
+      if (cancel && cancel->cancelled()) {
+        status = SearchStatus::Cancelled;
+        break;
+      }
+      if (params.max_time_ms > 0.0 &&
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() >
+              params.max_time_ms) {
+        status = SearchStatus::LimitReached;
+        break;
+      }
+    }
+    const double gp = nodes_[p].g;
+    for (int d = 0; d < 8; ++d) {
+      const std::size_t q = p + offset[d];
+      Node& nq = nodes_[q];
+      if (!nq.passable || nq.stamp == closed) continue;
+      // paper 2.2: a diagonal step needs both orthogonal neighbours free.
+      if (d >= 4 && params.corner_rule &&
+          (!nodes_[p + kDx[d]].passable || !nodes_[p + offset[d] - kDx[d]].passable)) {
+        continue;
+      }
+      const double gq = gp + (in_g ? width_step_cost(step_len[d], penalty_[p], penalty_[q], lambda) : step_len[d]);
+      if (nq.stamp == seen && gq >= nq.g) continue;
+      const int qx = top.x + kDx[d];
+      const int qy = top.y + kDy[d];
+      if (nq.stamp != seen) {
+        nq.stamp = seen;
+        ++result.counters.opened;
+        if (observer) opened_batch.push_back({qx, qy});
+      }
+      nq.g = gq;
+      nq.parent = static_cast<std::uint8_t>(d);
+      heap_.push_back({gq + estimate(qx, qy, q), gq, qx, qy});
+      std::push_heap(heap_.begin(), heap_.end(), HeapOrder{});
+    }
+  }
+  if (observer) flush();
+
+  if (status == SearchStatus::Found) {
+    int orth = 0, diag = 0;
+    Cell c = goal;
+    for (std::size_t p = pg; nodes_[p].parent != kNoParent;) {
+      result.path.push_back(c);
+      const int d = nodes_[p].parent;
+      (d < 4 ? orth : diag) += 1;
+      c = {c.x - kDx[d], c.y - kDy[d]};
+      p -= offset[d];
+    }
+    result.path.push_back(start);
+    std::reverse(result.path.begin(), result.path.end());
+    result.cost = nodes_[pg].g;
+    result.length_m = res * (orth + kSqrt2 * diag);
+  }
+  return finish(status);
+}
+
+}  // namespace drift

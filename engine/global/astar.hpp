@@ -1,0 +1,91 @@
+#pragma once
+// AStar: the improved A* of paper 2.1-2.3 on an 8-connected grid.
+//
+// Contract: the grid is the one the robot's centre moves on (already inflated by the
+// robot radius); its free cells are passable, everything else blocked, and the map edge is
+// a wall. Steps cost 1 or sqrt 2 cells times the resolution. With an admissible heuristic
+// and no width term the path is optimal. One AStar is reused across searches (its state is
+// reset in O(1)); it is not thread-safe, use one per thread.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/core/cancel_token.hpp"
+#include "engine/core/geometry.hpp"
+#include "engine/global/search_observer.hpp"
+#include "engine/global/search_params.hpp"
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift {
+
+enum class SearchStatus {
+  Found,
+  NoPath,
+  StartOutsideMap,
+  GoalOutsideMap,
+  StartBlocked,
+  GoalBlocked,
+  Cancelled,
+  LimitReached,
+};
+const char* to_string(SearchStatus s);
+
+struct SearchCounters {
+  std::int64_t opened = 0;  // nodes put on the open list ("search nodes")
+  std::int64_t closed = 0;  // nodes expanded ("extended nodes")
+  double time_ms = 0.0;
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::NoPath;
+  std::vector<Cell> path;  // start .. goal, empty unless Found
+  double cost = 0.0;       // g(goal), including any width penalty in g [m]
+  double length_m = 0.0;   // geometric length of the path [m]
+  SearchCounters counters;
+};
+
+class AStar {
+ public:
+  // penalty: the width penalty P(n) for every cell of grid (row-major), or empty when no
+  // width term will be used. Throws EngineError if its size does not match the grid.
+  explicit AStar(const OccupancyGrid& grid, std::span<const float> penalty = {});
+
+  SearchResult search(Cell start, Cell goal, const SearchParams& params,
+                      SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+
+  // Bytes of search state held now: per-cell nodes, the penalty copy and the open list.
+  std::size_t state_bytes() const;
+
+  struct HeapEntry {
+    double f;
+    double g;
+    std::int32_t x;
+    std::int32_t y;
+  };
+
+ private:
+  template <class HeuristicFn>
+  SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
+                   SearchObserver* observer, const CancelToken* cancel);
+  std::size_t padded(Cell c) const {
+    return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
+  }
+
+  // Everything a search touches for one cell, together in 16 bytes: one cache line holds
+  // four neighbours, which measured 1.4x faster than separate arrays.
+  struct Node {
+    double g;
+    std::uint32_t stamp;   // 2*generation: seen, 2*generation+1: closed; older: untouched
+    std::uint8_t parent;   // direction of the step into the cell
+    std::uint8_t passable;
+  };
+
+  const OccupancyGrid* grid_;
+  int padded_width_;
+  std::vector<Node> nodes_;      // padded by one blocked ring
+  std::vector<float> penalty_;   // padded like nodes_, empty without penalty
+  std::uint32_t generation_ = 0;
+  std::vector<HeapEntry> heap_;
+};
+
+}  // namespace drift

@@ -1,0 +1,30 @@
+#pragma once
+// The roadway width penalty P(n) of paper 2.3, from the width information W(n) and the
+// centre offset o(n) of RoadwayWidth:
+//
+//   P(n) = 2 o(n) / W(n)  +  max(0, W_ref / W(n) - 1),   clamped to [0, P_max]
+//
+// The first term is 0 on the roadway centre and 1 against a wall (the path should keep to
+// the centre); the second is 0 where the roadway is at least W_ref wide and grows as it
+// narrows (the path should prefer spacious roadways). Non-free cells get P_max.
+#include <vector>
+
+#include "engine/grid/roadway_width.hpp"
+
+namespace drift {
+
+struct WidthPenaltyParams {
+  double reference_width_m = 4.0;  // W_ref: the usual roadway width [m]
+  double max_penalty = 4.0;        // P_max [-]
+  void validate() const;           // throws EngineError(InvalidArgument)
+};
+
+std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params);
+
+// The cost of a step of step_m [m] from a to b with the width penalty in g (WidthTerm::InCost):
+// symmetric in a and b, and never below the step's length.
+inline double width_step_cost(double step_m, float penalty_a, float penalty_b, double lambda) {
+  return step_m * (1.0 + lambda * 0.5 * (static_cast<double>(penalty_a) + penalty_b));
+}
+
+}  // namespace drift
