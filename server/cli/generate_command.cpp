@@ -1,0 +1,81 @@
+// `drift generate`: a synthetic roadway grid map written as ROS map files.
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/grid/roadway_generator.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "server/cli/cli_args.hpp"
+#include "server/cli/commands.hpp"
+
+namespace drift::cli {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kUsage =
+    "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
+    "                      [--image pgm|png]\n"
+    "  --size        map extent in metres (default 60x40)\n"
+    "  --resolution  [m/cell] (default 0.1)\n";
+
+}  // namespace
+
+int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
+  try {
+    std::vector<std::string> args = raw_args;
+    for (auto& a : args) {
+      if (a == "-o") a = "--out";
+    }
+    const CliArgs a(args, {"out", "size", "resolution", "seed", "image"}, {"help"});
+    if (a.has("help")) {
+      out << kUsage;
+      return 0;
+    }
+    if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
+    const auto out_path = a.get("out");
+    if (!out_path) throw UsageError("--out MAP.yaml is required");
+    RoadwayGeneratorParams params;
+    const std::string size = a.get_or("size", "60x40");
+    const auto x = size.find('x');
+    try {
+      if (x == std::string::npos) throw std::invalid_argument("no x");
+      std::size_t u1 = 0, u2 = 0;
+      params.extent_x_m = std::stod(size.substr(0, x), &u1);
+      params.extent_y_m = std::stod(size.substr(x + 1), &u2);
+      if (u1 != x || u2 != size.size() - x - 1) throw std::invalid_argument("junk");
+    } catch (const std::exception&) {
+      throw UsageError("--size must be WxH in metres, e.g. 160x110, got '" + size + "'");
+    }
+    const long long seed = a.integer("seed", 1);
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    params.seed = static_cast<std::uint64_t>(seed);
+    const double resolution = a.number("resolution", 0.1);
+    const std::string image = a.get_or("image", "pgm");
+    if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
+
+    const RoadwayLayout layout = generate_roadway_layout(params);
+    const OccupancyGrid grid = rasterize_layout(layout, resolution);
+    write_ros_map(grid, *out_path, "." + image);
+    out << json{{"map", *out_path},
+                {"width", grid.width()},
+                {"height", grid.height()},
+                {"resolution", grid.resolution()},
+                {"roadways", layout.roadways.size()},
+                {"free_fraction", static_cast<double>(grid.count(CellState::Free)) / static_cast<double>(grid.cell_count())},
+                {"seed", params.seed}}
+               .dump()
+        << "\n";
+    return 0;
+  } catch (const UsageError& e) {
+    err << "drift generate: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const EngineError& e) {
+    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace drift::cli

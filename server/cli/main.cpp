@@ -1,0 +1,34 @@
+// drift: the one binary; each subcommand lives in its own file.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "server/cli/commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: drift <command> [options]\n"
+    "commands:\n"
+    "  plan       plan a route on a map file, or run a Moving AI scenario file\n"
+    "  generate   write a synthetic underground roadway map\n"
+    "Run 'drift <command> --help' for its options.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "plan") return drift::cli::run_plan(args, std::cout, std::cerr);
+  if (command == "generate") return drift::cli::run_generate(args, std::cout, std::cerr);
+  if (command == "--help" || command == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  std::cerr << "drift: unknown command '" << command << "'\n" << kUsage;
+  return 2;
+}

@@ -1,0 +1,145 @@
+// `drift plan`: one route on a map file, or every scenario of a Moving AI .scen file.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/global/route_planner.hpp"
+#include "engine/grid/map_file.hpp"
+#include "engine/grid/movingai_io.hpp"
+#include "server/cli/cli_args.hpp"
+#include "server/cli/commands.hpp"
+#include "server/codec/engine_json.hpp"
+
+namespace drift::cli {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kUsage =
+    "usage: drift plan --map FILE --start X,Y --goal X,Y [--cells] [--heuristic NAME]\n"
+    "                  [--corner-rule on|off] [--width-term off|h|g] [--lambda L]\n"
+    "                  [--radius M] [--max-expansions N] [--max-time-ms T] [--max-cells N]\n"
+    "       drift plan --scen FILE.scen [--map FILE.map]\n";
+
+SearchParams search_params_from(const CliArgs& a) {
+  SearchParams p = improved_search_params();
+  if (const auto h = a.get("heuristic")) {
+    const auto parsed = heuristic_from_string(*h);
+    if (!parsed) throw UsageError("--heuristic must be euclidean, manhattan, chebyshev or octile, got '" + *h + "'");
+    p.heuristic = *parsed;
+  }
+  if (const auto c = a.get("corner-rule")) {
+    if (*c != "on" && *c != "off") throw UsageError("--corner-rule must be on or off");
+    p.corner_rule = *c == "on";
+  }
+  if (const auto w = a.get("width-term")) {
+    const auto parsed = width_term_from_string(*w);
+    if (!parsed) throw UsageError("--width-term must be off, h or g, got '" + *w + "'");
+    p.width_term = *parsed;
+  }
+  p.lambda = a.number("lambda", p.width_term == WidthTerm::Off ? 0.0 : p.lambda);
+  p.max_expansions = a.integer("max-expansions", 0);
+  p.max_time_ms = a.number("max-time-ms", 0.0);
+  p.validate();
+  return p;
+}
+
+int run_scenarios(const CliArgs& a, std::ostream& out) {
+  const std::string scen_path = *a.get("scen");
+  std::string map_path = a.get_or("map", "");
+  if (map_path.empty()) {
+    map_path = scen_path.size() > 5 && scen_path.ends_with(".scen") ? scen_path.substr(0, scen_path.size() - 5) : scen_path + ".map";
+  }
+  const auto scenarios = read_movingai_scenarios(scen_path);
+  const OccupancyGrid grid = read_map_file(map_path, a.integer("max-cells", kDefaultMaxCells));
+  AStar astar(grid);
+  SearchParams params;  // classic octile with the corner rule, no width term
+  params.heuristic = Heuristic::Octile;
+  params.corner_rule = true;
+  long long matched = 0;
+  double total_us = 0.0;
+  json mismatches = json::array();
+  for (const auto& s : scenarios) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const SearchResult r = astar.search(s.start, s.goal, params);
+    total_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    const double tolerance = std::max(1e-4, s.printed_precision + 1e-5);
+    const bool ok = r.status == SearchStatus::Found && std::abs(r.length_m - s.optimal_length) <= tolerance;
+    if (ok) {
+      ++matched;
+    } else if (mismatches.size() < 20) {
+      mismatches.push_back({{"start", {s.start.x, s.start.y}}, {"goal", {s.goal.x, s.goal.y}},
+                            {"expected", s.optimal_length}, {"got", r.length_m}, {"status", to_string(r.status)}});
+    }
+  }
+  out << json{{"map", map_path},
+              {"scen", scen_path},
+              {"scenarios", scenarios.size()},
+              {"matched", matched},
+              {"mean_us_per_query", scenarios.empty() ? 0.0 : total_us / static_cast<double>(scenarios.size())},
+              {"mismatches", mismatches}}
+             .dump()
+      << "\n";
+  return matched == static_cast<long long>(scenarios.size()) ? 0 : 3;
+}
+
+int run_single(const CliArgs& a, std::ostream& out) {
+  const auto map_path = a.get("map");
+  if (!map_path) throw UsageError("--map FILE is required");
+  const SearchParams params = search_params_from(a);
+  const Point2 start = a.pair("start");
+  const Point2 goal = a.pair("goal");
+  OccupancyGrid grid = read_map_file(*map_path, a.integer("max-cells", kDefaultMaxCells));
+  PlanningMapParams map_params;
+  // Moving AI maps are abstract grids: the robot is a point unless told otherwise.
+  const bool movingai = map_file_kind(*map_path) == MapFileKind::MovingAi;
+  map_params.robot_radius = a.number("radius", movingai ? 0.0 : map_params.robot_radius);
+  const PlanningMap map(std::move(grid), map_params);
+  RoutePlanner planner(map);
+  Route route;
+  if (a.has("cells")) {
+    auto to_cell = [](Point2 p, const char* what) {
+      if (p.x != std::floor(p.x) || p.y != std::floor(p.y) || std::abs(p.x) > 1e9 || std::abs(p.y) > 1e9) {
+        throw UsageError(std::string("--") + what + " with --cells must be integer cell indices");
+      }
+      return Cell{static_cast<int>(p.x), static_cast<int>(p.y)};
+    };
+    route = planner.plan(to_cell(start, "start"), to_cell(goal, "goal"), params);
+  } else {
+    route = planner.plan(start, goal, params);
+  }
+  json j = codec::to_json(route);
+  j["options"] = codec::to_json(params);
+  j["robot_radius_m"] = map_params.robot_radius;
+  out << j.dump() << "\n";
+  return route.search.status == SearchStatus::Found ? 0 : 3;
+}
+
+}  // namespace
+
+int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const CliArgs a(args,
+                    {"map", "start", "goal", "heuristic", "corner-rule", "width-term", "lambda", "radius",
+                     "max-expansions", "max-time-ms", "max-cells", "scen"},
+                    {"cells", "help"});
+    if (a.has("help")) {
+      out << kUsage;
+      return 0;
+    }
+    if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
+    return a.has("scen") ? run_scenarios(a, out) : run_single(a, out);
+  } catch (const UsageError& e) {
+    err << "drift plan: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const EngineError& e) {
+    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace drift::cli

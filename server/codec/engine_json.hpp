@@ -1,0 +1,16 @@
+#pragma once
+// JSON encodings of engine results, shared by the CLI and (later) the HTTP routes.
+#include <nlohmann/json_fwd.hpp>
+
+#include "engine/global/route_planner.hpp"
+#include "engine/global/search_params.hpp"
+
+namespace drift::codec {
+
+nlohmann::json to_json(const PathMetrics& m);
+nlohmann::json to_json(const SearchCounters& c);
+nlohmann::json to_json(const SearchParams& p);
+// status, path [[x, y] m], length_m, cost, metrics, counters.
+nlohmann::json to_json(const Route& r);
+
+}  // namespace drift::codec
