@@ -1,0 +1,42 @@
+# Engine tests (also built with the sanitizers) and server tests.
+add_library(drift_test_support STATIC
+  support/ascii_map.cpp
+  support/random_pairs.cpp
+  support/bgl_grid_astar.cpp
+)
+target_link_libraries(drift_test_support PUBLIC drift_engine)
+target_include_directories(drift_test_support SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_compile_definitions(drift_test_support PUBLIC
+  DRIFT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
+  # Outside ground truth lives beside the repository (../shared/data).
+  DRIFT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_executable(drift_engine_tests
+  engine/grid/occupancy_grid_test.cpp
+  engine/grid/distance_field_test.cpp
+  engine/grid/roadway_width_test.cpp
+  engine/grid/inflation_test.cpp
+  engine/grid/ros_map_io_test.cpp
+  engine/grid/movingai_io_test.cpp
+  engine/grid/roadway_generator_test.cpp
+  engine/global/heuristic_test.cpp
+  engine/global/astar_test.cpp
+  engine/global/astar_movingai_test.cpp
+  engine/global/astar_bgl_test.cpp
+  engine/global/route_planner_test.cpp
+  engine/metrics/path_metrics_test.cpp
+)
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main)
+target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+include(GoogleTest)
+gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
+
+if(TRUE)
+  add_executable(drift_server_tests
+    server/cli/plan_command_test.cpp
+    server/cli/generate_command_test.cpp
+    server/cli/cli_args_test.cpp
+  )
+  target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
+  gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+endif()

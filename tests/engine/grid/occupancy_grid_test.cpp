@@ -1,0 +1,64 @@
+#include "engine/grid/occupancy_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift {
+namespace {
+
+TEST(OccupancyGrid, WorldToCellAndBack) {
+  const OccupancyGrid g(10, 5, 0.5, {2.0, -1.0});
+  EXPECT_EQ(g.cell_at({2.0, -1.0}), (Cell{0, 0}));
+  EXPECT_EQ(g.cell_at({2.49, -0.51}), (Cell{0, 0}));
+  EXPECT_EQ(g.cell_at({2.5, -0.5}), (Cell{1, 1}));
+  EXPECT_EQ(g.cell_at({6.99, 1.49}), (Cell{9, 4}));
+  const Point2 c = g.centre_of({3, 2});
+  EXPECT_DOUBLE_EQ(c.x, 2.0 + 3.5 * 0.5);
+  EXPECT_DOUBLE_EQ(c.y, -1.0 + 2.5 * 0.5);
+  EXPECT_EQ(g.cell_at(c), (Cell{3, 2}));
+}
+
+TEST(OccupancyGrid, ContainsPointExcludesFarEdgesAndNaN) {
+  const OccupancyGrid g(4, 4, 1.0);
+  EXPECT_TRUE(g.contains_point({0.0, 0.0}));
+  EXPECT_TRUE(g.contains_point({3.999, 3.999}));
+  EXPECT_FALSE(g.contains_point({4.0, 1.0}));
+  EXPECT_FALSE(g.contains_point({-0.001, 1.0}));
+  EXPECT_FALSE(g.contains_point({std::nan(""), 1.0}));
+  EXPECT_FALSE(g.contains_point({std::numeric_limits<double>::infinity(), 1.0}));
+}
+
+TEST(OccupancyGrid, OneByOneMap) {
+  OccupancyGrid g(1, 1, 0.1);
+  EXPECT_EQ(g.cell_count(), 1);
+  EXPECT_TRUE(g.is_free({0, 0}));
+  EXPECT_FALSE(g.is_free({1, 0}));
+  g.set({0, 0}, CellState::Unknown);
+  EXPECT_EQ(g.count(CellState::Unknown), 1);
+}
+
+TEST(OccupancyGrid, RejectsBadSizesAndResolutions) {
+  EXPECT_THROW(OccupancyGrid(0, 5, 1.0), EngineError);
+  EXPECT_THROW(OccupancyGrid(5, -1, 1.0), EngineError);
+  EXPECT_THROW(OccupancyGrid(5, 5, 0.0), EngineError);
+  EXPECT_THROW(OccupancyGrid(5, 5, -0.1), EngineError);
+  EXPECT_THROW(OccupancyGrid(5, 5, std::nan("")), EngineError);
+  EXPECT_THROW(OccupancyGrid(5, 5, 1.0, {std::nan(""), 0.0}), EngineError);
+}
+
+TEST(OccupancyGrid, RejectsMoreCellsThanTheLimit) {
+  try {
+    OccupancyGrid(1000, 1000, 1.0, {}, CellState::Free, 999'999);
+    FAIL() << "expected TooLarge";
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+    EXPECT_NE(std::string(e.what()).find("limit"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace drift

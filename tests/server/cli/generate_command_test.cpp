@@ -1,0 +1,41 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/grid/ros_map_io.hpp"
+#include "server/cli/commands.hpp"
+
+namespace drift::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(GenerateCommand, WritesAMapThatLoads) {
+  const fs::path dir = fs::temp_directory_path() / ("drift_gen_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ostringstream out, err;
+  const std::string yaml = (dir / "g.yaml").string();
+  ASSERT_EQ(run_generate({"-o", yaml, "--size", "60x40", "--seed", "9", "--image", "png"}, out, err), 0) << err.str();
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j.at("width"), 600);
+  const OccupancyGrid g = read_ros_map(yaml);
+  EXPECT_EQ(g.height(), 400);
+  EXPECT_TRUE(fs::exists(dir / "g.png"));
+  fs::remove_all(dir);
+}
+
+TEST(GenerateCommand, BadArgumentsAreRejected) {
+  std::ostringstream out, err;
+  EXPECT_EQ(run_generate({"--size", "60x40"}, out, err), 2);
+  EXPECT_EQ(run_generate({"-o", "/tmp/x.yaml", "--size", "60by40"}, out, err), 2);
+  EXPECT_EQ(run_generate({"-o", "/tmp/x.yaml", "--size", "1x1"}, out, err), 1);
+  EXPECT_EQ(run_generate({"-o", "/tmp/x.yaml", "--resolution", "0"}, out, err), 1);
+  EXPECT_EQ(run_generate({"-o", "/nonexistent/dir/x.yaml"}, out, err), 1);
+  EXPECT_NE(err.str().find("cannot create"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace drift::cli

@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/global/route_planner.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "server/cli/commands.hpp"
+
+namespace drift::cli {
+namespace {
+
+using nlohmann::json;
+const std::string kDemo = std::string(DRIFT_MAPS_DIR) + "/demo.yaml";
+const std::string kMovingAi = std::string(DRIFT_SHARED_DATA_DIR) + "/movingai/";
+
+struct PlanRun {
+  int code;
+  std::string out, err;
+};
+
+PlanRun plan(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = run_plan(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+TEST(PlanCommand, PlansOnTheDemoMapInMetres) {
+  const PlanRun r = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "found");
+  ASSERT_GT(j.at("path").size(), 10u);
+  EXPECT_GT(j.at("length_m").get<double>(), 70.0);
+  EXPECT_EQ(j.at("metrics").at("corner_crossings"), 0);
+  EXPECT_GT(j.at("counters").at("opened").get<long>(), j.at("counters").at("closed").get<long>() / 2);
+  EXPECT_EQ(j.at("options").at("width_term"), "g");
+
+  // The same plan through the engine directly gives the same path.
+  const PlanningMap map(read_ros_map(kDemo), {});
+  RoutePlanner planner(map);
+  const Route route = planner.plan(Point2{4, 11.5}, Point2{76, 31.5}, improved_search_params());
+  ASSERT_EQ(route.path_m.size(), j.at("path").size());
+  for (std::size_t i = 0; i < route.path_m.size(); ++i) {
+    EXPECT_DOUBLE_EQ(route.path_m[i].x, j.at("path")[i][0].get<double>());
+    EXPECT_DOUBLE_EQ(route.path_m[i].y, j.at("path")[i][1].get<double>());
+  }
+}
+
+TEST(PlanCommand, CellCoordinatesAndClassicOptions) {
+  const PlanRun r = plan({"--map", kMovingAi + "arena.map", "--start", "1,11", "--goal", "4,12", "--cells",
+                      "--width-term", "off", "--heuristic", "manhattan"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("options").at("heuristic"), "manhattan");
+  EXPECT_EQ(j.at("robot_radius_m"), 0.0);
+}
+
+TEST(PlanCommand, ScenarioFileMatchesThePublishedLengths) {
+  const PlanRun r = plan({"--scen", kMovingAi + "arena.map.scen"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("scenarios"), j.at("matched"));
+  EXPECT_GT(j.at("scenarios").get<int>(), 100);
+  EXPECT_GT(j.at("mean_us_per_query").get<double>(), 0.0);
+}
+
+TEST(PlanCommand, StartInAWallIsAStatusNotACrash) {
+  const PlanRun r = plan({"--map", kDemo, "--start", "1,1", "--goal", "76,31.5"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(json::parse(r.out).at("status"), "start_blocked");
+}
+
+TEST(PlanCommand, StartOutsideTheMap) {
+  const PlanRun r = plan({"--map", kDemo, "--start", "-5,1", "--goal", "76,31.5"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(json::parse(r.out).at("status"), "start_outside_map");
+}
+
+TEST(PlanCommand, BadInputGivesAClearError) {
+  EXPECT_EQ(plan({"--map", kDemo, "--start", "5,17"}).code, 2);
+  EXPECT_NE(plan({"--map", kDemo, "--start", "5,17"}).err.find("--goal"), std::string::npos);
+  const PlanRun h = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--heuristic", "astar"});
+  EXPECT_EQ(h.code, 2);
+  EXPECT_NE(h.err.find("--heuristic"), std::string::npos);
+  const PlanRun l = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--lambda", "-1"});
+  EXPECT_EQ(l.code, 1);
+  EXPECT_NE(l.err.find("lambda"), std::string::npos);
+  const PlanRun missing = plan({"--map", "/nonexistent/x.yaml", "--start", "5,17", "--goal", "7,7"});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_EQ(json::parse(missing.err).at("error").at("code"), "not_found");
+  const PlanRun ext = plan({"--map", kDemo + ".txt", "--start", "5,17", "--goal", "7,7"});
+  EXPECT_EQ(ext.code, 1);
+  EXPECT_NE(ext.err.find(".yaml"), std::string::npos);
+  const PlanRun big = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--max-cells", "1000"});
+  EXPECT_EQ(big.code, 1);
+  EXPECT_EQ(json::parse(big.err).at("error").at("code"), "too_large");
+  const PlanRun nan = plan({"--map", kDemo, "--start", "nan,17", "--goal", "7,7"});
+  EXPECT_EQ(nan.code, 2);
+}
+
+}  // namespace
+}  // namespace drift::cli

@@ -1,0 +1,28 @@
+#pragma once
+// The outside reference for our A*: Boost Graph Library's astar_search on the same grid,
+// built as an explicit graph whose edges are the moves A* may make (the corner rule is
+// expressed by leaving the forbidden diagonal edges out) and whose weights are the same
+// step costs.
+#include <memory>
+#include <span>
+
+#include "engine/core/geometry.hpp"
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift::test {
+
+class BglGridAStar {
+ public:
+  // penalty may be empty (classic costs); otherwise steps cost width_step_cost(..., lambda).
+  BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const float> penalty = {},
+               double lambda = 0.0);
+  ~BglGridAStar();
+  // The optimal path cost from start to goal [m], or infinity when there is none.
+  double search(Cell start, Cell goal);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace drift::test
