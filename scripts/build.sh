@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Configures and builds one flavour of Drift: release (default) or asan.
+#   scripts/build.sh [release|asan] [extra cmake targets...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+flavour=${1:-release}
+shift || true
+jobs=${DRIFT_JOBS:-2}
+case "$flavour" in
+  release) cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null ;;
+  # The sanitizer build needs the test suites only, not the benchmarks.
+  asan) cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
+  *) echo "usage: scripts/build.sh [release|asan] [targets...]" >&2; exit 2 ;;
+esac
+if [ $# -gt 0 ]; then
+  cmake --build "build/$flavour" -j "$jobs" --target "$@"
+else
+  cmake --build "build/$flavour" -j "$jobs"
+fi

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The newcomer's second command, and what CI runs: install what is missing, build, and run
+# every test: the release build's suites, then the engine suite again under ASan + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
+
+echo "== release build"
+scripts/build.sh release
+echo "== release tests"
+ctest --test-dir build/release --output-on-failure -j 2
+
+echo "== sanitizer build (ASan + UBSan)"
+scripts/build.sh asan drift_engine_tests drift_server_tests
+echo "== sanitizer tests"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j 2
