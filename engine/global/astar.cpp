@@ -17,14 +17,11 @@ constexpr std::uint8_t kNoParent = 255;
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 constexpr int kCheckEvery = 1024;  // expansions between cancel / clock checks
-
-// Pops the lowest f first; among equal f the deepest (largest g), which reaches the goal
-// with fewer expansions.
-struct HeapOrder {
-  bool operator()(const AStar::HeapEntry& a, const AStar::HeapEntry& b) const {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
-  }
-};
+// The open list orders f in units of 2^-20 cell. Costs that are equal in exact arithmetic
+// (1 + sqrt 2 + 1 against sqrt 2 + 2, say) then compare equal, which the tie-breaking and the
+// equal-f stack rely on; a path can come out at most one unit longer than optimal, far
+// below the 1e-4 the benchmarks resolve.
+constexpr double kKeyUnitsPerCell = 1 << 20;
 
 struct OctileH {
   double res;
@@ -68,26 +65,31 @@ AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty)
     throw EngineError(ErrorCode::InvalidArgument, "width penalty size does not match the grid");
   }
   const std::size_t n = static_cast<std::size_t>(padded_width_) * (grid.height() + 2);
-  nodes_.assign(n, Node{0.0, 0, kNoParent, 0});
-  if (!penalty.empty()) penalty_.assign(n, 0.0f);
+  if (n >= (std::size_t{1} << 32)) {
+    throw EngineError(ErrorCode::TooLarge, "A* indexes cells with 32 bits: the grid is too large");
+  }
+  nodes_.assign(n, Node{0.0, 0, 0, kNoParent, 0});
+  has_penalty_ = !penalty.empty();
   for (int y = 0; y < grid.height(); ++y) {
     for (int x = 0; x < grid.width(); ++x) {
-      const std::size_t p = padded({x, y});
-      nodes_[p].passable = grid.at({x, y}) == CellState::Free ? 1 : 0;
-      if (!penalty.empty()) penalty_[p] = penalty[static_cast<std::size_t>(grid.index({x, y}))];
+      Node& node = nodes_[padded({x, y})];
+      node.passable = grid.at({x, y}) == CellState::Free ? 1 : 0;
+      if (!has_penalty_) continue;
+      const float v = penalty[static_cast<std::size_t>(grid.index({x, y}))];
+      if (!(v >= 0.0f && v <= kPenaltyLimit)) {
+        throw EngineError(ErrorCode::InvalidArgument, "width penalty values must be in [0, 8]");
+      }
+      node.penalty = static_cast<std::uint16_t>(std::lround(v / kPenaltyStep));
     }
   }
 }
 
-std::size_t AStar::state_bytes() const {
-  return nodes_.capacity() * sizeof(Node) + penalty_.capacity() * sizeof(float) +
-         heap_.capacity() * sizeof(HeapEntry);
-}
+std::size_t AStar::state_bytes() const { return nodes_.capacity() * sizeof(Node) + open_.bytes(); }
 
 SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params,
                            SearchObserver* observer, const CancelToken* cancel) {
   params.validate();
-  if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && penalty_.empty()) {
+  if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
   }
   const double res = grid_->resolution();
@@ -136,7 +138,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
 
   auto estimate = [&](int x, int y, std::size_t p) {
     double e = h(std::abs(x - goal.x), std::abs(y - goal.y));
-    if (in_h) e += lambda * penalty_[p];
+    if (in_h) e += lambda * (nodes_[p].penalty * kPenaltyStep);
     return e;
   };
 
@@ -148,27 +150,29 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
     closed_batch.clear();
   };
 
-  heap_.clear();
+  open_.reset(nodes_.size());
   const std::size_t ps = padded(start);
   const std::size_t pg = padded(goal);
   nodes_[ps].g = 0.0;
   nodes_[ps].parent = kNoParent;
   nodes_[ps].stamp = seen;
-  heap_.push_back({estimate(start.x, start.y, ps), 0.0, start.x, start.y});
+  const auto pw = static_cast<std::uint32_t>(padded_width_);
+  const double key_scale = kKeyUnitsPerCell / res;
+  auto key = [key_scale](double f) { return static_cast<std::int64_t>(f * key_scale + 0.5); };
+  open_.push({key(estimate(start.x, start.y, ps)), 0.0f, static_cast<std::uint32_t>(ps)});
   result.counters.opened = 1;
   if (observer) opened_batch.push_back(start);
 
   SearchStatus status = SearchStatus::NoPath;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapOrder{});
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
-    const std::size_t p = padded({top.x, top.y});
+  while (!open_.empty()) {
+    const std::size_t p = open_.pop().node;
     if (nodes_[p].stamp == closed) continue;  // a stale duplicate
     nodes_[p].stamp = closed;
     ++result.counters.closed;
+    const int px = static_cast<int>(p % pw) - 1;
+    const int py = static_cast<int>(p / pw) - 1;
     if (observer) {
-      closed_batch.push_back({top.x, top.y});
+      closed_batch.push_back({px, py});
       if (closed_batch.size() >= batch || opened_batch.size() >= batch) flush();
     }
     if (p == pg) {
@@ -201,19 +205,23 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
           (!nodes_[p + kDx[d]].passable || !nodes_[p + offset[d] - kDx[d]].passable)) {
         continue;
       }
-      const double gq = gp + (in_g ? width_step_cost(step_len[d], penalty_[p], penalty_[q], lambda) : step_len[d]);
+      const double gq =
+          gp + (in_g ? width_step_cost(step_len[d], nodes_[p].penalty * kPenaltyStep, nq.penalty * kPenaltyStep, lambda)
+                     : step_len[d]);
       if (nq.stamp == seen && gq >= nq.g) continue;
-      const int qx = top.x + kDx[d];
-      const int qy = top.y + kDy[d];
-      if (nq.stamp != seen) {
+      const int qx = px + kDx[d];
+      const int qy = py + kDy[d];
+      nq.g = gq;
+      nq.parent = static_cast<std::uint8_t>(d);
+      const OpenList::Entry e{key(gq + estimate(qx, qy, q)), static_cast<float>(gq), static_cast<std::uint32_t>(q)};
+      if (nq.stamp == seen) {
+        open_.improve(e);
+      } else {
         nq.stamp = seen;
         ++result.counters.opened;
         if (observer) opened_batch.push_back({qx, qy});
+        open_.push(e);
       }
-      nq.g = gq;
-      nq.parent = static_cast<std::uint8_t>(d);
-      heap_.push_back({gq + estimate(qx, qy, q), gq, qx, qy});
-      std::push_heap(heap_.begin(), heap_.end(), HeapOrder{});
     }
   }
   if (observer) flush();

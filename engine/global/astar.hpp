@@ -12,6 +12,7 @@
 
 #include "engine/core/cancel_token.hpp"
 #include "engine/core/geometry.hpp"
+#include "engine/global/open_list.hpp"
 #include "engine/global/search_observer.hpp"
 #include "engine/global/search_params.hpp"
 #include "engine/grid/occupancy_grid.hpp"
@@ -47,21 +48,16 @@ struct SearchResult {
 class AStar {
  public:
   // penalty: the width penalty P(n) for every cell of grid (row-major), or empty when no
-  // width term will be used. Throws EngineError if its size does not match the grid.
+  // width term will be used; values are held in steps of kPenaltyStep (width_penalty()
+  // rounds to them). Throws EngineError if its size does not match the grid or a value is
+  // outside [0, kPenaltyLimit].
   explicit AStar(const OccupancyGrid& grid, std::span<const float> penalty = {});
 
   SearchResult search(Cell start, Cell goal, const SearchParams& params,
                       SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
 
-  // Bytes of search state held now: per-cell nodes, the penalty copy and the open list.
+  // Bytes of search state held now: the per-cell nodes and the open list.
   std::size_t state_bytes() const;
-
-  struct HeapEntry {
-    double f;
-    double g;
-    std::int32_t x;
-    std::int32_t y;
-  };
 
  private:
   template <class HeuristicFn>
@@ -71,21 +67,21 @@ class AStar {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }
 
-  // Everything a search touches for one cell, together in 16 bytes: one cache line holds
-  // four neighbours, which measured 1.4x faster than separate arrays.
+  // Everything a search touches for one cell, together in 16 bytes.
   struct Node {
     double g;
-    std::uint32_t stamp;   // 2*generation: seen, 2*generation+1: closed; older: untouched
-    std::uint8_t parent;   // direction of the step into the cell
+    std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; older: untouched
+    std::uint16_t penalty;   // P(n) in steps of kPenaltyStep
+    std::uint8_t parent;     // direction of the step into the cell
     std::uint8_t passable;
   };
 
   const OccupancyGrid* grid_;
   int padded_width_;
-  std::vector<Node> nodes_;      // padded by one blocked ring
-  std::vector<float> penalty_;   // padded like nodes_, empty without penalty
+  bool has_penalty_ = false;
+  std::vector<Node> nodes_;  // padded by one blocked ring
   std::uint32_t generation_ = 0;
-  std::vector<HeapEntry> heap_;
+  OpenList open_;
 };
 
 }  // namespace drift

@@ -11,8 +11,8 @@ void WidthPenaltyParams::validate() const {
   if (!std::isfinite(reference_width_m) || reference_width_m <= 0.0) {
     throw EngineError(ErrorCode::InvalidArgument, "reference_width_m must be > 0 [m]");
   }
-  if (!std::isfinite(max_penalty) || max_penalty <= 0.0) {
-    throw EngineError(ErrorCode::InvalidArgument, "max_penalty must be > 0");
+  if (!std::isfinite(max_penalty) || max_penalty <= 0.0 || max_penalty > kPenaltyLimit) {
+    throw EngineError(ErrorCode::InvalidArgument, "max_penalty must be in (0, 8]");
   }
 }
 
@@ -21,14 +21,15 @@ std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyPa
   const auto& w = width.widths();
   const auto& o = width.centre_offsets();
   std::vector<float> p(w.size());
+  auto rounded = [](double v) { return static_cast<float>(std::round(v / kPenaltyStep)) * kPenaltyStep; };
   for (std::size_t k = 0; k < w.size(); ++k) {
     if (w[k] <= 0.0f) {
-      p[k] = static_cast<float>(params.max_penalty);
+      p[k] = rounded(params.max_penalty);
       continue;
     }
     const double centring = 2.0 * o[k] / w[k];
     const double narrowness = std::max(0.0, params.reference_width_m / w[k] - 1.0);
-    p[k] = static_cast<float>(std::clamp(centring + narrowness, 0.0, params.max_penalty));
+    p[k] = rounded(std::clamp(centring + narrowness, 0.0, params.max_penalty));
   }
   return p;
 }

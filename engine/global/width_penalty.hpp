@@ -7,15 +7,19 @@
 // The first term is 0 on the roadway centre and 1 against a wall (the path should keep to
 // the centre); the second is 0 where the roadway is at least W_ref wide and grows as it
 // narrows (the path should prefer spacious roadways). Non-free cells get P_max.
+// Values are rounded to steps of kPenaltyStep, so A* can hold them in 16 bits exactly.
 #include <vector>
 
 #include "engine/grid/roadway_width.hpp"
 
 namespace drift {
 
+inline constexpr float kPenaltyStep = 1.0f / 8192.0f;
+inline constexpr float kPenaltyLimit = 65535.0f * kPenaltyStep;  // about 8
+
 struct WidthPenaltyParams {
   double reference_width_m = 4.0;  // W_ref: the usual roadway width [m]
-  double max_penalty = 4.0;        // P_max [-]
+  double max_penalty = 4.0;        // P_max [-], at most kPenaltyLimit
   void validate() const;           // throws EngineError(InvalidArgument)
 };
 

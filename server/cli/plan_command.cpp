@@ -61,12 +61,13 @@ int run_scenarios(const CliArgs& a, std::ostream& out) {
   params.heuristic = Heuristic::Octile;
   params.corner_rule = true;
   long long matched = 0;
-  double total_us = 0.0;
+  double total_us = 0.0, total_closed = 0.0;
   json mismatches = json::array();
   for (const auto& s : scenarios) {
     const auto t0 = std::chrono::steady_clock::now();
     const SearchResult r = astar.search(s.start, s.goal, params);
     total_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    total_closed += static_cast<double>(r.counters.closed);
     const double tolerance = std::max(1e-4, s.printed_precision + 1e-5);
     const bool ok = r.status == SearchStatus::Found && std::abs(r.length_m - s.optimal_length) <= tolerance;
     if (ok) {
@@ -81,6 +82,7 @@ int run_scenarios(const CliArgs& a, std::ostream& out) {
               {"scenarios", scenarios.size()},
               {"matched", matched},
               {"mean_us_per_query", scenarios.empty() ? 0.0 : total_us / static_cast<double>(scenarios.size())},
+              {"mean_closed_per_query", scenarios.empty() ? 0.0 : total_closed / static_cast<double>(scenarios.size())},
               {"mismatches", mismatches}}
              .dump()
       << "\n";

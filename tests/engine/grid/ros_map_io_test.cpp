@@ -93,8 +93,9 @@ TEST(RosMapIo, WriteThenReadIsExact) {
   g.set_origin_yaw(0.25);
   TempDir dir;
   for (const std::string ext : {".pgm", ".png"}) {
-    write_ros_map(g, dir.file("m" + ext.substr(1) + ".yaml"), ext);
-    const OccupancyGrid r = read_ros_map(dir.file("m" + ext.substr(1) + ".yaml"));
+    const std::string yaml = dir.file(ext == ".pgm" ? "with_pgm.yaml" : "with_png.yaml");
+    write_ros_map(g, yaml, ext);
+    const OccupancyGrid r = read_ros_map(yaml);
     EXPECT_EQ(r.width(), g.width());
     EXPECT_EQ(r.height(), g.height());
     EXPECT_EQ(r.resolution(), g.resolution());
