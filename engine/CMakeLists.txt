@@ -8,6 +8,7 @@ add_library(drift_engine STATIC
   grid/inflation.cpp
   grid/ros_map_io.cpp
   grid/movingai_io.cpp
+  grid/footprint.cpp
   grid/map_file.cpp
   grid/roadway_layout.cpp
   grid/roadway_generator.cpp
@@ -18,6 +19,13 @@ add_library(drift_engine STATIC
   global/planning_map.cpp
   global/route_planner.cpp
   metrics/path_metrics.cpp
+  metrics/path_shape.cpp
+  smooth/bspline.cpp
+  smooth/banded_ldlt.cpp
+  smooth/spline_fit.cpp
+  smooth/path_complexity.cpp
+  smooth/smoothing_params.cpp
+  smooth/adaptive_smoother.cpp
 )
 target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS})

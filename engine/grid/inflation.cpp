@@ -11,7 +11,7 @@ OccupancyGrid inflate(const OccupancyGrid& grid, const DistanceField& clearance,
     throw EngineError(ErrorCode::InvalidArgument, "robot radius must be a finite number >= 0 [m]");
   }
   OccupancyGrid out = grid;
-  const float needed = static_cast<float>(radius + 0.5 * grid.resolution());
+  const float needed = static_cast<float>(radius + std::sqrt(0.5) * grid.resolution());
   auto& cells = out.cells();
   const auto& dist = clearance.values();
   for (std::size_t k = 0; k < cells.size(); ++k) {

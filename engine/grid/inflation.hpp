@@ -5,9 +5,9 @@
 
 namespace drift {
 
-// A free cell stays free when its clearance is at least radius + half a cell, i.e. a disc of
-// the robot's radius [m] at the cell's centre stays clear of the nearest obstacle cell's
-// side. Every other cell (occupied, unknown, or too close) becomes Occupied.
+// A free cell stays free when its clearance is at least radius + half a cell diagonal: then
+// a disc of the robot's radius [m] at the cell's centre overlaps no obstacle cell's square,
+// whichever side it lies on. Every other cell (occupied, unknown, too close) is Occupied.
 // Throws EngineError for a negative or non-finite radius.
 OccupancyGrid inflate(const OccupancyGrid& grid, const DistanceField& clearance, double radius);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/grid/footprint.hpp"
 #include "tests/support/ascii_map.hpp"
 
 namespace drift {
@@ -30,14 +31,35 @@ TEST(Inflation, RadiusClosesCellsNearObstaclesAndUnknown) {
       ".........",
       "#########",
   }, 1.0);
-  // Radius 1.5 needs clearance >= 2 cells: only rows 2..4 (clearance 2, 3, 2) remain.
-  const OccupancyGrid out = inflate(m.grid, DistanceField(m.grid), 1.5);
+  // Radius 1.2 needs clearance >= 1.2 + 0.707 cells: only rows 2..4 (clearance 2, 3, 2) remain.
+  const OccupancyGrid out = inflate(m.grid, DistanceField(m.grid), 1.2);
   EXPECT_FALSE(out.is_free({4, 1}));
   EXPECT_TRUE(out.is_free({4, 2}));
   EXPECT_TRUE(out.is_free({4, 3}));
   EXPECT_TRUE(out.is_free({4, 4}));
   EXPECT_FALSE(out.is_free({4, 5}));
   EXPECT_EQ(out.count(CellState::Unknown), 0);
+}
+
+TEST(Inflation, ACellKeptFreeHasItsWholeDiscClear) {
+  // The obstacle is at (4, 3); its square's nearest corner is sqrt 2 - 0.707 = 0.707 m from
+  // the centre of the diagonal neighbour (3, 2), its nearest side 0.5 m from (3, 3)'s.
+  const auto m = test::parse_ascii_map({
+      "........",
+      "........",
+      "........",
+      "........",
+      "....#...",
+      "........",
+      "........",
+      "........",
+  }, 1.0);
+  const DistanceField d(m.grid);
+  EXPECT_FALSE(inflate(m.grid, d, 0.70).is_free({3, 3}));
+  EXPECT_TRUE(inflate(m.grid, d, 0.70).is_free({3, 2}));
+  EXPECT_TRUE(disc_is_free(m.grid, d, m.grid.centre_of({3, 2}), 0.70));
+  EXPECT_FALSE(inflate(m.grid, d, 0.72).is_free({3, 2}));
+  EXPECT_FALSE(disc_is_free(m.grid, d, m.grid.centre_of({3, 2}), 0.72));
 }
 
 TEST(Inflation, RejectsNegativeOrNaNRadius) {
