@@ -16,6 +16,7 @@ add_executable(drift_engine_tests
   engine/grid/distance_field_test.cpp
   engine/grid/roadway_width_test.cpp
   engine/grid/inflation_test.cpp
+  engine/grid/footprint_test.cpp
   engine/grid/ros_map_io_test.cpp
   engine/grid/movingai_io_test.cpp
   engine/grid/roadway_generator_test.cpp
@@ -25,6 +26,11 @@ add_executable(drift_engine_tests
   engine/global/astar_bgl_test.cpp
   engine/global/route_planner_test.cpp
   engine/metrics/path_metrics_test.cpp
+  engine/metrics/path_shape_test.cpp
+  engine/smooth/bspline_test.cpp
+  engine/smooth/spline_fit_test.cpp
+  engine/smooth/path_complexity_test.cpp
+  engine/smooth/adaptive_smoother_test.cpp
 )
 target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})

@@ -1,0 +1,219 @@
+#include "engine/smooth/adaptive_smoother.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/grid/footprint.hpp"
+#include "engine/smooth/spline_fit.hpp"
+
+namespace drift {
+
+namespace {
+
+constexpr double kRepairWeightFactor = 4.0;
+constexpr double kMaxWeight = 1e4;
+constexpr int kRepairWindow = 8;  // raw points either side of a collision that get weight
+
+// Nearest-point queries against the raw points, exact within `reach`: a hash grid of
+// buckets `reach` wide, so only the 3 x 3 buckets around a query can hold a closer point.
+class NearestPoint {
+ public:
+  NearestPoint(std::span<const Point2> points, double reach) : points_(points), reach_(reach) {
+    for (std::size_t i = 0; i < points.size(); ++i) buckets_[key(bucket(points[i].x), bucket(points[i].y))].push_back(i);
+  }
+  // The distance to the nearest point, or +infinity when none is within reach.
+  double distance(Point2 q) const {
+    double best = std::numeric_limits<double>::infinity();  // squared
+    const long bx = bucket(q.x), by = bucket(q.y);
+    for (long dy = -1; dy <= 1; ++dy) {
+      for (long dx = -1; dx <= 1; ++dx) {
+        const auto it = buckets_.find(key(bx + dx, by + dy));
+        if (it == buckets_.end()) continue;
+        for (std::size_t i : it->second) {
+          const double ex = points_[i].x - q.x, ey = points_[i].y - q.y;
+          best = std::min(best, ex * ex + ey * ey);
+        }
+      }
+    }
+    return best <= reach_ * reach_ ? std::sqrt(best) : std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  long bucket(double v) const { return static_cast<long>(std::floor(v / reach_)); }
+  static long long key(long x, long y) { return (static_cast<long long>(x) << 32) ^ static_cast<long long>(y & 0xffffffff); }
+  std::span<const Point2> points_;
+  double reach_;
+  std::unordered_map<long long, std::vector<std::size_t>> buckets_;
+};
+
+struct Candidate {
+  std::vector<Point2> points;
+  std::vector<double> params;  // curve parameter of each point
+  std::vector<double> curvature;
+};
+
+Candidate sample(const BSpline& curve, double length, double spacing) {
+  Candidate c;
+  const int count = std::max(2, static_cast<int>(std::ceil(length / spacing)) + 1);
+  const BSpline d1 = curve.derivative();
+  const BSpline d2 = d1.derivative();
+  c.points.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    const double u = static_cast<double>(i) / (count - 1);
+    c.params.push_back(u);
+    c.points.push_back(curve.evaluate(u));
+    const Point2 a = d1.evaluate(u), b = d2.evaluate(u);
+    const double speed = std::sqrt(a.x * a.x + a.y * a.y);
+    c.curvature.push_back(speed > 1e-12 ? (a.x * b.y - a.y * b.x) / (speed * speed * speed) : 0.0);
+  }
+  return c;
+}
+
+std::vector<Point2> without_duplicates(std::span<const Point2> raw) {
+  std::vector<Point2> out;
+  out.reserve(raw.size());
+  for (const Point2& p : raw) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      throw EngineError(ErrorCode::InvalidArgument, "path points must be finite numbers");
+    }
+    if (out.empty() || !(p == out.back())) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(SmoothingBranch b) {
+  switch (b) {
+    case SmoothingBranch::Unchanged: return "unchanged";
+    case SmoothingBranch::Accepted: return "accepted";
+    case SmoothingBranch::ReducedS: return "reduced_s";
+    case SmoothingBranch::Repaired: return "repaired";
+    case SmoothingBranch::FellBack: return "fell_back";
+  }
+  return "unchanged";
+}
+
+AdaptiveSmoother::AdaptiveSmoother(const OccupancyGrid& grid, const DistanceField& clearance, double robot_radius)
+    : grid_(&grid), clearance_(&clearance), radius_(robot_radius) {
+  if (!std::isfinite(robot_radius) || robot_radius < 0.0) {
+    throw EngineError(ErrorCode::InvalidArgument, "robot radius must be a finite number >= 0");
+  }
+}
+
+SmoothedPath AdaptiveSmoother::smooth(std::span<const Point2> raw_in, const SmoothingParams& params,
+                                      SmoothingObserver* observer) const {
+  params.validate();
+  SmoothedPath out;
+  SmoothingReport& report = out.report;
+  const std::vector<Point2> raw = without_duplicates(raw_in);
+  if (observer) observer->on_raw(raw);
+  auto give_raw = [&](SmoothingBranch branch) {
+    report.branch = branch;
+    report.degree = 0;
+    report.s = 0.0;
+    report.max_deviation_m = 0.0;
+    report.residual = 0.0;
+    report.curvature.assign(raw.size(), 0.0);
+    out.points = raw;
+    if (observer) observer->on_result(out.points, false);
+    return out;
+  };
+  const int m = static_cast<int>(raw.size());
+  if (m <= 4 || params.mode == SmoothingMode::Off) return give_raw(SmoothingBranch::Unchanged);
+
+  const double res = grid_->resolution();
+  report.complexity = path_complexity(raw, params.weights);
+  const double score = report.complexity.score;
+  int degree = params.manual_degree;
+  double s = params.manual_s;
+  if (params.mode == SmoothingMode::Auto) {
+    degree = score < 1.0 / 3.0 ? 3 : (score < 2.0 / 3.0 ? 4 : 5);
+    const double sigma = res * (0.5 + 2.5 * score);
+    s = m * sigma * sigma;
+  }
+  degree = std::min(degree, m - 1);
+  report.initial_s = s;
+
+  double d_max = params.max_deviation_m;
+  if (d_max <= 0.0) {
+    // The DistanceField less half a cell diagonal bounds each point's clearance from below.
+    std::vector<double> spare;
+    spare.reserve(raw.size());
+    for (const Point2& p : raw) {
+      const double c = grid_->contains_point(p) ? clearance_->at(grid_->cell_at(p)) - res * std::sqrt(0.5) : 0.0;
+      spare.push_back(c - radius_);
+    }
+    std::nth_element(spare.begin(), spare.begin() + spare.size() / 2, spare.end());
+    d_max = std::clamp(0.5 * spare[spare.size() / 2], res, 1.0);
+  }
+  report.d_max_m = d_max;
+  const double spacing = params.sample_spacing_m > 0.0 ? params.sample_spacing_m : res;
+  // The check runs at the output points; this margin keeps the chords between them clear
+  // too (a chord of length `spacing` dips at most this far towards an obstacle corner).
+  const double checked_radius = std::sqrt(radius_ * radius_ + 0.25 * spacing * spacing);
+  double length = 0.0;
+  for (int i = 1; i < m; ++i) {
+    length += std::sqrt((raw[i].x - raw[i - 1].x) * (raw[i].x - raw[i - 1].x) + (raw[i].y - raw[i - 1].y) * (raw[i].y - raw[i - 1].y));
+  }
+  const NearestPoint nearest(raw, d_max);
+
+  std::vector<double> weights(static_cast<std::size_t>(m), 1.0);
+  SmoothingBranch branch = SmoothingBranch::Accepted;
+  double rho_hint = 0.0;
+  for (int attempt = 0; attempt < params.max_refits; ++attempt) {
+    const SplineFit fit = fit_smoothing_spline(raw, degree, s, weights, rho_hint);
+    if (fit.rho > 0.0) rho_hint = fit.rho;
+    ++report.fits;
+    Candidate c = sample(fit.curve, length, spacing);
+    bool within = true;
+    for (const Point2& p : c.points) {
+      if (!std::isfinite(nearest.distance(p))) {
+        within = false;
+        break;
+      }
+    }
+    std::vector<double> hits;  // parameters where the disc collides
+    if (within) {
+      for (std::size_t j = 0; j < c.points.size(); ++j) {
+        if (!disc_is_free(*grid_, *clearance_, c.points[j], checked_radius)) hits.push_back(c.params[j]);
+      }
+    }
+    if (observer) observer->on_candidate(c.points, degree, s, within, within && hits.empty());
+    if (!within) {
+      if (branch == SmoothingBranch::Accepted) branch = SmoothingBranch::ReducedS;
+      s = s > 1e-9 ? 0.5 * s : 0.0;
+      continue;
+    }
+    if (!hits.empty()) {
+      ++report.collisions;
+      branch = SmoothingBranch::Repaired;
+      // Pull the curve to the raw points around each collision.
+      for (double u : hits) {
+        const auto it = std::lower_bound(fit.params.begin(), fit.params.end(), u);
+        const int centre = static_cast<int>(it - fit.params.begin());
+        for (int i = std::max(0, centre - kRepairWindow); i <= std::min(m - 1, centre + kRepairWindow); ++i) {
+          weights[i] = std::min(kMaxWeight, weights[i] * kRepairWeightFactor);
+        }
+      }
+      s *= 0.7;
+      continue;
+    }
+    double deviation = 0.0;
+    for (const Point2& p : c.points) deviation = std::max(deviation, nearest.distance(p));
+    report.branch = branch;
+    report.degree = degree;
+    report.s = s;
+    report.max_deviation_m = deviation;
+    report.residual = fit.residual;
+    report.curvature = std::move(c.curvature);
+    out.points = std::move(c.points);
+    if (observer) observer->on_result(out.points, true);
+    return out;
+  }
+  return give_raw(SmoothingBranch::FellBack);
+}
+
+}  // namespace drift
