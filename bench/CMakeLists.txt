@@ -2,3 +2,6 @@
 add_executable(drift_astar_bench astar_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_astar_bench PRIVATE drift_test_support benchmark::benchmark)
 target_include_directories(drift_astar_bench SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+
+add_executable(drift_smooth_bench smooth_bench.cpp ratio_reporter.cpp)
+target_link_libraries(drift_smooth_bench PRIVATE drift_test_support benchmark::benchmark)

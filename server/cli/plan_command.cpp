@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/global/route_planner.hpp"
@@ -23,6 +24,7 @@ constexpr const char* kUsage =
     "usage: drift plan --map FILE --start X,Y --goal X,Y [--cells] [--heuristic NAME]\n"
     "                  [--corner-rule on|off] [--width-term off|h|g] [--lambda L]\n"
     "                  [--radius M] [--max-expansions N] [--max-time-ms T] [--max-cells N]\n"
+    "                  [--smooth auto|off|k=K,s=S] [--max-deviation M]\n"
     "       drift plan --scen FILE.scen [--map FILE.map]\n";
 
 SearchParams search_params_from(const CliArgs& a) {
@@ -44,6 +46,44 @@ SearchParams search_params_from(const CliArgs& a) {
   p.lambda = a.number("lambda", p.width_term == WidthTerm::Off ? 0.0 : p.lambda);
   p.max_expansions = a.integer("max-expansions", 0);
   p.max_time_ms = a.number("max-time-ms", 0.0);
+  p.validate();
+  return p;
+}
+
+// "auto", "off", or "k=4,s=0.5" (either part may be left out: k = 3, s = 0).
+SmoothingParams smoothing_params_from(const CliArgs& a) {
+  SmoothingParams p;
+  const std::string text = a.get_or("smooth", "auto");
+  if (text == "auto") {
+    p.mode = SmoothingMode::Auto;
+  } else if (text == "off") {
+    p.mode = SmoothingMode::Off;
+  } else {
+    p.mode = SmoothingMode::Manual;
+    std::stringstream parts(text);
+    std::string part;
+    while (std::getline(parts, part, ',')) {
+      const auto eq = part.find('=');
+      const std::string key = part.substr(0, eq);
+      const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
+      std::size_t used = 0;
+      try {
+        if (key == "k") {
+          p.manual_degree = std::stoi(value, &used);
+        } else if (key == "s") {
+          p.manual_s = std::stod(value, &used);
+        } else {
+          used = std::string::npos;
+        }
+      } catch (const std::exception&) {
+        used = std::string::npos;
+      }
+      if (used != value.size() || value.empty()) {
+        throw UsageError("--smooth must be auto, off or k=K,s=S, got '" + text + "'");
+      }
+    }
+  }
+  p.max_deviation_m = a.number("max-deviation", 0.0);
   p.validate();
   return p;
 }
@@ -92,7 +132,10 @@ int run_scenarios(const CliArgs& a, std::ostream& out) {
 int run_single(const CliArgs& a, std::ostream& out) {
   const auto map_path = a.get("map");
   if (!map_path) throw UsageError("--map FILE is required");
-  const SearchParams params = search_params_from(a);
+  RouteOptions options;
+  options.search = search_params_from(a);
+  options.smoothing = smoothing_params_from(a);
+  const SearchParams& params = options.search;
   const Point2 start = a.pair("start");
   const Point2 goal = a.pair("goal");
   OccupancyGrid grid = read_map_file(*map_path, a.integer("max-cells", kDefaultMaxCells));
@@ -110,9 +153,9 @@ int run_single(const CliArgs& a, std::ostream& out) {
       }
       return Cell{static_cast<int>(p.x), static_cast<int>(p.y)};
     };
-    route = planner.plan(to_cell(start, "start"), to_cell(goal, "goal"), params);
+    route = planner.plan(to_cell(start, "start"), to_cell(goal, "goal"), options);
   } else {
-    route = planner.plan(start, goal, params);
+    route = planner.plan(start, goal, options);
   }
   json j = codec::to_json(route);
   j["options"] = codec::to_json(params);
@@ -127,7 +170,7 @@ int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostre
   try {
     const CliArgs a(args,
                     {"map", "start", "goal", "heuristic", "corner-rule", "width-term", "lambda", "radius",
-                     "max-expansions", "max-time-ms", "max-cells", "scen"},
+                     "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation"},
                     {"cells", "help"});
     if (a.has("help")) {
       out << kUsage;

@@ -27,15 +27,56 @@ json to_json(const SearchParams& p) {
           {"lambda", p.lambda}};
 }
 
+json to_json(const PathShape& s) {
+  return {{"length_m", s.length_m},
+          {"max_curvature", s.max_curvature},
+          {"mean_abs_curvature", s.mean_abs_curvature},
+          {"sharp_turns", s.sharp_turns}};
+}
+
+json to_json(const SmoothingReport& r) {
+  return {{"branch", to_string(r.branch)},
+          {"degree", r.degree},
+          {"s", r.s},
+          {"initial_s", r.initial_s},
+          {"score", r.complexity.score},
+          {"features",
+           {{"length", r.complexity.length},
+            {"curvature", r.complexity.curvature},
+            {"fluctuation", r.complexity.fluctuation},
+            {"direction_changes", r.complexity.direction_changes}}},
+          {"max_deviation_m", r.max_deviation_m},
+          {"d_max_m", r.d_max_m},
+          {"residual", r.residual},
+          {"fits", r.fits},
+          {"collisions", r.collisions},
+          {"curvature", r.curvature}};
+}
+
+namespace {
+
+json points_json(const std::vector<Point2>& points) {
+  json out = json::array();
+  for (const Point2& p : points) out.push_back({p.x, p.y});
+  return out;
+}
+
+}  // namespace
+
 json to_json(const Route& r) {
-  json path = json::array();
-  for (const Point2& p : r.path_m) path.push_back({p.x, p.y});
-  return {{"status", to_string(r.search.status)},
-          {"path", std::move(path)},
-          {"length_m", r.search.length_m},
-          {"cost", r.search.cost},
-          {"metrics", to_json(r.metrics)},
-          {"counters", to_json(r.search.counters)}};
+  json j = {{"status", to_string(r.search.status)},
+            {"path", points_json(r.path_m)},
+            {"length_m", r.search.length_m},
+            {"cost", r.search.cost},
+            {"metrics", to_json(r.metrics)},
+            {"shape", to_json(r.raw_shape)},
+            {"counters", to_json(r.search.counters)}};
+  if (!r.smoothed.points.empty()) {
+    j["smoothed_path"] = points_json(r.smoothed.points);
+    j["smoothed_shape"] = to_json(r.smoothed_shape);
+    j["smoothing"] = to_json(r.smoothed.report);
+  }
+  return j;
 }
 
 }  // namespace drift::codec

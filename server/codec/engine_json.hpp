@@ -10,7 +10,10 @@ namespace drift::codec {
 nlohmann::json to_json(const PathMetrics& m);
 nlohmann::json to_json(const SearchCounters& c);
 nlohmann::json to_json(const SearchParams& p);
-// status, path [[x, y] m], length_m, cost, metrics, counters.
+nlohmann::json to_json(const PathShape& s);
+nlohmann::json to_json(const SmoothingReport& r);
+// status, path [[x, y] m], length_m, cost, metrics, counters, shape; and when smoothing
+// ran: smoothed_path [[x, y] m], smoothed_shape and smoothing (the report).
 nlohmann::json to_json(const Route& r);
 
 }  // namespace drift::codec

@@ -18,11 +18,11 @@ TEST(RoutePlanner, WorldPointsOutsideTheMapGiveStatuses) {
   mp.robot_radius = 0.0;
   const PlanningMap map(OccupancyGrid(10, 10, 0.5, {1.0, 1.0}), mp);
   RoutePlanner planner(map);
-  EXPECT_EQ(planner.plan(Point2{0.0, 2.0}, Point2{3.0, 3.0}, {}).search.status, SearchStatus::StartOutsideMap);
-  EXPECT_EQ(planner.plan(Point2{2.0, 2.0}, Point2{6.0, 3.0}, {}).search.status, SearchStatus::GoalOutsideMap);
-  EXPECT_EQ(planner.plan(Point2{std::nan(""), 2.0}, Point2{3.0, 3.0}, {}).search.status,
+  EXPECT_EQ(planner.plan(Point2{0.0, 2.0}, Point2{3.0, 3.0}, SearchParams{}).search.status, SearchStatus::StartOutsideMap);
+  EXPECT_EQ(planner.plan(Point2{2.0, 2.0}, Point2{6.0, 3.0}, SearchParams{}).search.status, SearchStatus::GoalOutsideMap);
+  EXPECT_EQ(planner.plan(Point2{std::nan(""), 2.0}, Point2{3.0, 3.0}, SearchParams{}).search.status,
             SearchStatus::StartOutsideMap);
-  const Route r = planner.plan(Point2{1.1, 1.1}, Point2{5.9, 5.9}, {});
+  const Route r = planner.plan(Point2{1.1, 1.1}, Point2{5.9, 5.9}, SearchParams{});
   ASSERT_EQ(r.search.status, SearchStatus::Found);
   EXPECT_DOUBLE_EQ(r.path_m.front().x, 1.25);
   EXPECT_DOUBLE_EQ(r.path_m.back().y, 5.75);
@@ -36,7 +36,7 @@ TEST(RoutePlanner, StartInAWallIsBlockedForTheRobotBody) {
   }, 0.5);
   const PlanningMap map(m.grid, {});  // radius 0.6 m does not fit a 0.5 m roadway
   RoutePlanner planner(map);
-  EXPECT_EQ(planner.plan(m.start, m.goal, {}).search.status, SearchStatus::StartBlocked);
+  EXPECT_EQ(planner.plan(m.start, m.goal, SearchParams{}).search.status, SearchStatus::StartBlocked);
 }
 
 struct Comparison {

@@ -47,6 +47,34 @@ TEST(PlanCommand, PlansOnTheDemoMapInMetres) {
   }
 }
 
+TEST(PlanCommand, SmoothsByDefaultAndReportsIt) {
+  const PlanRun r = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_TRUE(j.contains("smoothed_path"));
+  EXPECT_GT(j.at("smoothed_path").size(), 100u);
+  const json& rep = j.at("smoothing");
+  EXPECT_NE(rep.at("branch"), "fell_back");
+  EXPECT_GE(rep.at("degree").get<int>(), 3);
+  EXPECT_LE(rep.at("max_deviation_m").get<double>(), rep.at("d_max_m").get<double>());
+  EXPECT_EQ(rep.at("curvature").size(), j.at("smoothed_path").size());
+  EXPECT_LT(j.at("smoothed_shape").at("max_curvature").get<double>(), j.at("shape").at("max_curvature").get<double>());
+}
+
+TEST(PlanCommand, SmoothOffAndManual) {
+  const PlanRun off = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "off"});
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_FALSE(json::parse(off.out).contains("smoothed_path"));
+  const PlanRun manual = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "k=5,s=0.5"});
+  ASSERT_EQ(manual.code, 0) << manual.err;
+  EXPECT_EQ(json::parse(manual.out).at("smoothing").at("degree"), 5);
+  for (const char* bad : {"k=7", "s=-1", "k=3,t=2", "k=", "fancy", "k=3.5"}) {
+    const PlanRun b = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", bad});
+    EXPECT_NE(b.code, 0) << bad;
+    EXPECT_FALSE(b.err.empty()) << bad;
+  }
+}
+
 TEST(PlanCommand, CellCoordinatesAndClassicOptions) {
   const PlanRun r = plan({"--map", kMovingAi + "arena.map", "--start", "1,11", "--goal", "4,12", "--cells",
                       "--width-term", "off", "--heuristic", "manhattan"});
