@@ -26,6 +26,14 @@ add_library(drift_engine STATIC
   smooth/path_complexity.cpp
   smooth/smoothing_params.cpp
   smooth/adaptive_smoother.cpp
+  local/robot_params.cpp
+  local/obstacles.cpp
+  local/dwa_params.cpp
+  local/local_path_field.cpp
+  local/dwa_planner.cpp
+  nav/fusion_params.cpp
+  nav/simulation.cpp
+  nav/scenario_generator.cpp
 )
 target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS})

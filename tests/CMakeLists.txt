@@ -3,6 +3,7 @@ add_library(drift_test_support STATIC
   support/ascii_map.cpp
   support/random_pairs.cpp
   support/bgl_grid_astar.cpp
+  support/geometry_check.cpp
 )
 target_link_libraries(drift_test_support PUBLIC drift_engine)
 target_include_directories(drift_test_support SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
@@ -31,6 +32,10 @@ add_executable(drift_engine_tests
   engine/smooth/spline_fit_test.cpp
   engine/smooth/path_complexity_test.cpp
   engine/smooth/adaptive_smoother_test.cpp
+  engine/local/obstacles_test.cpp
+  engine/local/dwa_planner_test.cpp
+  engine/nav/simulation_test.cpp
+  engine/nav/simulation_batch_test.cpp
 )
 target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})

@@ -34,6 +34,7 @@ struct Route {
 class RoutePlanner {
  public:
   explicit RoutePlanner(const PlanningMap& map);
+  const PlanningMap& map() const { return *map_; }
 
   Route plan(Cell start, Cell goal, const RouteOptions& options, RouteObservers observers = {},
              const CancelToken* cancel = nullptr);

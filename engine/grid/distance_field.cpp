@@ -28,6 +28,30 @@ DistanceField::DistanceField(const OccupancyGrid& grid)
   }
 }
 
+void DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double reach) {
+  if (cells.empty()) return;
+  int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
+  for (const Cell c : cells) {
+    x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+  }
+  const int r = static_cast<int>(std::ceil(reach / resolution_)) + 1;
+  x0 = std::max(0, x0 - r), y0 = std::max(0, y0 - r);
+  x1 = std::min(width_ - 1, x1 + r), y1 = std::min(height_ - 1, y1 + r);
+  // The distance transform of the window with only the new cells as obstacles.
+  cv::Mat mask(y1 - y0 + 1, x1 - x0 + 1, CV_8U, cv::Scalar(255));
+  for (const Cell c : cells) {
+    if (c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1) mask.at<std::uint8_t>(c.y - y0, c.x - x0) = 0;
+  }
+  cv::Mat dist;
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const auto res = static_cast<float>(resolution_);
+  for (int y = y0; y <= y1; ++y) {
+    const float* row = dist.ptr<float>(y - y0);
+    float* out = &values_[static_cast<std::size_t>(y) * width_];
+    for (int x = x0; x <= x1; ++x) out[x] = std::min(out[x], row[x - x0] * res);
+  }
+}
+
 float DistanceField::point_clearance(const OccupancyGrid& grid, Point2 p) const {
   if (!grid.contains_point(p)) return 0.0f;
   const Cell c = grid.cell_at(p);

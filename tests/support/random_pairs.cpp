@@ -8,7 +8,7 @@
 namespace drift::test {
 
 std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int count, std::uint64_t seed,
-                                                double min_distance_m) {
+                                                double min_distance_m, double max_distance_m) {
   // Label 8-connected regions of free cells (diagonals need both sides free, as in A*).
   const int w = grid.width(), h = grid.height();
   std::vector<int> region(static_cast<std::size_t>(grid.cell_count()), -1);
@@ -46,10 +46,12 @@ std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int c
   std::mt19937_64 rng(seed);
   std::vector<std::pair<Cell, Cell>> out;
   const double min_cells = min_distance_m / grid.resolution();
+  const double max_cells = max_distance_m / grid.resolution();
   for (int tries = 0; static_cast<int>(out.size()) < count && tries < count * 1000; ++tries) {
     const Cell a = pool[rng() % pool.size()];
     const Cell b = pool[rng() % pool.size()];
-    if (std::hypot(a.x - b.x, a.y - b.y) >= min_cells) out.emplace_back(a, b);
+    const double d = std::hypot(a.x - b.x, a.y - b.y);
+    if (d >= min_cells && d <= max_cells) out.emplace_back(a, b);
   }
   return out;
 }

@@ -11,6 +11,7 @@
 namespace drift::test {
 
 std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& traversable, int count,
-                                                std::uint64_t seed, double min_distance_m = 10.0);
+                                                std::uint64_t seed, double min_distance_m = 10.0,
+                                                double max_distance_m = 1e9);
 
 }  // namespace drift::test

@@ -12,30 +12,11 @@
 #include "engine/metrics/path_shape.hpp"
 #include "engine/smooth/spline_fit.hpp"
 #include "tests/support/ascii_map.hpp"
+#include "tests/support/geometry_check.hpp"
 #include "tests/support/random_pairs.hpp"
 
 namespace drift {
 namespace {
-
-// Independent of the smoother's own check: the exact distance from p to every non-free
-// cell square and to the map edge, by brute force over the cells within `reach`.
-double true_clearance(const OccupancyGrid& g, Point2 p, double reach) {
-  const double res = g.resolution();
-  const Point2 o = g.origin();
-  double best = std::min({p.x - o.x, p.y - o.y, o.x + g.width() * res - p.x, o.y + g.height() * res - p.y});
-  const int cx = static_cast<int>(std::floor((p.x - o.x) / res)), cy = static_cast<int>(std::floor((p.y - o.y) / res));
-  const int r = static_cast<int>(reach / res) + 2;
-  for (int y = cy - r; y <= cy + r; ++y) {
-    for (int x = cx - r; x <= cx + r; ++x) {
-      if (x < 0 || y < 0 || x >= g.width() || y >= g.height() || g.at({x, y}) == CellState::Free) continue;
-      const double x0 = o.x + x * res, y0 = o.y + y * res;
-      const double dx = std::max({x0 - p.x, 0.0, p.x - x0 - res});
-      const double dy = std::max({y0 - p.y, 0.0, p.y - y0 - res});
-      best = std::min(best, std::hypot(dx, dy));
-    }
-  }
-  return best;
-}
 
 // The closest the robot's centre comes to anything blocked along the polyline, sampled
 // every 2 cm.
@@ -46,7 +27,7 @@ double min_clearance_along(const OccupancyGrid& g, const std::vector<Point2>& pa
     const int steps = std::max(1, static_cast<int>(std::ceil(len / 0.02)));
     for (int k = 0; k <= steps; ++k) {
       const double t = static_cast<double>(k) / steps;
-      worst = std::min(worst, true_clearance(g, {path[i].x + t * (path[i + 1].x - path[i].x),
+      worst = std::min(worst, test::true_clearance(g, {path[i].x + t * (path[i + 1].x - path[i].x),
                                                  path[i].y + t * (path[i + 1].y - path[i].y)}, reach));
     }
   }

@@ -1,0 +1,206 @@
+#include "engine/nav/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "engine/nav/scenario_generator.hpp"
+#include "tests/support/geometry_check.hpp"
+
+namespace drift {
+namespace {
+
+const PlanningMap& demo_map() {
+  static const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml"), {});
+  return map;
+}
+
+Scenario demo_route() {
+  Scenario s;
+  s.start = {4, 11.5, 0};
+  s.goal = {76, 31.5};
+  return s;
+}
+
+struct Outcome {
+  std::vector<Frame> frames;
+  RunMetrics metrics;
+  double min_gap = 1e9;  // recomputed from the frames
+};
+
+// Runs to the end and measures, from the frames alone, the closest the robot's circle came
+// to the map, the scenario's static obstacles and the moving ones.
+Outcome run(const PlanningMap& map, const Scenario& s, const SimulationParams& p = {}) {
+  Simulation sim(map, s, p);
+  Outcome out;
+  OccupancyGrid world = map.grid();
+  for (const StaticObstacle& o : s.statics) burn_into(world, o);
+  while (!sim.done()) out.frames.push_back(sim.step());
+  out.metrics = sim.metrics();
+  const double r = p.robot.radius;
+  for (const Frame& f : out.frames) {
+    double gap = test::true_clearance(world, {f.pose.x, f.pose.y}, r + 1.0) - r;
+    for (const ObstacleState& o : f.moving) {
+      gap = std::min(gap, std::hypot(o.position.x - f.pose.x, o.position.y - f.pose.y) - o.radius - r);
+    }
+    out.min_gap = std::min(out.min_gap, gap);
+  }
+  return out;
+}
+
+TEST(Simulation, FreeRunReachesTheGoal) {
+  const Outcome o = run(demo_map(), demo_route());
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached);
+  EXPECT_GT(o.min_gap, 0.0);
+  const Frame& last = o.frames.back();
+  EXPECT_LT(std::hypot(last.pose.x - 76, last.pose.y - 31.5), 0.31);
+  EXPECT_GT(o.metrics.mean_speed, 0.5);
+}
+
+TEST(Simulation, StaticObstacleHalfAcrossTheRoadway) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  s.statics.push_back(ore_half_across(demo_map(), route, 25.0, 1));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << o.metrics.collided_with;
+  EXPECT_GT(o.min_gap, 0.0);
+  bool saw_block = false;
+  for (const Frame& f : o.frames) saw_block = saw_block || f.path_blocked;
+  EXPECT_TRUE(saw_block);
+}
+
+TEST(Simulation, PersonWalkingHeadOn) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  s.moving.push_back(walker_head_on(demo_map(), route, 40.0, 0.7, 1));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << o.metrics.collided_with;
+  EXPECT_GT(o.min_gap, 0.0);
+}
+
+TEST(Simulation, VehicleCrossingAtAJunction) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  const double len = route_length(route);
+  s.moving.push_back(vehicle_crossing(route, widest_point(demo_map(), route, 0.2 * len, 0.8 * len), 0.85, 1));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << o.metrics.collided_with;
+  EXPECT_GT(o.min_gap, 0.0);
+}
+
+TEST(Simulation, TwoMovingObstaclesAtOnce) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  const double len = route_length(route);
+  s.moving.push_back(walker_head_on(demo_map(), route, 35.0, 0.6, 1));
+  s.moving.push_back(vehicle_crossing(route, widest_point(demo_map(), route, 0.4 * len, 0.8 * len), 0.85, 2));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << o.metrics.collided_with;
+  EXPECT_GT(o.min_gap, 0.0);
+}
+
+TEST(Simulation, FullyBlockedRoadwayStopsSafelyThenReroutesOrReportsBlocked) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  s.statics.push_back(wall_across(demo_map(), route, 20.0, 1));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_TRUE(o.metrics.status == RunStatus::Reached || o.metrics.status == RunStatus::Blocked)
+      << to_string(o.metrics.status);
+  EXPECT_GT(o.min_gap, 0.0);
+  EXPECT_GE(o.metrics.replans, 1);
+  std::printf("[ numbers  ] blocked roadway: %s after %d replans, %.1f s\n", to_string(o.metrics.status),
+              o.metrics.replans, o.metrics.time_s);
+}
+
+TEST(Simulation, BlockedRoadwayWithALoopAroundIsRerouted) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  // On the upper main roadway, between the two crosscuts: the lower one leads round.
+  s.statics.push_back(wall_across(demo_map(), route, 50.0, 1));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << to_string(o.metrics.status);
+  EXPECT_GE(o.metrics.replans, 1);
+  EXPECT_GT(o.min_gap, 0.0);
+  std::printf("[ numbers  ] rerouted: %d replans, %.1f s, %.1f m driven\n", o.metrics.replans, o.metrics.time_s,
+              o.metrics.distance_m);
+}
+
+TEST(Simulation, NoRouteAtAllEndsBlocked) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  // Walls across the route near both ends leave the robot boxed in.
+  s.statics.push_back(wall_across(demo_map(), route, 3.0, 1));
+  s.statics.push_back(wall_across(demo_map(), route, route_length(route) - 3.0, 2));
+  const Outcome o = run(demo_map(), s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Blocked);
+  EXPECT_GT(o.min_gap, 0.0);
+}
+
+TEST(Simulation, SameInputsGiveIdenticalFrames) {
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  s.moving.push_back(walker_head_on(demo_map(), route, 30.0, 0.7, 1));
+  const Outcome a = run(demo_map(), s), b = run(demo_map(), s);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    ASSERT_EQ(a.frames[i].pose.x, b.frames[i].pose.x);
+    ASSERT_EQ(a.frames[i].pose.y, b.frames[i].pose.y);
+    ASSERT_EQ(a.frames[i].pose.theta, b.frames[i].pose.theta);
+    ASSERT_EQ(a.frames[i].v, b.frames[i].v);
+    ASSERT_EQ(a.frames[i].w, b.frames[i].w);
+  }
+}
+
+TEST(Simulation, ObstacleAddedMidRunShowsUpInTheNextFrames) {
+  Scenario s = demo_route();
+  Simulation sim(demo_map(), s, {});
+  for (int i = 0; i < 20; ++i) sim.step();
+  MovingObstacle m;
+  m.id = 9;
+  m.start = {20, 12};
+  m.velocity = {-0.5, 0};
+  sim.add_moving_obstacle(m);
+  const Frame f = sim.step();
+  ASSERT_EQ(f.moving.size(), 1u);
+  EXPECT_EQ(f.moving[0].id, 9);
+  EXPECT_NEAR(f.moving[0].position.x, 20.0 - 0.5 * 0.1, 1e-9);
+  EXPECT_THROW(sim.add_moving_obstacle(m), EngineError);  // the id is taken
+  sim.remove_obstacle(9);
+  EXPECT_TRUE(sim.step().moving.empty());
+  EXPECT_THROW(sim.remove_obstacle(9), EngineError);
+}
+
+TEST(Simulation, BadInputIsAClearError) {
+  Scenario wall = demo_route();
+  wall.start = {1, 1, 0};
+  EXPECT_THROW(Simulation(demo_map(), wall, {}), EngineError);
+  Scenario outside = demo_route();
+  outside.goal = {500, 500};
+  EXPECT_THROW(Simulation(demo_map(), outside, {}), EngineError);
+  Scenario nan_obstacle = demo_route();
+  MovingObstacle m;
+  m.start = {std::nan(""), 3};
+  nan_obstacle.moving.push_back(m);
+  EXPECT_THROW(Simulation(demo_map(), nan_obstacle, {}), EngineError);
+  SimulationParams p;
+  p.robot.dt = -0.1;
+  EXPECT_THROW(Simulation(demo_map(), demo_route(), p), EngineError);
+  p = {};
+  p.dwa.horizon = 0.01;
+  EXPECT_THROW(Simulation(demo_map(), demo_route(), p), EngineError);
+  p = {};
+  p.max_obstacles = 1;
+  Scenario many = demo_route();
+  many.moving.resize(2);
+  many.moving[0].id = 1;
+  many.moving[0].start = {10, 10};
+  many.moving[1].id = 2;
+  many.moving[1].start = {12, 10};
+  EXPECT_THROW(Simulation(demo_map(), many, p), EngineError);
+}
+
+}  // namespace
+}  // namespace drift
