@@ -3,7 +3,10 @@ add_library(drift_server STATIC
   cli/cli_args.cpp
   cli/plan_command.cpp
   cli/generate_command.cpp
+  cli/simulate_command.cpp
   codec/engine_json.cpp
+  codec/json_reader.cpp
+  codec/sim_json.cpp
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json)

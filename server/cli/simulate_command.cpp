@@ -1,0 +1,123 @@
+// `drift simulate`: one run of the fused planner on a map file, to the end, unthrottled.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+#include "engine/grid/map_file.hpp"
+#include "engine/nav/simulation.hpp"
+#include "server/cli/cli_args.hpp"
+#include "server/cli/commands.hpp"
+#include "server/codec/sim_json.hpp"
+
+namespace drift::cli {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kUsage =
+    "usage: drift simulate --map FILE --start X,Y[,THETA] --goal X,Y [--obstacles FILE.json]\n"
+    "                      [--dwa classic|improved] [--predict on|off] [--frames OUT.jsonl]\n"
+    "                      [--candidates] [--max-time S] [--radius M]\n";
+constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
+
+Pose2 pose_from(const std::string& text) {
+  std::vector<double> v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const auto comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    std::size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = std::string::npos;
+    }
+    if (used != part.size() || part.empty() || !std::isfinite(d)) throw UsageError("--start must be X,Y or X,Y,THETA");
+    v.push_back(d);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (v.size() != 2 && v.size() != 3) throw UsageError("--start must be X,Y or X,Y,THETA");
+  return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+}
+
+}  // namespace
+
+int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "max-time", "radius"},
+                    {"candidates", "help"});
+    if (a.has("help")) {
+      out << kUsage;
+      return 0;
+    }
+    if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
+    const auto map_path = a.get("map");
+    if (!map_path) throw UsageError("--map FILE is required");
+    const auto start_text = a.get("start");
+    if (!start_text) throw UsageError("--start X,Y[,THETA] is required");
+    Scenario scenario;
+    scenario.start = pose_from(*start_text);
+    scenario.goal = a.pair("goal");
+    SimulationParams params;
+    const std::string mode = a.get_or("dwa", "improved");
+    if (mode == "classic") {
+      params.dwa = DwaParams::classic();
+    } else if (mode != "improved") {
+      throw UsageError("--dwa must be classic or improved");
+    }
+    if (const auto p = a.get("predict")) {
+      if (*p != "on" && *p != "off") throw UsageError("--predict must be on or off");
+      params.dwa.predict_moving = *p == "on";
+    }
+    params.max_time = a.number("max-time", params.max_time);
+    params.robot.radius = a.number("radius", params.robot.radius);
+    params.validate();
+    if (const auto file = a.get("obstacles")) {
+      json doc;
+      try {
+        doc = json::parse(read_file(*file, kMaxObstacleFileBytes));
+      } catch (const json::exception& e) {
+        throw EngineError(ErrorCode::InvalidFormat, "'" + *file + "' is not valid JSON: " + e.what());
+      }
+      codec::obstacles_from(codec::JsonReader(doc, "obstacles"), scenario, static_cast<std::size_t>(params.max_obstacles));
+    }
+    PlanningMapParams map_params;
+    map_params.robot_radius = params.robot.radius;
+    const PlanningMap map(read_map_file(*map_path), map_params);
+    Simulation sim(map, scenario, params);
+
+    const auto frames_path = a.get("frames");
+    std::string frames;
+    const bool candidates = a.has("candidates");
+    Frame last;
+    do {
+      last = sim.step();
+      if (frames_path) frames += codec::to_json(last, candidates).dump() + "\n";
+    } while (!sim.done());
+    if (frames_path) write_file_atomically(*frames_path, frames);
+    json j = codec::to_json(sim.metrics());
+    j["path_length_m"] = 0.0;
+    const auto& path = sim.global_path();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      j["path_length_m"] = j["path_length_m"].get<double>() + std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+    }
+    j["dwa"] = mode;
+    j["predict"] = params.dwa.predict_moving;
+    out << j.dump() << "\n";
+    return sim.metrics().status == RunStatus::Reached ? 0 : 3;
+  } catch (const UsageError& e) {
+    err << "drift simulate: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const EngineError& e) {
+    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace drift::cli

@@ -1,0 +1,191 @@
+#include "server/codec/sim_json.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift::codec {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxVertices = 64;
+
+json point_json(Point2 p) { return json::array({p.x, p.y}); }
+
+json trajectory_json(const Trajectory& t) {
+  json pts = json::array();
+  for (const Point2& p : t.points) pts.push_back(point_json(p));
+  return {{"v", t.v}, {"w", t.w}, {"cost", t.cost}, {"admissible", t.admissible}, {"points", std::move(pts)}};
+}
+
+}  // namespace
+
+StaticObstacle static_obstacle_from(const JsonReader& r, int default_id) {
+  r.only({"id", "circle", "radius", "polygon"});
+  StaticObstacle o;
+  o.id = static_cast<int>(r.integer_or("id", default_id, 1, 1'000'000'000));
+  if (r.has("polygon")) {
+    if (r.has("circle") || r.has("radius")) throw EngineError(ErrorCode::InvalidArgument, r.path() + ": a polygon or a circle, not both");
+    o.is_polygon = true;
+    const JsonReader poly = r.child("polygon");
+    const std::size_t n = poly.array_size(kMaxVertices);
+    for (std::size_t i = 0; i < n; ++i) o.polygon.push_back(poly.item(i).as_point());
+  } else {
+    o.centre = r.point("circle");
+    o.radius = r.number("radius", 1e-6, 100.0);
+  }
+  validate(o);
+  return o;
+}
+
+MovingObstacle moving_obstacle_from(const JsonReader& r, int default_id) {
+  r.only({"id", "position", "radius", "velocity", "waypoints", "speed", "loop", "start_time"});
+  MovingObstacle o;
+  o.id = static_cast<int>(r.integer_or("id", default_id, 1, 1'000'000'000));
+  o.start = r.point("position");
+  o.radius = r.number_or("radius", 0.3, 1e-6, 20.0);
+  if (r.has("waypoints")) {
+    if (r.has("velocity")) throw EngineError(ErrorCode::InvalidArgument, r.path() + ": waypoints or a velocity, not both");
+    const JsonReader wps = r.child("waypoints");
+    const std::size_t n = wps.array_size(kMaxVertices);
+    for (std::size_t i = 0; i < n; ++i) o.waypoints.push_back(wps.item(i).as_point());
+    o.speed = r.number("speed", 0.0, 50.0);
+    o.loop = r.boolean_or("loop", false);
+  } else if (r.has("velocity")) {
+    o.velocity = r.point("velocity");
+  }
+  o.start_time = r.number_or("start_time", 0.0, 0.0, 1e6);
+  validate(o);
+  return o;
+}
+
+void obstacles_from(const JsonReader& r, Scenario& scenario, std::size_t max_obstacles) {
+  r.only({"static", "moving"});
+  int next_id = 1;
+  if (r.has("static")) {
+    const JsonReader list = r.child("static");
+    const std::size_t n = list.array_size(max_obstacles);
+    for (std::size_t i = 0; i < n; ++i) scenario.statics.push_back(static_obstacle_from(list.item(i), next_id++));
+  }
+  if (r.has("moving")) {
+    const JsonReader list = r.child("moving");
+    const std::size_t n = list.array_size(max_obstacles);
+    for (std::size_t i = 0; i < n; ++i) scenario.moving.push_back(moving_obstacle_from(list.item(i), next_id++));
+  }
+  if (scenario.statics.size() + scenario.moving.size() > max_obstacles) {
+    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(max_obstacles) + " obstacles");
+  }
+}
+
+void simulation_options_from(const JsonReader& r, SimulationParams& p) {
+  r.only({"robot", "dwa", "mode", "predict", "max_time"});
+  const std::string mode = r.string_or("mode", "improved", 16);
+  if (mode == "classic") {
+    p.dwa = DwaParams::classic();
+  } else if (mode != "improved") {
+    throw EngineError(ErrorCode::InvalidArgument, "mode must be 'classic' or 'improved', got '" + mode.substr(0, 32) + "'");
+  }
+  if (r.has("predict")) p.dwa.predict_moving = r.boolean_or("predict", true);
+  p.max_time = r.number_or("max_time", p.max_time, 1.0, 86400.0);
+  if (r.has("robot")) {
+    const JsonReader robot = r.child("robot");
+    robot.only({"radius", "v_max", "w_max", "a_v", "a_w", "dt"});
+    RobotParams& b = p.robot;
+    b.radius = robot.number_or("radius", b.radius, 0.01, 10.0);
+    b.v_max = robot.number_or("v_max", b.v_max, 0.01, 20.0);
+    b.w_max = robot.number_or("w_max", b.w_max, 0.01, 10.0);
+    b.a_v = robot.number_or("a_v", b.a_v, 0.01, 50.0);
+    b.a_w = robot.number_or("a_w", b.a_w, 0.01, 50.0);
+    b.dt = robot.number_or("dt", b.dt, 0.01, 1.0);
+  }
+  if (r.has("dwa")) {
+    const JsonReader dwa = r.child("dwa");
+    dwa.only({"v_resolution", "w_resolution", "horizon", "goal_weight", "velocity_weight", "obstacle_weight",
+              "deviation_weight", "max_deviation", "sensing_range"});
+    DwaParams& d = p.dwa;
+    d.v_resolution = dwa.number_or("v_resolution", d.v_resolution, 1e-4, 10.0);
+    d.w_resolution = dwa.number_or("w_resolution", d.w_resolution, 1e-4, 10.0);
+    d.horizon = dwa.number_or("horizon", d.horizon, 0.01, 30.0);
+    d.goal_weight = dwa.number_or("goal_weight", d.goal_weight, 0.0, 1000.0);
+    d.velocity_weight = dwa.number_or("velocity_weight", d.velocity_weight, 0.0, 1000.0);
+    d.obstacle_weight = dwa.number_or("obstacle_weight", d.obstacle_weight, 0.0, 1000.0);
+    d.deviation_weight = dwa.number_or("deviation_weight", d.deviation_weight, 0.0, 1000.0);
+    d.max_deviation = dwa.number_or("max_deviation", d.max_deviation, 0.01, 100.0);
+    d.sensing_range = dwa.number_or("sensing_range", d.sensing_range, 0.1, 1000.0);
+  }
+  p.validate();
+}
+
+json to_json(const Frame& f, bool with_candidates) {
+  json moving = json::array();
+  for (const ObstacleState& o : f.moving) {
+    moving.push_back({{"id", o.id}, {"position", point_json(o.position)}, {"radius", o.radius}, {"sensed", o.sensed}});
+  }
+  json j = {{"step", f.step},
+            {"t", f.t},
+            {"pose", {{"x", f.pose.x}, {"y", f.pose.y}, {"theta", f.pose.theta}}},
+            {"v", f.v},
+            {"w", f.w},
+            {"status", to_string(f.status)},
+            {"sub_goal", point_json(f.sub_goal)},
+            {"sub_goal_index", f.sub_goal_index},
+            {"admissible", f.admissible},
+            {"path_blocked", f.path_blocked},
+            {"path_version", f.path_version},
+            {"min_gap", f.min_gap},
+            {"moving", std::move(moving)},
+            {"chosen", trajectory_json(f.chosen)}};
+  if (with_candidates) {
+    json c = json::array();
+    for (const Trajectory& t : f.candidates) c.push_back(trajectory_json(t));
+    j["candidates"] = std::move(c);
+  }
+  return j;
+}
+
+json to_json(const RunMetrics& m) {
+  return {{"status", to_string(m.status)},
+          {"collided_with", m.collided_with},
+          {"time_s", m.time_s},
+          {"time_to_goal_s", m.time_to_goal_s},
+          {"distance_m", m.distance_m},
+          {"min_obstacle_distance_m", m.min_obstacle_distance_m},
+          {"mean_deviation_m", m.mean_deviation_m},
+          {"max_deviation_m", m.max_deviation_m},
+          {"w_std", m.w_std},
+          {"w_variation", m.w_variation},
+          {"mean_speed", m.mean_speed},
+          {"replans", m.replans},
+          {"steps", m.steps}};
+}
+
+json obstacles_json(const std::vector<StaticObstacle>& statics, const std::vector<MovingObstacle>& moving) {
+  json s = json::array(), m = json::array();
+  for (const StaticObstacle& o : statics) {
+    if (o.is_polygon) {
+      json poly = json::array();
+      for (const Point2& p : o.polygon) poly.push_back(point_json(p));
+      s.push_back({{"id", o.id}, {"polygon", std::move(poly)}});
+    } else {
+      s.push_back({{"id", o.id}, {"circle", point_json(o.centre)}, {"radius", o.radius}});
+    }
+  }
+  for (const MovingObstacle& o : moving) {
+    json j = {{"id", o.id}, {"position", point_json(o.start)}, {"radius", o.radius}, {"start_time", o.start_time}};
+    if (o.waypoints.empty()) {
+      j["velocity"] = point_json(o.velocity);
+    } else {
+      json wps = json::array();
+      for (const Point2& p : o.waypoints) wps.push_back(point_json(p));
+      j["waypoints"] = std::move(wps);
+      j["speed"] = o.speed;
+      j["loop"] = o.loop;
+    }
+    m.push_back(std::move(j));
+  }
+  return {{"static", std::move(s)}, {"moving", std::move(m)}};
+}
+
+}  // namespace drift::codec
