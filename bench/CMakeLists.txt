@@ -5,3 +5,6 @@ target_include_directories(drift_astar_bench SYSTEM PRIVATE ${Boost_INCLUDE_DIRS
 
 add_executable(drift_smooth_bench smooth_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_smooth_bench PRIVATE drift_test_support benchmark::benchmark)
+
+add_executable(drift_dwa_bench dwa_bench.cpp)
+target_link_libraries(drift_dwa_bench PRIVATE drift_test_support benchmark::benchmark)

@@ -47,6 +47,7 @@ if(TRUE)
     server/cli/plan_command_test.cpp
     server/cli/generate_command_test.cpp
     server/cli/cli_args_test.cpp
+    server/cli/simulate_command_test.cpp
   )
   target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
   gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)

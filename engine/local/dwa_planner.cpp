@@ -101,11 +101,13 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
         const Point2 q{x, y};
         pts[k] = q;
         const double sgap = static_gap(*in.grid, *in.clearance, q, radius);
-        double gap = sgap;
+        double gap = std::min(sgap, min_gap);
         for (std::size_t o = 0; o < nobs; ++o) {
+          // A square root only where this obstacle could lower the smallest gap so far.
           const Point2 op = obs_at[o * steps + k];
-          const double d = std::sqrt((op.x - x) * (op.x - x) + (op.y - y) * (op.y - y)) - in.sensed[o]->radius - radius;
-          gap = std::min(gap, d);
+          const double d2 = (op.x - x) * (op.x - x) + (op.y - y) * (op.y - y);
+          const double reach = in.sensed[o]->radius + radius + gap;
+          if (d2 < reach * reach) gap = std::min(gap, std::sqrt(d2) - in.sensed[o]->radius - radius);
         }
         if (gap <= 0.0) {
           hit = true;

@@ -1,0 +1,92 @@
+// DWA speed: one control cycle with over 1,000 velocity samples, a 3 s horizon at dt =
+// 0.1 s and five moving obstacles sensed, as a fraction of the control period (median of
+// 500 cycles); and a whole simulated run across mine_b, every frame kept, as a multiple
+// of real time.
+//
+//   build/release/bench/drift_dwa_bench
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "engine/grid/ros_map_io.hpp"
+#include "engine/local/dwa_planner.hpp"
+#include "engine/nav/simulation.hpp"
+
+namespace drift {
+namespace {
+
+const PlanningMap& map_named(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<PlanningMap>> maps;
+  auto& m = maps[name];
+  if (!m) m = std::make_unique<PlanningMap>(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + name + ".yaml"), PlanningMapParams{});
+  return *m;
+}
+
+void DwaCycle(benchmark::State& state) {
+  const PlanningMap& map = map_named("demo");
+  RobotParams robot;
+  DwaParams params;
+  params.v_resolution = 0.0025;  // 41 speeds
+  params.w_resolution = 0.0125;  // x 25 turn rates = 1,025 samples
+  const DwaPlanner dwa(robot, params);
+  std::vector<MovingObstacle> people(5);
+  for (int i = 0; i < 5; ++i) {
+    people[i].id = i + 1;
+    people[i].start = {10.0 + i, 11.0 + 0.3 * i};
+    people[i].velocity = {-0.5, 0.1 * (i - 2)};
+  }
+  LocalPathField field;
+  const std::vector<Point2> path{{4, 11.5}, {12, 11.0}, {20, 13.5}};
+  field.build(path, {6, 11.3}, 5.5, 0.1, 3.0);
+  DwaInput in;
+  in.state = {{6, 11.3, 0.0}, 0.6, 0.0};
+  in.sub_goal = {9, 11.2};
+  in.grid = &map.grid();
+  in.clearance = &map.clearance();
+  in.path_field = &field;
+  for (const auto& p : people) in.sensed.push_back(&p);
+  std::vector<double> us;
+  int samples = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const DwaChoice c = dwa.choose(in);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    samples = c.samples;
+    benchmark::DoNotOptimize(c.v);
+  }
+  std::nth_element(us.begin(), us.begin() + us.size() / 2, us.end());
+  state.counters["samples"] = samples;
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["fraction_of_period"] = us[us.size() / 2] * 1e-6 / robot.dt;
+}
+
+void WholeRun(benchmark::State& state) {
+  const PlanningMap& map = map_named("mine_b");
+  Scenario s;
+  s.start = {4.05, 12.55, 0.0};
+  s.goal = {195.95, 82.05};
+  const SimulationParams params;
+  double sim_time = 0.0, wall = 0.0;
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Simulation sim(map, s, params);
+    std::vector<Frame> kept;
+    while (!sim.done()) kept.push_back(sim.step());
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim_time += sim.metrics().time_s;
+    frames = kept.size();
+    benchmark::DoNotOptimize(kept.data());
+  }
+  state.counters["frames"] = static_cast<double>(frames);
+  state.counters["sim_s_per_run"] = sim_time / state.iterations();
+  state.counters["times_real_time"] = sim_time / wall;
+}
+
+}  // namespace
+}  // namespace drift
+
+BENCHMARK(drift::DwaCycle)->Iterations(500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(drift::WholeRun)->Iterations(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
