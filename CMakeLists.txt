@@ -29,6 +29,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# PCL's config pulls in VTK, whose VTK::mpi target needs MPI found first (DESIGN.md).
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation sample_consensus)
 
 add_subdirectory(engine)
 add_subdirectory(server)

@@ -8,3 +8,6 @@ target_link_libraries(drift_smooth_bench PRIVATE drift_test_support benchmark::b
 
 add_executable(drift_dwa_bench dwa_bench.cpp)
 target_link_libraries(drift_dwa_bench PRIVATE drift_test_support benchmark::benchmark)
+
+add_executable(drift_import_bench import_bench.cpp ratio_reporter.cpp)
+target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::benchmark)

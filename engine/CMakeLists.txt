@@ -34,7 +34,12 @@ add_library(drift_engine STATIC
   nav/fusion_params.cpp
   nav/simulation.cpp
   nav/scenario_generator.cpp
+  cloud/import_params.cpp
+  cloud/roadway_cloud.cpp
+  cloud/cloud_import.cpp
+  cloud/cloud_file.cpp
 )
 target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
-target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_compile_definitions(drift_engine PRIVATE ${PCL_DEFINITIONS})

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake make pkg-config ccache
-  libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev
+  libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -4,6 +4,7 @@ add_library(drift_server STATIC
   cli/plan_command.cpp
   cli/generate_command.cpp
   cli/simulate_command.cpp
+  cli/import_command.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
   codec/sim_json.cpp

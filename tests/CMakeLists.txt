@@ -36,6 +36,7 @@ add_executable(drift_engine_tests
   engine/local/dwa_planner_test.cpp
   engine/nav/simulation_test.cpp
   engine/nav/simulation_batch_test.cpp
+  engine/cloud/cloud_import_test.cpp
 )
 target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
@@ -48,6 +49,7 @@ if(TRUE)
     server/cli/generate_command_test.cpp
     server/cli/cli_args_test.cpp
     server/cli/simulate_command_test.cpp
+    server/cli/import_command_test.cpp
   )
   target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
   gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)

@@ -3,6 +3,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/cloud/cloud_file.hpp"
+#include "engine/cloud/roadway_cloud.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
@@ -18,8 +20,12 @@ using nlohmann::json;
 constexpr const char* kUsage =
     "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
     "                      [--image pgm|png]\n"
+    "       drift generate --cloud OUT.pcd|OUT.ply [-o TRUTH.yaml] [--size WxH] [--seed N]\n"
+    "                      [--density D] [--tilt X,Y] [--encoding binary_compressed|binary|ascii]\n"
+    "                      [--no-clutter]\n"
     "  --size        map extent in metres (default 60x40)\n"
-    "  --resolution  [m/cell] (default 0.1)\n";
+    "  --resolution  [m/cell] (default 0.1)\n"
+    "  --cloud       a lidar-like cloud of the layout; -o then writes the scanned ground truth\n";
 
 }  // namespace
 
@@ -29,14 +35,16 @@ int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, st
     for (auto& a : args) {
       if (a == "-o") a = "--out";
     }
-    const CliArgs a(args, {"out", "size", "resolution", "seed", "image"}, {"help"});
+    const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding"},
+                    {"help", "no-clutter"});
     if (a.has("help")) {
       out << kUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
     const auto out_path = a.get("out");
-    if (!out_path) throw UsageError("--out MAP.yaml is required");
+    const auto cloud_path = a.get("cloud");
+    if (!out_path && !cloud_path) throw UsageError("--out MAP.yaml or --cloud OUT.pcd is required");
     RoadwayGeneratorParams params;
     const std::string size = a.get_or("size", "60x40");
     const auto x = size.find('x');
@@ -57,6 +65,32 @@ int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, st
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
 
     const RoadwayLayout layout = generate_roadway_layout(params);
+    if (cloud_path) {
+      RoadwayCloudParams cp;
+      cp.seed = params.seed;
+      cp.resolution = resolution;
+      cp.density = a.number("density", cp.density);
+      if (a.has("tilt")) {
+        const Point2 t = a.pair("tilt");
+        cp.tilt_x = t.x;
+        cp.tilt_y = t.y;
+      }
+      cp.clutter = !a.has("no-clutter");
+      const std::string enc = a.get_or("encoding", "binary_compressed");
+      CloudEncoding encoding = CloudEncoding::PcdBinaryCompressed;
+      if (cloud_path->ends_with(".ply")) encoding = CloudEncoding::Ply;
+      else if (enc == "binary") encoding = CloudEncoding::PcdBinary;
+      else if (enc == "ascii") encoding = CloudEncoding::PcdAscii;
+      else if (enc != "binary_compressed") throw UsageError("--encoding must be binary_compressed, binary or ascii");
+      const RoadwayCloud cloud = generate_roadway_cloud(layout, cp);
+      write_cloud(*cloud_path, cloud.points, encoding);
+      if (out_path) write_ros_map(cloud.scanned_truth, *out_path, "." + image);
+      out << json{{"cloud", *cloud_path}, {"points", cloud.points.size()}, {"seed", params.seed},
+                  {"tilt_deg", {cp.tilt_x, cp.tilt_y}}, {"truth", out_path ? *out_path : ""}}
+                 .dump()
+          << "\n";
+      return 0;
+    }
     const OccupancyGrid grid = rasterize_layout(layout, resolution);
     write_ros_map(grid, *out_path, "." + image);
     out << json{{"map", *out_path},

@@ -11,7 +11,8 @@ constexpr const char* kUsage =
     "usage: drift <command> [options]\n"
     "commands:\n"
     "  plan       plan a route on a map file, or run a Moving AI scenario file\n"
-    "  generate   write a synthetic underground roadway map\n"
+    "  generate   write a synthetic underground roadway map, or its point cloud\n"
+    "  import     turn a point cloud (PCD/PLY) into a roadway map\n"
     "  simulate   drive the robot along a planned route with the DWA, with obstacles\n"
     "Run 'drift <command> --help' for its options.\n";
 
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "plan") return drift::cli::run_plan(args, std::cout, std::cerr);
   if (command == "generate") return drift::cli::run_generate(args, std::cout, std::cerr);
+  if (command == "import") return drift::cli::run_import(args, std::cout, std::cerr);
   if (command == "simulate") return drift::cli::run_simulate(args, std::cout, std::cerr);
   if (command == "--help" || command == "help") {
     std::cout << kUsage;

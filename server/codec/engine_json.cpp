@@ -53,6 +53,22 @@ json to_json(const SmoothingReport& r) {
           {"curvature", r.curvature}};
 }
 
+json to_json(const ImportReport& r) {
+  json stages = json::array();
+  for (const ImportStage& s : r.stages) stages.push_back({{"stage", s.name}, {"points", s.points}, {"ms", s.ms}});
+  return {{"stages", std::move(stages)},
+          {"fields", r.fields},
+          {"floor_plane", {r.floor_plane[0], r.floor_plane[1], r.floor_plane[2], r.floor_plane[3]}},
+          {"floor_tilt_deg", r.floor_tilt_deg},
+          {"levelled_tilt_deg", r.levelled_tilt_deg},
+          {"floor_points", r.floor_points},
+          {"wall_points", r.wall_points},
+          {"free_cells", r.free_cells},
+          {"occupied_cells", r.occupied_cells},
+          {"unknown_cells", r.unknown_cells},
+          {"total_ms", r.total_ms}};
+}
+
 namespace {
 
 json points_json(const std::vector<Point2>& points) {

@@ -2,6 +2,7 @@
 // JSON encodings of engine results, shared by the CLI and (later) the HTTP routes.
 #include <nlohmann/json_fwd.hpp>
 
+#include "engine/cloud/import_params.hpp"
 #include "engine/global/route_planner.hpp"
 #include "engine/global/search_params.hpp"
 
@@ -12,6 +13,7 @@ nlohmann::json to_json(const SearchCounters& c);
 nlohmann::json to_json(const SearchParams& p);
 nlohmann::json to_json(const PathShape& s);
 nlohmann::json to_json(const SmoothingReport& r);
+nlohmann::json to_json(const ImportReport& r);
 // status, path [[x, y] m], length_m, cost, metrics, counters, shape; and when smoothing
 // ran: smoothed_path [[x, y] m], smoothed_shape and smoothing (the report).
 nlohmann::json to_json(const Route& r);

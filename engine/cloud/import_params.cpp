@@ -1,0 +1,33 @@
+#include "engine/cloud/import_params.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift {
+
+void ImportParams::validate() const {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw EngineError(ErrorCode::InvalidArgument, "import: " + what);
+  };
+  require(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 10.0, "resolution must be in [0.01, 10] m");
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(crop_min[i]) && std::isfinite(crop_max[i]) && crop_min[i] < crop_max[i],
+            "the crop box must be finite with min < max");
+  }
+  require(std::isfinite(voxel) && voxel >= 0.0 && voxel <= 1.0, "voxel must be in [0, 1] m");
+  require(outlier_neighbours >= 0 && outlier_neighbours <= 26, "outlier_neighbours must be in 0..26");
+  require(std::isfinite(floor_threshold) && floor_threshold > 0.0 && floor_threshold <= 1.0, "floor_threshold must be in (0, 1] m");
+  require(std::isfinite(max_floor_tilt) && max_floor_tilt > 0.0 && max_floor_tilt <= 45.0, "max_floor_tilt must be in (0, 45] deg");
+  require(ransac_iterations >= 10 && ransac_iterations <= 100000, "ransac_iterations must be in 10..100000");
+  require(std::isfinite(floor_band) && floor_band > 0.0 && floor_band <= 2.0, "floor_band must be in (0, 2] m");
+  require(std::isfinite(wall_min) && std::isfinite(wall_max) && wall_min >= floor_band && wall_min < wall_max && wall_max <= 20.0,
+          "the wall band must satisfy floor_band <= wall_min < wall_max <= 20 m");
+  require(min_wall_points >= 1 && min_wall_points <= 1000, "min_wall_points must be in 1..1000");
+  require(close_holes >= 0 && close_holes <= 10, "close_holes must be in 0..10");
+  require(max_speck_cells >= 0 && max_speck_cells <= 1000, "max_speck_cells must be in 0..1000");
+  require(max_cells >= 1 && max_points >= 1, "limits must be positive");
+}
+
+}  // namespace drift

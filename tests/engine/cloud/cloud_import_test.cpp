@@ -1,0 +1,233 @@
+#include "engine/cloud/cloud_import.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/cloud/cloud_file.hpp"
+#include "engine/cloud/roadway_cloud.hpp"
+#include "engine/core/engine_error.hpp"
+#include "engine/global/route_planner.hpp"
+#include "engine/grid/roadway_generator.hpp"
+#include "tests/support/random_pairs.hpp"
+
+namespace drift {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CloudImport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("drift_cloud_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    RoadwayGeneratorParams g;
+    g.extent_x_m = 60;
+    g.extent_y_m = 40;
+    g.seed = 3;
+    layout_ = new RoadwayLayout(generate_roadway_layout(g));
+    RoadwayCloudParams c;
+    c.seed = 5;
+    cloud_ = new RoadwayCloud(generate_roadway_cloud(*layout_, c));
+    write_cloud(file("roadway.pcd"), cloud_->points, CloudEncoding::PcdBinaryCompressed);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(dir_);
+    delete cloud_;
+    delete layout_;
+  }
+  static std::string file(const std::string& name) { return (dir_ / name).string(); }
+
+  // Intersection over union of free space, compared at the truth's cell centres in world
+  // coordinates (the import's grid has its own origin), plus the import's free cells
+  // that fall outside the truth grid.
+  static double free_iou(const OccupancyGrid& truth, const OccupancyGrid& got) {
+    std::int64_t both = 0, either = 0, missed = 0;
+    for (int y = 0; y < truth.height(); ++y) {
+      for (int x = 0; x < truth.width(); ++x) {
+        const Point2 p = truth.centre_of({x, y});
+        const bool a = truth.is_free({x, y});
+        const bool b = got.contains_point(p) && got.is_free(got.cell_at(p));
+        both += a && b;
+        either += a || b;
+        missed += a && !b;
+      }
+    }
+    for (int y = 0; y < got.height(); ++y) {
+      for (int x = 0; x < got.width(); ++x) {
+        if (got.is_free({x, y}) && !truth.contains_point(got.centre_of({x, y}))) ++either;
+      }
+    }
+    std::printf("[ numbers  ] free cells: %lld in both, %lld only in the truth, %lld only imported\n",
+                static_cast<long long>(both), static_cast<long long>(missed), static_cast<long long>(either - both - missed));
+    return either ? static_cast<double>(both) / either : 0.0;
+  }
+
+  static inline fs::path dir_;
+  static inline RoadwayLayout* layout_ = nullptr;
+  static inline RoadwayCloud* cloud_ = nullptr;
+};
+
+TEST_F(CloudImport, RecoversTheScannedFreeSpaceAndIsClosed) {
+  const ImportResult r = import_cloud(file("roadway.pcd"), {});
+  ASSERT_EQ(r.status, ImportStatus::Done);
+  const double iou = free_iou(cloud_->scanned_truth, r.grid);
+  std::printf("[ numbers  ] import IoU %.4f; %lld free cells; %.0f ms\n", iou, static_cast<long long>(r.report.free_cells),
+              r.report.total_ms);
+  EXPECT_GE(iou, 0.95);
+  // Closed: no free cell on the border, so none is connected to it.
+  for (int x = 0; x < r.grid.width(); ++x) {
+    EXPECT_FALSE(r.grid.is_free({x, 0}));
+    EXPECT_FALSE(r.grid.is_free({x, r.grid.height() - 1}));
+  }
+  for (int y = 0; y < r.grid.height(); ++y) {
+    EXPECT_FALSE(r.grid.is_free({0, y}));
+    EXPECT_FALSE(r.grid.is_free({r.grid.width() - 1, y}));
+  }
+  EXPECT_EQ(r.report.unknown_cells, 0);  // closed as obstacles
+  ASSERT_EQ(r.report.stages.size(), 7u);
+  EXPECT_EQ(r.report.stages.front().name, "load");
+}
+
+TEST_F(CloudImport, FloorTiltIsRemovedUpToTenDegrees) {
+  const double tilts[][2] = {{0, 0}, {5, 0}, {0, -8}, {7, 7}, {10, 0}};
+  for (const auto& t : tilts) {
+    RoadwayCloudParams c;
+    c.seed = 9;
+    c.density = 60;
+    c.tilt_x = t[0];
+    c.tilt_y = t[1];
+    const RoadwayCloud cloud = generate_roadway_cloud(*layout_, c);
+    write_cloud(file("tilted.pcd"), cloud.points, CloudEncoding::PcdBinary);
+    const ImportResult r = import_cloud(file("tilted.pcd"), {});
+    const double expected = std::acos(std::cos(t[0] * M_PI / 180) * std::cos(t[1] * M_PI / 180)) * 180 / M_PI;
+    EXPECT_NEAR(r.report.floor_tilt_deg, expected, 0.5) << t[0] << "," << t[1];
+    EXPECT_LE(r.report.levelled_tilt_deg, 0.5) << t[0] << "," << t[1];
+  }
+}
+
+TEST_F(CloudImport, APlanOnTheImportedMapStaysOnTrulyFreeCells) {
+  const ImportResult r = import_cloud(file("roadway.pcd"), {});
+  const PlanningMap map(r.grid, {});
+  RoutePlanner planner(map);
+  // The two truly free cells farthest apart along x that the import also has free.
+  const OccupancyGrid& truth = cloud_->scanned_truth;
+  int routes = 0;
+  for (const auto& [a, b] : test::random_pairs(map.traversable(), 5, 8, 30.0)) {
+    const Route route = planner.plan(a, b, RouteOptions{});
+    ASSERT_EQ(route.search.status, SearchStatus::Found);
+    ++routes;
+    for (const Point2& p : route.path_m) {
+      ASSERT_TRUE(truth.contains_point(p));
+      EXPECT_TRUE(truth.is_free(truth.cell_at(p))) << p.x << "," << p.y;
+    }
+  }
+  EXPECT_EQ(routes, 5);
+}
+
+TEST_F(CloudImport, EveryEncodingAndExtraFieldGivesTheSameGrid) {
+  RoadwayCloudParams c;
+  c.seed = 4;
+  c.density = 60;
+  const RoadwayCloud cloud = generate_roadway_cloud(*layout_, c);
+  write_cloud(file("ref.pcd"), cloud.points, CloudEncoding::PcdBinaryCompressed, CloudExtraField::Intensity);
+  const OccupancyGrid ref = import_cloud(file("ref.pcd"), {}).grid;
+  struct Variant {
+    const char* name;
+    CloudEncoding encoding;
+    CloudExtraField extra;
+  };
+  const Variant variants[] = {{"binary.pcd", CloudEncoding::PcdBinary, CloudExtraField::Intensity},
+                              {"ascii.pcd", CloudEncoding::PcdAscii, CloudExtraField::Intensity},
+                              {"plain.pcd", CloudEncoding::PcdBinary, CloudExtraField::None},
+                              {"rgb.pcd", CloudEncoding::PcdBinaryCompressed, CloudExtraField::Rgb},
+                              {"cloud.ply", CloudEncoding::Ply, CloudExtraField::Intensity}};
+  for (const Variant& v : variants) {
+    write_cloud(file(v.name), cloud.points, v.encoding, v.extra);
+    const ImportResult r = import_cloud(file(v.name), {});
+    ASSERT_EQ(r.grid.width(), ref.width()) << v.name;
+    ASSERT_EQ(r.grid.height(), ref.height()) << v.name;
+    std::int64_t differ = 0;
+    for (std::size_t k = 0; k < ref.cells().size(); ++k) differ += ref.cells()[k] != r.grid.cells()[k];
+    EXPECT_EQ(differ, 0) << v.name;
+  }
+}
+
+TEST_F(CloudImport, BadFilesGiveClearErrors) {
+  auto code_of = [](const std::string& path, ImportParams p = {}) {
+    try {
+      import_cloud(path, p);
+    } catch (const EngineError& e) {
+      return std::string(to_string(e.code())) + ": " + e.what();
+    }
+    return std::string("no error");
+  };
+  std::ofstream(file("empty.pcd")).close();
+  EXPECT_NE(code_of(file("empty.pcd")).find("invalid_format"), std::string::npos);
+  std::ofstream(file("text.pcd")) << "this is not a point cloud\n";
+  EXPECT_NE(code_of(file("text.pcd")).find("invalid_format"), std::string::npos);
+  EXPECT_NE(code_of(file("missing.pcd")).find("not_found"), std::string::npos);
+  // Truncated: the first half of a binary file.
+  {
+    std::ifstream in(file("roadway.pcd"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    write_cloud(file("whole.pcd"), cloud_->points, CloudEncoding::PcdBinary, CloudExtraField::None);
+    std::ifstream whole(file("whole.pcd"), std::ios::binary);
+    std::string w((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
+    std::ofstream(file("truncated.pcd"), std::ios::binary) << w.substr(0, w.size() / 2);
+    EXPECT_NE(code_of(file("truncated.pcd")).find("invalid_format"), std::string::npos) << code_of(file("truncated.pcd"));
+    // A header that claims far more points than the limit.
+    std::string lie = w;
+    const auto at = lie.find("POINTS ");
+    lie.replace(at, lie.find('\n', at) - at, "POINTS 99999999999");
+    std::ofstream(file("lie.pcd"), std::ios::binary) << lie;
+    EXPECT_NE(code_of(file("lie.pcd")).find("too_large"), std::string::npos) << code_of(file("lie.pcd"));
+  }
+  // All NaN.
+  std::vector<CloudPoint> nan_points(500, CloudPoint{NAN, NAN, NAN, 0});
+  write_cloud(file("nan.pcd"), nan_points, CloudEncoding::PcdBinary, CloudExtraField::None);
+  EXPECT_NE(code_of(file("nan.pcd")).find("no finite points"), std::string::npos) << code_of(file("nan.pcd"));
+  // No floor: a single vertical wall.
+  std::vector<CloudPoint> wall;
+  for (int i = 0; i < 4000; ++i) wall.push_back({0.01f * (i % 100), 0.0f, 0.05f * (i / 100), 0});
+  write_cloud(file("wall.pcd"), wall, CloudEncoding::PcdBinary, CloudExtraField::None);
+  EXPECT_NE(code_of(file("wall.pcd")).find("no floor"), std::string::npos) << code_of(file("wall.pcd"));
+  // A grid over the cell limit.
+  ImportParams small;
+  small.max_cells = 1000;
+  EXPECT_NE(code_of(file("roadway.pcd"), small).find("too_large"), std::string::npos);
+  ImportParams bad;
+  bad.resolution = 0.0;
+  EXPECT_NE(code_of(file("roadway.pcd"), bad).find("resolution"), std::string::npos);
+}
+
+class Cancelling : public ImportObserver {
+ public:
+  explicit Cancelling(CancelToken& t) : token_(t) {}
+  void on_progress(const std::string& stage, double fraction) override {
+    last_fraction = fraction;
+    stages.push_back(stage);
+    if (stage == "downsample") token_.cancel();
+  }
+  double last_fraction = 0;
+  std::vector<std::string> stages;
+
+ private:
+  CancelToken& token_;
+};
+
+TEST_F(CloudImport, ProgressIsReportedAndCancelStopsIt) {
+  CancelToken token;
+  Cancelling obs(token);
+  const ImportResult r = import_cloud(file("roadway.pcd"), {}, &obs, &token);
+  EXPECT_EQ(r.status, ImportStatus::Cancelled);
+  EXPECT_EQ(obs.stages.back(), "downsample");
+  EXPECT_LT(obs.last_fraction, 1.0);
+}
+
+}  // namespace
+}  // namespace drift

@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/grid/ros_map_io.hpp"
+#include "server/cli/commands.hpp"
+
+namespace drift::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+TEST(ImportCommand, BundledDemoCloudBecomesAMapThatPlans) {
+  const fs::path dir = fs::temp_directory_path() / ("drift_import_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string yaml = (dir / "demo_cloud.yaml").string();
+  std::ostringstream out, err;
+  ASSERT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", yaml}, out, err), 0) << err.str();
+  const json report = json::parse(out.str());
+  EXPECT_LT(report.at("levelled_tilt_deg").get<double>(), 0.5);
+  EXPECT_GT(report.at("free_cells").get<long>(), 10000);
+  EXPECT_NE(err.str().find("raster done, 100 %"), std::string::npos);  // progress on stderr
+  const OccupancyGrid g = read_ros_map(yaml);
+  EXPECT_EQ(g.width(), report.at("width").get<int>());
+  std::ostringstream pout, perr;
+  EXPECT_EQ(run_plan({"--map", yaml, "--start", "6,11.5", "--goal", "74,31.5"}, pout, perr), 0) << pout.str() << perr.str();
+  fs::remove_all(dir);
+}
+
+TEST(ImportCommand, BadArgumentsAndFiles) {
+  std::ostringstream out, err;
+  EXPECT_EQ(run_import({"-o", "/tmp/x.yaml"}, out, err), 2);
+  EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd"}, out, err), 2);
+  EXPECT_EQ(run_import({"/nonexistent.pcd", "-o", "/tmp/x.yaml"}, out, err), 1);
+  EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "-o", "/tmp/x.yaml"}, out, err), 1);
+  EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--resolution", "0"}, out, err), 1);
+  EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--wall-band", "2,1"}, out, err), 1);
+}
+
+}  // namespace
+}  // namespace drift::cli
