@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/seeded_random.hpp"
 
 namespace drift {
 
@@ -15,41 +16,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kScannerHeight = 1.0;  // [m] above the floor
 
-// Deterministic numbers from mt19937_64's fixed sequence (the std distributions are not).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  double normal() {  // Box-Muller
-    const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-  int poisson(double mean) {
-    if (mean <= 0.0) return 0;
-    if (mean > 30.0) return std::max(0, static_cast<int>(std::lround(mean + std::sqrt(mean) * normal())));
-    const double limit = std::exp(-mean);
-    int k = 0;
-    double p = uniform();
-    while (p > limit) {
-      ++k;
-      p *= uniform();
-    }
-    return k;
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
-
-double point_segment_distance(Point2 p, Point2 a, Point2 b) {
-  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-  const double t = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
-}
-
 // Scan positions along the roadways; the far half of some dead ends is left out.
-std::vector<Point2> scan_positions(const RoadwayLayout& layout, const RoadwayCloudParams& p, Random& rng) {
+std::vector<Point2> scan_positions(const RoadwayLayout& layout, const RoadwayCloudParams& p, SeededRandom& rng) {
   std::vector<Point2> out;
   for (std::size_t r = 0; r < layout.roadways.size(); ++r) {
     const auto& v = layout.roadways[r].vertices;
@@ -156,7 +124,7 @@ void RoadwayCloudParams::validate() const {
 
 RoadwayCloud generate_roadway_cloud(const RoadwayLayout& layout, const RoadwayCloudParams& p) {
   p.validate();
-  Random rng(p.seed);
+  SeededRandom rng(p.seed);
   RoadwayCloud out;
   out.layout_truth = rasterize_layout(layout, p.resolution);
   const OccupancyGrid& g = out.layout_truth;

@@ -1,5 +1,7 @@
 #pragma once
 // Value types that carry their unit: Cell is a grid index, Point2 and Pose2 are metres.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace drift {
@@ -24,5 +26,12 @@ struct Pose2 {
   double y = 0.0;
   double theta = 0.0;
 };
+
+// The distance [m] from p to the segment ab.
+inline double point_segment_distance(Point2 p, Point2 a, Point2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
+}
 
 }  // namespace drift

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/seeded_random.hpp"
 
 namespace drift {
 
@@ -13,32 +14,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// std::mt19937_64's sequence is fixed by the standard; the distributions are not, so we
-// derive our own numbers from its raw output.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform(double a, double b) { return a + (b - a) * static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-  std::size_t index(std::size_t n) { return static_cast<std::size_t>(uniform(0.0, static_cast<double>(n))) % n; }
-
- private:
-  std::mt19937_64 engine_;
-};
-
 struct Segment {
   Point2 a, b;
   double half_width;
   std::size_t roadway;
 };
-
-double point_segment_distance(Point2 p, Point2 a, Point2 b) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
-}
 
 class Builder {
  public:
@@ -188,7 +168,7 @@ class Builder {
   }
 
   const RoadwayGeneratorParams& p_;
-  Random rng_;
+  SeededRandom rng_;
   RoadwayLayout layout_;
   std::vector<Segment> segments_;
   std::vector<std::size_t> main_ids_;

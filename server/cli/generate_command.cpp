@@ -10,6 +10,7 @@
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
+#include "server/cli/run_command.hpp"
 
 namespace drift::cli {
 
@@ -30,7 +31,7 @@ constexpr const char* kUsage =
 }  // namespace
 
 int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
-  try {
+  return run_command("generate", kUsage, err, [&]() -> int {
     std::vector<std::string> args = raw_args;
     for (auto& a : args) {
       if (a == "-o") a = "--out";
@@ -103,13 +104,7 @@ int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, st
                .dump()
         << "\n";
     return 0;
-  } catch (const UsageError& e) {
-    err << "drift generate: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const EngineError& e) {
-    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace drift::cli

@@ -7,6 +7,7 @@
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
+#include "server/cli/run_command.hpp"
 #include "server/codec/engine_json.hpp"
 
 namespace drift::cli {
@@ -34,7 +35,7 @@ class StderrProgress : public ImportObserver {
 }  // namespace
 
 int run_import(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
-  try {
+  return run_command("import", kUsage, err, [&]() -> int {
     std::vector<std::string> args = raw_args;
     for (auto& a : args) {
       if (a == "-o") a = "--out";
@@ -69,13 +70,7 @@ int run_import(const std::vector<std::string>& raw_args, std::ostream& out, std:
     j["origin"] = {r.grid.origin().x, r.grid.origin().y};
     out << j.dump() << "\n";
     return 0;
-  } catch (const UsageError& e) {
-    err << "drift import: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const EngineError& e) {
-    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace drift::cli

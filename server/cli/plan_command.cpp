@@ -12,6 +12,7 @@
 #include "engine/grid/movingai_io.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
+#include "server/cli/run_command.hpp"
 #include "server/codec/engine_json.hpp"
 
 namespace drift::cli {
@@ -167,7 +168,7 @@ int run_single(const CliArgs& a, std::ostream& out) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return run_command("plan", kUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"map", "start", "goal", "heuristic", "corner-rule", "width-term", "lambda", "radius",
                      "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation"},
@@ -178,13 +179,7 @@ int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostre
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
     return a.has("scen") ? run_scenarios(a, out) : run_single(a, out);
-  } catch (const UsageError& e) {
-    err << "drift plan: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const EngineError& e) {
-    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace drift::cli

@@ -10,6 +10,7 @@
 #include "engine/nav/simulation.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
+#include "server/cli/run_command.hpp"
 #include "server/codec/sim_json.hpp"
 
 namespace drift::cli {
@@ -49,7 +50,7 @@ Pose2 pose_from(const std::string& text) {
 }  // namespace
 
 int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return run_command("simulate", kUsage, err, [&]() -> int {
     const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "max-time", "radius"},
                     {"candidates", "help"});
     if (a.has("help")) {
@@ -111,13 +112,7 @@ int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::o
     j["predict"] = params.dwa.predict_moving;
     out << j.dump() << "\n";
     return sim.metrics().status == RunStatus::Reached ? 0 : 3;
-  } catch (const UsageError& e) {
-    err << "drift simulate: " << e.what() << "\n" << kUsage;
-    return 2;
-  } catch (const EngineError& e) {
-    err << json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace drift::cli

@@ -6,6 +6,10 @@ namespace drift::codec {
 
 using nlohmann::json;
 
+std::string error_json(const EngineError& e) {
+  return json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump();
+}
+
 json to_json(const PathMetrics& m) {
   return {{"length_m", m.length_m},
           {"inflection_points", m.inflection_points},

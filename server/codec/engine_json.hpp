@@ -2,11 +2,17 @@
 // JSON encodings of engine results, shared by the CLI and (later) the HTTP routes.
 #include <nlohmann/json_fwd.hpp>
 
+#include <string>
+
 #include "engine/cloud/import_params.hpp"
+#include "engine/core/engine_error.hpp"
 #include "engine/global/route_planner.hpp"
 #include "engine/global/search_params.hpp"
 
 namespace drift::codec {
+
+// {"error": {"code", "message"}} as one line of text.
+std::string error_json(const EngineError& e);
 
 nlohmann::json to_json(const PathMetrics& m);
 nlohmann::json to_json(const SearchCounters& c);

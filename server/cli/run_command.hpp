@@ -1,0 +1,25 @@
+#pragma once
+// The one place a subcommand's errors become exit codes and messages: a usage error prints
+// the message and the usage (exit 2), bad input or a failure prints a JSON error (exit 1).
+#include <ostream>
+
+#include "engine/core/engine_error.hpp"
+#include "server/cli/cli_args.hpp"
+#include "server/codec/engine_json.hpp"
+
+namespace drift::cli {
+
+template <class Body>
+int run_command(const char* name, const char* usage, std::ostream& err, Body body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    err << "drift " << name << ": " << e.what() << "\n" << usage;
+    return 2;
+  } catch (const EngineError& e) {
+    err << codec::error_json(e) << "\n";
+    return 1;
+  }
+}
+
+}  // namespace drift::cli
