@@ -24,6 +24,17 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw EngineError(ErrorCode::InvalidArgument, what);
 }
 
+// An obstacle must stand on the map: a circle's centre, a polygon's first vertex, a moving
+// obstacle's position.
+void require_on_map(const OccupancyGrid& grid, const StaticObstacle& o) {
+  const Point2 at = o.is_polygon ? o.polygon.front() : o.centre;
+  require(grid.contains_point(at), "obstacle " + std::to_string(o.id) + " is outside the map");
+}
+
+void require_on_map(const OccupancyGrid& grid, const MovingObstacle& o) {
+  require(grid.contains_point(o.start), "obstacle " + std::to_string(o.id) + " is outside the map");
+}
+
 // Where a run's route comes from: improved A* plus smoothing on a planning map.
 std::vector<Point2> plan_route(RoutePlanner& planner, const PlanningMap& map, Point2 from, Point2 to,
                                const SimulationParams& p) {
@@ -101,8 +112,14 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
   require(grid.contains_point({s.x, s.y}), "start is outside the map");
   require(grid.contains_point(goal_), "goal is outside the map");
   check_limits(0);
-  for (const StaticObstacle& o : statics_) validate(o);
-  for (const MovingObstacle& o : moving_) validate(o);
+  for (const StaticObstacle& o : statics_) {
+    validate(o);
+    require_on_map(grid, o);
+  }
+  for (const MovingObstacle& o : moving_) {
+    validate(o);
+    require_on_map(grid, o);
+  }
   for (std::size_t i = 0; i < statics_.size() + moving_.size(); ++i) {
     const int id = i < statics_.size() ? statics_[i].id : moving_[i - statics_.size()].id;
     for (std::size_t j = i + 1; j < statics_.size() + moving_.size(); ++j) {
@@ -366,6 +383,7 @@ RunMetrics Simulation::metrics() const {
 
 void Simulation::add_static_obstacle(const StaticObstacle& o) {
   validate(o);
+  require_on_map(map_->grid(), o);
   check_limits(1);
   for (const auto& s : statics_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
   for (const auto& s : moving_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
@@ -375,6 +393,7 @@ void Simulation::add_static_obstacle(const StaticObstacle& o) {
 
 void Simulation::add_moving_obstacle(MovingObstacle o) {
   validate(o);
+  require_on_map(map_->grid(), o);
   check_limits(1);
   for (const auto& s : statics_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
   for (const auto& s : moving_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");

@@ -185,6 +185,13 @@ TEST(Simulation, BadInputIsAClearError) {
   m.start = {std::nan(""), 3};
   nan_obstacle.moving.push_back(m);
   EXPECT_THROW(Simulation(demo_map(), nan_obstacle, {}), EngineError);
+  Scenario off_map = demo_route();
+  StaticObstacle far;
+  far.id = 5;
+  far.centre = {500, 500};
+  far.radius = 1;
+  off_map.statics.push_back(far);
+  EXPECT_THROW(Simulation(demo_map(), off_map, {}), EngineError);
   SimulationParams p;
   p.robot.dt = -0.1;
   EXPECT_THROW(Simulation(demo_map(), demo_route(), p), EngineError);
