@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/ros_map_io.hpp"
@@ -145,12 +146,23 @@ TEST(Simulation, SameInputsGiveIdenticalFrames) {
   s.moving.push_back(walker_head_on(demo_map(), route, 30.0, 0.7, 1));
   const Outcome a = run(demo_map(), s), b = run(demo_map(), s);
   ASSERT_EQ(a.frames.size(), b.frames.size());
+  // Every number of every frame, bit for bit: the pose, the command, the chosen trajectory,
+  // the candidates, the obstacles and the sub-goal.
+  auto numbers = [](const Frame& f) {
+    std::vector<double> v{f.t, f.pose.x, f.pose.y, f.pose.theta, f.v, f.w, f.sub_goal.x, f.sub_goal.y, f.min_gap,
+                          static_cast<double>(f.sub_goal_index), static_cast<double>(f.status)};
+    for (const Point2& p : f.chosen.points) v.insert(v.end(), {p.x, p.y});
+    for (const Trajectory& t : f.candidates) {
+      v.insert(v.end(), {t.v, t.w, t.cost});
+      for (const Point2& p : t.points) v.insert(v.end(), {p.x, p.y});
+    }
+    for (const ObstacleState& o : f.moving) v.insert(v.end(), {o.position.x, o.position.y, o.radius});
+    return v;
+  };
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
-    ASSERT_EQ(a.frames[i].pose.x, b.frames[i].pose.x);
-    ASSERT_EQ(a.frames[i].pose.y, b.frames[i].pose.y);
-    ASSERT_EQ(a.frames[i].pose.theta, b.frames[i].pose.theta);
-    ASSERT_EQ(a.frames[i].v, b.frames[i].v);
-    ASSERT_EQ(a.frames[i].w, b.frames[i].w);
+    const auto x = numbers(a.frames[i]), y = numbers(b.frames[i]);
+    ASSERT_EQ(x.size(), y.size()) << "frame " << i;
+    ASSERT_EQ(0, std::memcmp(x.data(), y.data(), x.size() * sizeof(double))) << "frame " << i;
   }
 }
 
