@@ -43,14 +43,13 @@ target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIR
 include(GoogleTest)
 gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
 
-if(TRUE)
-  add_executable(drift_server_tests
-    server/cli/plan_command_test.cpp
-    server/cli/generate_command_test.cpp
-    server/cli/cli_args_test.cpp
-    server/cli/simulate_command_test.cpp
-    server/cli/import_command_test.cpp
-  )
-  target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
-  gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
-endif()
+add_executable(drift_server_tests
+  server/cli/plan_command_test.cpp
+  server/cli/generate_command_test.cpp
+  server/cli/cli_args_test.cpp
+  server/cli/simulate_command_test.cpp
+  server/cli/import_command_test.cpp
+)
+target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
+gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+

@@ -31,13 +31,9 @@ struct SearchParams {
   void validate() const;
 };
 
-}  // namespace drift
-
-namespace drift {
-
 // The improved A* as Drift runs it by default: the corner rule and the width penalty as an
-// edge cost in g (it centres paths better than the penalty in h at a small length cost;
-// see docs/experiments.md), with an admissible heuristic.
+// edge cost in g (it centres paths better than the penalty in h at a small length cost; a
+// test on the bundled maps measures both), with an admissible heuristic.
 inline constexpr double kDefaultWidthLambda = 2.0;
 inline SearchParams improved_search_params() {
   SearchParams p;

@@ -87,6 +87,17 @@ TEST_P(BundledRoadwayMap, ImprovedAStarKeepsToTheCentreAndNeverCutsCorners) {
   EXPECT_LE(c.length_ratio, 1.10);
 }
 
+// DESIGN.md: the default placement of the width term is the one that centres better.
+TEST_P(BundledRoadwayMap, WidthTermInGCentresBetterThanInH) {
+  SearchParams in_h = improved_search_params();
+  in_h.width_term = WidthTerm::InHeuristic;
+  const Comparison g = compare(GetParam(), improved_search_params());
+  const Comparison h = compare(GetParam(), in_h);
+  std::printf("[ numbers  ] %s: mean centre offset, width term in g %.3f m (length x%.3f), in h %.3f m (length x%.3f)\n",
+              GetParam(), g.improved_offset, g.length_ratio, h.improved_offset, h.length_ratio);
+  EXPECT_LT(g.improved_offset, h.improved_offset);
+}
+
 INSTANTIATE_TEST_SUITE_P(Maps, BundledRoadwayMap, ::testing::Values("demo", "mine_a", "mine_b"));
 
 }  // namespace
