@@ -23,6 +23,10 @@ add_compile_options(-Wall -Wextra)
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan Eigen switches to its own aligned allocator, while the (uninstrumented) PCL
+  # libraries use plain malloc: a cloud allocated inside PCL and freed here would not match.
+  # glibc's malloc is 16-byte aligned on x86-64, which is what both need.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
