@@ -2,6 +2,7 @@
 add_library(drift_engine STATIC
   core/engine_error.cpp
   core/file_io.cpp
+  core/polyline.cpp
   grid/occupancy_grid.cpp
   grid/distance_field.cpp
   grid/roadway_width.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/polyline.hpp"
 
 namespace drift {
 
@@ -38,19 +39,10 @@ Point2 MovingObstacle::position_at(double t) const {
   std::vector<Point2> route{start};
   route.insert(route.end(), waypoints.begin(), waypoints.end());
   if (loop) route.push_back(start);
-  double total = 0.0;
-  for (std::size_t i = 1; i < route.size(); ++i) total += std::hypot(route[i].x - route[i - 1].x, route[i].y - route[i - 1].y);
+  const double total = route_length(route);
   double d = speed * t;
   if (loop && total > 0.0) d = std::fmod(d, total);
-  for (std::size_t i = 1; i < route.size(); ++i) {
-    const double seg = std::hypot(route[i].x - route[i - 1].x, route[i].y - route[i - 1].y);
-    if (d <= seg && seg > 0.0) {
-      const double f = d / seg;
-      return {route[i - 1].x + f * (route[i].x - route[i - 1].x), route[i - 1].y + f * (route[i].y - route[i - 1].y)};
-    }
-    d -= seg;
-  }
-  return route.back();
+  return point_along(route, d);
 }
 
 void validate(const StaticObstacle& o) {

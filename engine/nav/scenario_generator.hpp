@@ -6,15 +6,14 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/polyline.hpp"
 #include "engine/global/planning_map.hpp"
 #include "engine/nav/scenario.hpp"
 
 namespace drift {
 
-// The point and heading [rad] of a polyline at arc length `arc` [m] (clamped to its ends).
-Point2 point_along(std::span<const Point2> route, double arc);
+// The heading [rad] of a polyline at arc length `arc` [m] (clamped to its ends).
 double heading_along(std::span<const Point2> route, double arc);
-double route_length(std::span<const Point2> route);
 
 // A circle against one wall at `arc`, covering half the roadway's width there.
 StaticObstacle ore_half_across(const PlanningMap& map, std::span<const Point2> route, double arc, int id);

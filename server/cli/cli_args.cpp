@@ -25,7 +25,8 @@ double parse_double(const std::string& name, const std::string& text) {
 CliArgs::CliArgs(const std::vector<std::string>& args, const std::set<std::string>& valued,
                  const std::set<std::string>& flags) {
   for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+    // -o is short for --out wherever --out is an option.
+    const std::string& a = args[i] == "-o" && valued.count("out") ? std::string("--out") : args[i];
     if (a.rfind("--", 0) != 0 || a == "--") {
       positional_.push_back(a);
       continue;

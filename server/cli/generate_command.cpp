@@ -30,12 +30,8 @@ constexpr const char* kUsage =
 
 }  // namespace
 
-int run_generate(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
+int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("generate", kUsage, err, [&]() -> int {
-    std::vector<std::string> args = raw_args;
-    for (auto& a : args) {
-      if (a == "-o") a = "--out";
-    }
     const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding"},
                     {"help", "no-clutter"});
     if (a.has("help")) {

@@ -34,12 +34,8 @@ class StderrProgress : public ImportObserver {
 
 }  // namespace
 
-int run_import(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
+int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("import", kUsage, err, [&]() -> int {
-    std::vector<std::string> args = raw_args;
-    for (auto& a : args) {
-      if (a == "-o") a = "--out";
-    }
     const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image"}, {"keep-unknown", "help", "quiet"});
     if (a.has("help")) {
       out << kUsage;

@@ -1,0 +1,13 @@
+#pragma once
+// Walking along a polyline [m] by arc length.
+#include <span>
+
+#include "engine/core/geometry.hpp"
+
+namespace drift {
+
+double route_length(std::span<const Point2> route);
+// The point at arc length `arc` [m], clamped to the polyline's ends; {} for an empty one.
+Point2 point_along(std::span<const Point2> route, double arc);
+
+}  // namespace drift
