@@ -59,29 +59,105 @@ class Stages {
   throw EngineError(ErrorCode::InvalidFormat, "'" + path + "': " + why);
 }
 
-// The POINTS count of a PCD header (or WIDTH x HEIGHT), or -1 when it is not a PCD header.
-std::int64_t pcd_header_points(const std::string& path) {
+// Text from a file, safe to put in a message: bytes outside printable ASCII become '?'.
+std::string printable(std::string s) {
+  for (char& c : s) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+  }
+  return s;
+}
+
+// Checks a PCD header strictly before PCL reads the file: PCL's reader was seen to crash on
+// headers with a mangled key or inconsistent sizes. Every line must be a known field; FIELDS,
+// SIZE, TYPE and COUNT must agree; WIDTH x HEIGHT must equal POINTS; the data must be as
+// large as the header says (for binary_compressed, the sizes in front of the stream).
+// Returns POINTS; throws EngineError(InvalidFormat) naming the problem.
+std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) {
+  auto bad = [&](const std::string& why) -> std::int64_t { bad_file(path, "not a valid PCD file: " + why); };
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  std::int64_t points = -1, width = -1, height = 1;
-  bool data = false;
+  std::int64_t width = -1, height = -1, points = -1;
+  std::vector<std::string> fields, types;
+  std::vector<long long> sizes, counts;
+  std::string data;
+  std::uint64_t offset = 0;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    offset += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    std::string key;
-    fields >> key;
-    long long v = -1;
-    if (key == "POINTS") fields >> points;
-    else if (key == "WIDTH" && fields >> v) width = v;
-    else if (key == "HEIGHT" && fields >> v) height = v;
-    else if (key == "DATA") {
-      data = true;
+    std::istringstream f(line);
+    std::string key, word;
+    f >> key;
+    auto numbers = [&](std::vector<long long>& out) {
+      long long v;
+      while (f >> v) out.push_back(v);
+      if (!f.eof()) bad("the " + key + " line has a value that is not a number");
+    };
+    auto one = [&](std::int64_t& out) {
+      long long v;
+      if (!(f >> v) || v < 0 || (f >> word)) bad("the " + key + " line must hold one number >= 0");
+      out = v;
+    };
+    if (key == "VERSION") continue;
+    if (key == "FIELDS" || key == "COLUMNS") {
+      while (f >> word) fields.push_back(word);
+    } else if (key == "SIZE") {
+      numbers(sizes);
+    } else if (key == "TYPE") {
+      while (f >> word) types.push_back(word);
+    } else if (key == "COUNT") {
+      numbers(counts);
+    } else if (key == "WIDTH") {
+      one(width);
+    } else if (key == "HEIGHT") {
+      one(height);
+    } else if (key == "POINTS") {
+      one(points);
+    } else if (key == "VIEWPOINT") {
+      continue;
+    } else if (key == "DATA") {
+      f >> data;
       break;
+    } else {
+      bad("unknown header field '" + printable(key.substr(0, 24)) + "'");
     }
   }
-  if (!data) return -1;
-  if (points >= 0) return points;
-  return width >= 0 && height >= 0 ? width * height : -1;
+  if (data.empty()) return bad("no DATA line");
+  if (data != "ascii" && data != "binary" && data != "binary_compressed") return bad("unknown DATA '" + printable(data.substr(0, 20)) + "'");
+  if (fields.empty() || fields.size() > 64) return bad("FIELDS must list 1 to 64 fields");
+  if (sizes.size() != fields.size() || types.size() != fields.size()) return bad("FIELDS, SIZE and TYPE do not agree");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (counts.size() != fields.size()) return bad("FIELDS and COUNT do not agree");
+  std::int64_t point_step = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) return bad("a SIZE must be 1, 2, 4 or 8");
+    if (types[i] != "F" && types[i] != "I" && types[i] != "U") return bad("a TYPE must be F, I or U");
+    if (counts[i] < 1 || counts[i] > 4096) return bad("a COUNT must be in 1..4096");
+    point_step += sizes[i] * counts[i];
+  }
+  if (width < 0 || height < 0) return bad("missing WIDTH or HEIGHT");
+  if (points < 0) points = width * height;
+  if (width * height != points) return bad("WIDTH x HEIGHT does not equal POINTS");
+  if (points > max_points) {
+    throw EngineError(ErrorCode::TooLarge, "'" + path + "' holds " + std::to_string(points) +
+                                               " points, over the limit of " + std::to_string(max_points));
+  }
+  std::error_code ec;
+  const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+  const std::uint64_t body = file_size > offset ? file_size - offset : 0;
+  if (data == "binary" && body < static_cast<std::uint64_t>(points) * static_cast<std::uint64_t>(point_step)) {
+    return bad("it holds fewer points than its header says");
+  }
+  if (data == "binary_compressed") {
+    std::uint32_t sizes_in_front[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(sizes_in_front), sizeof sizes_in_front);
+    if (in.gcount() != static_cast<std::streamsize>(sizeof sizes_in_front)) return bad("the compressed data is missing");
+    if (static_cast<std::uint64_t>(sizes_in_front[1]) != static_cast<std::uint64_t>(points) * static_cast<std::uint64_t>(point_step)) {
+      return bad("the compressed data's size does not match the header");
+    }
+    if (sizes_in_front[0] + sizeof sizes_in_front > body) return bad("it holds less compressed data than it says");
+  }
+  return points;
 }
 
 // PCL's readers print and return a negative code on failure; some also throw. Reads into
@@ -104,14 +180,9 @@ void load(const std::string& path, std::int64_t max_points, pcl::PCLPointCloud2&
       pcl::PLYReader reader;
       rc = reader.read(path, blob);
     } else {
-      // Check the header's point count before PCL allocates for it. (PCL's own readHeader
-      // reads far more than the header: 158 MB for a 146 MB file, measured.)
-      const std::int64_t claimed = pcd_header_points(path);
-      if (claimed < 0) bad_file(path, "not a PCD or PLY point cloud (its header does not parse)");
-      if (claimed > max_points) {
-        throw EngineError(ErrorCode::TooLarge, "'" + path + "' holds " + std::to_string(claimed) +
-                                                   " points, over the limit of " + std::to_string(max_points));
-      }
+      // Check the header, and its point count before PCL allocates for it. (PCL's own
+      // readHeader reads far more than the header: 158 MB for a 146 MB file, measured.)
+      check_pcd_header(path, max_points);
       pcl::PCDReader reader;
       rc = reader.read(path, blob);
     }

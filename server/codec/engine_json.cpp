@@ -7,7 +7,9 @@ namespace drift::codec {
 using nlohmann::json;
 
 std::string error_json(const EngineError& e) {
-  return json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump();
+  // A message may quote a file's bytes: invalid UTF-8 is replaced, never thrown on.
+  return json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump(-1, ' ', false,
+                                                                                     json::error_handler_t::replace);
 }
 
 json to_json(const PathMetrics& m) {

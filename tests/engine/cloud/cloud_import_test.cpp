@@ -180,12 +180,25 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
     std::string w((std::istreambuf_iterator<char>(whole)), std::istreambuf_iterator<char>());
     std::ofstream(file("truncated.pcd"), std::ios::binary) << w.substr(0, w.size() / 2);
     EXPECT_NE(code_of(file("truncated.pcd")).find("invalid_format"), std::string::npos) << code_of(file("truncated.pcd"));
-    // A header that claims far more points than the limit.
+    // A header that claims far more points than the limit, consistently.
     std::string lie = w;
-    const auto at = lie.find("POINTS ");
-    lie.replace(at, lie.find('\n', at) - at, "POINTS 99999999999");
+    auto replace_line = [&](std::string& text, const std::string& key, const std::string& line) {
+      const auto at = text.find(key + " ");
+      text.replace(at, text.find('\n', at) - at, line);
+    };
+    replace_line(lie, "POINTS", "POINTS 99999999999");
+    replace_line(lie, "WIDTH", "WIDTH 99999999999");
     std::ofstream(file("lie.pcd"), std::ios::binary) << lie;
     EXPECT_NE(code_of(file("lie.pcd")).find("too_large"), std::string::npos) << code_of(file("lie.pcd"));
+    // A header whose counts disagree, or with a mangled key: refused before PCL reads it.
+    std::string mixed = w;
+    replace_line(mixed, "POINTS", "POINTS 12");
+    std::ofstream(file("mixed.pcd"), std::ios::binary) << mixed;
+    EXPECT_NE(code_of(file("mixed.pcd")).find("WIDTH x HEIGHT"), std::string::npos) << code_of(file("mixed.pcd"));
+    std::string mangled = w;
+    replace_line(mangled, "WIDTH", "TH 529459");
+    std::ofstream(file("mangled.pcd"), std::ios::binary) << mangled;
+    EXPECT_NE(code_of(file("mangled.pcd")).find("unknown header field"), std::string::npos) << code_of(file("mangled.pcd"));
   }
   // All NaN.
   std::vector<CloudPoint> nan_points(500, CloudPoint{NAN, NAN, NAN, 0});
