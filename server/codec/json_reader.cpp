@@ -95,6 +95,15 @@ Point2 JsonReader::point(const char* key) const {
   return JsonReader(v, path_.empty() ? key : path_ + "." + key).as_point();
 }
 
+std::vector<Point2> JsonReader::points(const char* key, std::size_t max_items) const {
+  const JsonReader list = child(key);
+  const std::size_t n = list.array_size(max_items);
+  std::vector<Point2> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(list.item(i).as_point());
+  return out;
+}
+
 Point2 JsonReader::as_point() const {
   if (!value_.is_array() || value_.size() != 2 || !value_[0].is_number() || !value_[1].is_number()) {
     fail("must be [x, y], two numbers");

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "engine/core/geometry.hpp"
 
@@ -26,6 +27,7 @@ class JsonReader {
   std::string string(const char* key, std::size_t max_length) const;
   std::string string_or(const char* key, const std::string& fallback, std::size_t max_length) const;
   Point2 point(const char* key) const;                // [x, y], finite, |v| <= 1e6
+  std::vector<Point2> points(const char* key, std::size_t max_items) const;  // [[x, y], ...]
 
   // This value itself.
   Point2 as_point() const;

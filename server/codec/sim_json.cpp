@@ -29,9 +29,7 @@ StaticObstacle static_obstacle_from(const JsonReader& r, int default_id) {
   if (r.has("polygon")) {
     if (r.has("circle") || r.has("radius")) throw EngineError(ErrorCode::InvalidArgument, r.path() + ": a polygon or a circle, not both");
     o.is_polygon = true;
-    const JsonReader poly = r.child("polygon");
-    const std::size_t n = poly.array_size(kMaxVertices);
-    for (std::size_t i = 0; i < n; ++i) o.polygon.push_back(poly.item(i).as_point());
+    o.polygon = r.points("polygon", kMaxVertices);
   } else {
     o.centre = r.point("circle");
     o.radius = r.number("radius", 1e-6, 100.0);
@@ -48,9 +46,7 @@ MovingObstacle moving_obstacle_from(const JsonReader& r, int default_id) {
   o.radius = r.number_or("radius", 0.3, 1e-6, 20.0);
   if (r.has("waypoints")) {
     if (r.has("velocity")) throw EngineError(ErrorCode::InvalidArgument, r.path() + ": waypoints or a velocity, not both");
-    const JsonReader wps = r.child("waypoints");
-    const std::size_t n = wps.array_size(kMaxVertices);
-    for (std::size_t i = 0; i < n; ++i) o.waypoints.push_back(wps.item(i).as_point());
+    o.waypoints = r.points("waypoints", kMaxVertices);
     o.speed = r.number("speed", 0.0, 50.0);
     o.loop = r.boolean_or("loop", false);
   } else if (r.has("velocity")) {
