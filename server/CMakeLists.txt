@@ -1,16 +1,38 @@
-# drift_server: every front door (the CLI now, HTTP and WebSocket later) and no algorithm.
+# drift_server: every front door (the CLI, HTTP, WebSocket) and no algorithm.
+find_package(Threads REQUIRED)
 add_library(drift_server STATIC
   cli/cli_args.cpp
   cli/plan_command.cpp
   cli/generate_command.cpp
   cli/simulate_command.cpp
   cli/import_command.cpp
+  cli/serve_command.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
   codec/sim_json.cpp
+  codec/bounded_json.cpp
+  codec/request_json.cpp
+  app/api_error.cpp
+  app/serve_config.cpp
+  app/map_store.cpp
+  app/map_json.cpp
+  app/worker_pool.cpp
+  app/job_registry.cpp
+  app/server_metrics.cpp
+  app/planner_cache.cpp
+  http/http_target.cpp
+  http/rest_api.cpp
+  http/static_files.cpp
+  http/openapi.cpp
+  http/http_session.cpp
+  http/http_server.cpp
+  ws/ws_command.cpp
+  ws/outgoing_queue.cpp
+  ws/ws_session.cpp
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json)
+target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
+target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(drift cli/main.cpp)
 target_link_libraries(drift PRIVATE drift_server)

@@ -250,12 +250,10 @@ OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells)
   return grid_from_ros_image(gray.ptr<std::uint8_t>(0), gray.cols, gray.rows, info, max_cells);
 }
 
-void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_ext) {
+std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext) {
   if (image_ext != ".pgm" && image_ext != ".png") {
     throw EngineError(ErrorCode::InvalidArgument, "map image must be .pgm or .png");
   }
-  const std::filesystem::path yaml(yaml_path);
-  const std::filesystem::path image = std::filesystem::path(yaml).replace_extension(image_ext);
   cv::Mat img(grid.height(), grid.width(), CV_8U);
   for (int j = 0; j < grid.height(); ++j) {
     auto* row = img.ptr<std::uint8_t>(j);
@@ -273,6 +271,13 @@ void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, cons
     if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
     image_bytes.assign(png.begin(), png.end());
   }
+  return image_bytes;
+}
+
+void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_ext) {
+  const std::string image_bytes = ros_map_image_bytes(grid, image_ext);
+  const std::filesystem::path yaml(yaml_path);
+  const std::filesystem::path image = std::filesystem::path(yaml).replace_extension(image_ext);
   const std::string text = "image: " + image.filename().string() +
                            "\nmode: trinary\nresolution: " + format_double(grid.resolution()) +
                            "\norigin: [" + format_double(grid.origin().x) + ", " +

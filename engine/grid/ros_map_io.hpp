@@ -35,6 +35,9 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
                                   const RosMapInfo& info,
                                   std::int64_t max_cells = kDefaultMaxCells);
 
+// The image bytes map_saver would write for the grid: ".pgm" or ".png".
+std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext);
+
 // Writes YAML + image next to each other; the image format follows image_ext (".pgm" or
 // ".png"). Each file is written to a temporary name and renamed into place.
 void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path,

@@ -11,6 +11,7 @@ namespace drift::cli {
 int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace drift::cli

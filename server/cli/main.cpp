@@ -10,6 +10,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: drift <command> [options]\n"
     "commands:\n"
+    "  serve      the HTTP + WebSocket server with the browser page (the main job)\n"
     "  plan       plan a route on a map file, or run a Moving AI scenario file\n"
     "  generate   write a synthetic underground roadway map, or its point cloud\n"
     "  import     turn a point cloud (PCD/PLY) into a roadway map\n"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "serve") return drift::cli::run_serve(args, std::cout, std::cerr);
   if (command == "plan") return drift::cli::run_plan(args, std::cout, std::cerr);
   if (command == "generate") return drift::cli::run_generate(args, std::cout, std::cerr);
   if (command == "import") return drift::cli::run_import(args, std::cout, std::cerr);

@@ -14,6 +14,7 @@
 #include "server/cli/commands.hpp"
 #include "server/cli/run_command.hpp"
 #include "server/codec/engine_json.hpp"
+#include "server/codec/request_json.hpp"
 
 namespace drift::cli {
 
@@ -158,10 +159,7 @@ int run_single(const CliArgs& a, std::ostream& out) {
   } else {
     route = planner.plan(start, goal, options);
   }
-  json j = codec::to_json(route);
-  j["options"] = codec::to_json(params);
-  j["robot_radius_m"] = map_params.robot_radius;
-  out << j.dump() << "\n";
+  out << codec::plan_result_json(route, params, map_params.robot_radius).dump() << "\n";
   return route.search.status == SearchStatus::Found ? 0 : 3;
 }
 

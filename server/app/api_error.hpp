@@ -1,0 +1,34 @@
+#pragma once
+// ApiError: a request's failure as the HTTP API reports it: a status, a stable code and a
+// message, sent as {"error": {"code", "message"}}. The one table from engine errors and
+// search statuses to HTTP statuses lives here.
+#include <stdexcept>
+#include <string>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/global/astar.hpp"
+
+namespace drift::app {
+
+class ApiError : public std::runtime_error {
+ public:
+  ApiError(int status, std::string code, const std::string& message)
+      : std::runtime_error(message), status_(status), code_(std::move(code)) {}
+  int status() const { return status_; }
+  const std::string& code() const { return code_; }
+
+ private:
+  int status_;
+  std::string code_;
+};
+
+// invalid_argument / invalid_format -> 400, not_found -> 404, too_large -> 413, io_error -> 500.
+ApiError api_error_from(const EngineError& e);
+// Found -> 200; a start or goal outside the map or blocked -> 400; no path, cancelled or a
+// budget reached -> 422. The code is the status's name.
+int http_status_of(SearchStatus s);
+
+// The error body: {"error": {"code", "message"}}, invalid UTF-8 replaced.
+std::string error_body(const std::string& code, const std::string& message);
+
+}  // namespace drift::app

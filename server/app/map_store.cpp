@@ -1,0 +1,205 @@
+#include "server/app/map_store.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "server/app/api_error.hpp"
+
+namespace drift::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string iso_utc(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string iso_of(const fs::file_time_type& ft) {
+  const auto sys = std::chrono::time_point_cast<std::chrono::system_clock::duration>(
+      ft - fs::file_time_type::clock::now() + std::chrono::system_clock::now());
+  return iso_utc(std::chrono::system_clock::to_time_t(sys));
+}
+
+fs::path meta_path(const fs::path& yaml) { return fs::path(yaml).replace_extension(".meta.json"); }
+
+MapInfo describe(const std::string& id, const OccupancyGrid& g) {
+  MapInfo m;
+  m.id = id;
+  m.width = g.width();
+  m.height = g.height();
+  m.resolution = g.resolution();
+  m.origin = g.origin();
+  m.free_cells = g.count(CellState::Free);
+  m.occupied_cells = g.count(CellState::Occupied);
+  m.unknown_cells = g.count(CellState::Unknown);
+  return m;
+}
+
+}  // namespace
+
+bool valid_map_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    const char c = id[i];
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!alnum && (i == 0 || (c != '_' && c != '-'))) return false;
+  }
+  return true;
+}
+
+MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_entries)
+    : bundled_dir_(std::move(bundled_dir)), data_dir_(std::move(data_dir)), cache_entries_(cache_entries) {
+  std::error_code ec;
+  fs::create_directories(data_dir_ / "maps", ec);
+  if (!ec) fs::create_directories(incoming_dir(), ec);
+  if (ec) throw EngineError(ErrorCode::IoError, "cannot create the data dir '" + data_dir_.string() + "': " + ec.message());
+  // Leftovers of a crash: half uploads, temporary files, and files of a map whose YAML was
+  // never renamed into place.
+  for (const auto& e : fs::directory_iterator(incoming_dir())) fs::remove_all(e.path(), ec);
+  std::set<std::string> committed;
+  for (const auto& e : fs::directory_iterator(data_dir_ / "maps")) {
+    if (e.path().extension() == ".yaml") committed.insert(e.path().stem().string());
+  }
+  for (const auto& e : fs::directory_iterator(data_dir_ / "maps")) {
+    const std::string name = e.path().filename().string();
+    const std::string stem = name.substr(0, name.find('.'));
+    if (name.find(".tmp-") != std::string::npos || !committed.count(stem)) fs::remove(e.path(), ec);
+  }
+  if (fs::is_directory(bundled_dir_)) scan(bundled_dir_, true);
+  scan(data_dir_ / "maps", false);
+}
+
+void MapStore::scan(const fs::path& dir, bool bundled) {
+  std::vector<fs::path> yamls;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".yaml" && valid_map_id(e.path().stem().string())) yamls.push_back(e.path());
+  }
+  std::sort(yamls.begin(), yamls.end());
+  for (const fs::path& yaml : yamls) {
+    const std::string id = yaml.stem().string();
+    if (maps_.count(id)) {
+      std::cerr << "drift serve: map '" << id << "' in " << dir << " hides behind the bundled map of that name\n";
+      continue;
+    }
+    try {
+      Entry e{describe(id, read_ros_map(yaml.string())), yaml};
+      e.info.read_only = bundled;
+      e.info.source = bundled ? "bundled" : "upload";
+      e.info.created = iso_of(fs::last_write_time(yaml));
+      if (!bundled && fs::exists(meta_path(yaml))) {
+        const json meta = json::parse(read_file(meta_path(yaml).string(), 1 << 16));
+        e.info.source = meta.value("source", e.info.source);
+        e.info.created = meta.value("created", e.info.created);
+      }
+      maps_.emplace(id, std::move(e));
+    } catch (const std::exception& ex) {
+      std::cerr << "drift serve: skipping map " << yaml << ": " << ex.what() << "\n";
+    }
+  }
+}
+
+const MapStore::Entry& MapStore::entry(const std::string& id) const {
+  if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map id must be 1-64 letters, digits, '_' or '-'");
+  const auto it = maps_.find(id);
+  if (it == maps_.end()) throw ApiError(404, "not_found", "no map '" + id + "'");
+  return it->second;
+}
+
+std::vector<MapInfo> MapStore::list() const {
+  std::lock_guard lock(mutex_);
+  std::vector<MapInfo> out;
+  for (const auto& [id, e] : maps_) out.push_back(e.info);
+  return out;
+}
+
+MapInfo MapStore::info(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  return entry(id).info;
+}
+
+OccupancyGrid MapStore::grid(const std::string& id) const {
+  fs::path yaml;
+  {
+    std::lock_guard lock(mutex_);
+    yaml = entry(id).yaml;
+  }
+  return read_ros_map(yaml.string());
+}
+
+std::shared_ptr<const PlanningMap> MapStore::planning_map(const std::string& id, double robot_radius) {
+  const auto key = std::make_pair(id, robot_radius);
+  {
+    std::lock_guard lock(mutex_);
+    entry(id);
+    for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+      if (it->first == key) {
+        cache_.splice(cache_.begin(), cache_, it);
+        return cache_.front().second;
+      }
+    }
+  }
+  // Built outside the lock: other maps stay available meanwhile; a rare double build is
+  // cheaper than holding every request behind one.
+  PlanningMapParams params;
+  params.robot_radius = robot_radius;
+  auto map = std::make_shared<const PlanningMap>(grid(id), params);
+  std::lock_guard lock(mutex_);
+  if (!maps_.count(id)) throw ApiError(404, "not_found", "map '" + id + "' was deleted");
+  cache_.emplace_front(key, map);
+  while (cache_.size() > cache_entries_) cache_.pop_back();
+  return map;
+}
+
+void MapStore::reserve(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map name must be 1-64 letters, digits, '_' or '-'");
+  if (maps_.count(id) || reserved_.count(id)) throw ApiError(409, "conflict", "a map named '" + id + "' already exists");
+  reserved_.insert(id);
+}
+
+void MapStore::release(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  reserved_.erase(id);
+}
+
+MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const std::string& source) {
+  const fs::path yaml = data_dir_ / "maps" / (id + ".yaml");
+  Entry e{describe(id, grid), yaml};
+  e.info.source = source;
+  e.info.created = iso_utc(std::time(nullptr));
+  write_file_atomically(meta_path(yaml).string(), json{{"source", source}, {"created", e.info.created}}.dump());
+  write_ros_map(grid, yaml.string(), ".png");  // the YAML last: the commit point
+  std::lock_guard lock(mutex_);
+  reserved_.erase(id);
+  maps_[id] = e;
+  return e.info;
+}
+
+void MapStore::remove(const std::string& id) {
+  fs::path yaml;
+  {
+    std::lock_guard lock(mutex_);
+    const Entry& e = entry(id);
+    if (e.info.read_only) throw ApiError(403, "read_only", "map '" + id + "' is bundled and cannot be deleted");
+    yaml = e.yaml;
+    maps_.erase(id);
+    cache_.remove_if([&](const auto& c) { return c.first.first == id; });
+  }
+  std::error_code ec;
+  fs::remove(yaml, ec);  // first: without its YAML the rest is a leftover, never a map
+  fs::remove(fs::path(yaml).replace_extension(".png"), ec);
+  fs::remove(meta_path(yaml), ec);
+}
+
+}  // namespace drift::app

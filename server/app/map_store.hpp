@@ -1,0 +1,76 @@
+#pragma once
+// MapStore: the maps the server knows. Bundled maps (maps/, read-only) and uploaded or
+// imported ones (<data-dir>/maps/, which survive a restart). A map is committed when its
+// YAML is renamed into place, after its metadata and image: a crash at any moment leaves
+// either the whole map or nothing visible, and the start-up scan removes the leftovers.
+// Loaded PlanningMaps are cached (a few, least recently used first out). Thread-safe.
+#include <cstdint>
+#include <filesystem>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/global/planning_map.hpp"
+#include "engine/grid/occupancy_grid.hpp"
+
+namespace drift::app {
+
+struct MapInfo {
+  std::string id;
+  int width = 0, height = 0;
+  double resolution = 0.0;
+  Point2 origin;
+  std::string source;   // "bundled", "upload" or "cloud"
+  std::string created;  // ISO 8601 UTC
+  bool read_only = false;
+  std::int64_t free_cells = 0, occupied_cells = 0, unknown_cells = 0;
+};
+
+// An id is 1-64 characters of [A-Za-z0-9_-], starting with a letter or digit: never a path.
+bool valid_map_id(const std::string& id);
+
+class MapStore {
+ public:
+  // Scans both folders; creates <data_dir>/maps and <data_dir>/incoming. Throws
+  // EngineError(IoError) when the data dir cannot be made.
+  MapStore(std::filesystem::path bundled_dir, std::filesystem::path data_dir, std::size_t cache_entries = 6);
+
+  std::vector<MapInfo> list() const;
+  // These throw ApiError: 400 for a bad id, 404 for an unknown one.
+  MapInfo info(const std::string& id) const;
+  OccupancyGrid grid(const std::string& id) const;
+  std::shared_ptr<const PlanningMap> planning_map(const std::string& id, double robot_radius);
+
+  // Reserves a new id (409 when taken or being written) until commit or release.
+  void reserve(const std::string& id);
+  void release(const std::string& id);
+  // Writes a reserved map atomically and makes it visible.
+  MapInfo commit(const std::string& id, const OccupancyGrid& grid, const std::string& source);
+  void remove(const std::string& id);  // 403 for a bundled map
+
+  // Where uploads are streamed before they become maps; emptied at start-up.
+  std::filesystem::path incoming_dir() const { return data_dir_ / "incoming"; }
+
+ private:
+  struct Entry {
+    MapInfo info;
+    std::filesystem::path yaml;
+  };
+  void scan(const std::filesystem::path& dir, bool bundled);
+  const Entry& entry(const std::string& id) const;  // caller holds mutex_
+
+  std::filesystem::path bundled_dir_, data_dir_;
+  std::size_t cache_entries_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Entry> maps_;
+  std::set<std::string> reserved_;
+  // (id, radius) -> map, most recently used first.
+  std::list<std::pair<std::pair<std::string, double>, std::shared_ptr<const PlanningMap>>> cache_;
+};
+
+}  // namespace drift::app

@@ -1,0 +1,51 @@
+#include "server/app/worker_pool.hpp"
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <iostream>
+
+#include "server/app/api_error.hpp"
+
+namespace drift::app {
+
+namespace {
+
+// A task reports its own errors; one that escapes is logged, never allowed to end a thread.
+void run_guarded(const std::function<void()>& task) {
+  try {
+    task();
+  } catch (const std::exception& e) {
+    std::cerr << "drift serve: a worker task failed: " << e.what() << "\n";
+  }
+}
+
+}  // namespace
+
+struct WorkerPool::Impl {
+  explicit Impl(std::size_t threads) : pool(threads) {}
+  boost::asio::thread_pool pool;
+};
+
+WorkerPool::WorkerPool(std::size_t threads, std::size_t max_jobs)
+    : impl_(std::make_unique<Impl>(threads == 0 ? 1 : threads)), max_jobs_(max_jobs) {}
+
+WorkerPool::~WorkerPool() { join(); }
+
+void WorkerPool::submit_job(std::function<void()> job) {
+  if (jobs_.fetch_add(1) >= max_jobs_) {
+    jobs_.fetch_sub(1);
+    throw ApiError(503, "busy", "the server is running " + std::to_string(max_jobs_) + " jobs; try again shortly");
+  }
+  boost::asio::post(impl_->pool, [this, job = std::move(job)] {
+    run_guarded(job);
+    jobs_.fetch_sub(1);
+  });
+}
+
+void WorkerPool::submit_task(std::function<void()> task) {
+  boost::asio::post(impl_->pool, [task = std::move(task)] { run_guarded(task); });
+}
+
+void WorkerPool::join() { impl_->pool.join(); }
+
+}  // namespace drift::app

@@ -1,0 +1,67 @@
+// `drift serve`: the HTTP + WebSocket server on the bundled maps, until SIGINT or SIGTERM.
+#include <cstdlib>
+#include <iostream>
+
+#include "server/app/serve_config.hpp"
+#include "server/cli/cli_args.hpp"
+#include "server/cli/commands.hpp"
+#include "server/cli/run_command.hpp"
+#include "server/http/http_server.hpp"
+
+namespace drift::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: drift serve [--host 127.0.0.1] [--port 8080] [--data-dir drift-data] [--maps-dir maps]\n"
+    "                   [--web-dir web] [--threads N] [--workers N] [--max-jobs N] [--max-upload-mb N]\n"
+    "                   [--token T] [--quiet]\n"
+    "  The token may also come from DRIFT_TOKEN. Binding beyond loopback needs one.\n";
+
+}  // namespace
+
+int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return run_command("serve", kUsage, err, [&]() -> int {
+    const CliArgs a(args,
+                    {"host", "port", "data-dir", "maps-dir", "web-dir", "threads", "workers", "max-jobs",
+                     "max-upload-mb", "token"},
+                    {"help", "quiet"});
+    if (a.has("help")) {
+      out << kUsage;
+      return 0;
+    }
+    if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
+    app::ServeConfig c;
+    c.host = a.get_or("host", c.host);
+    const long long port = a.integer("port", c.port);
+    if (port < 0 || port > 65535) throw UsageError("--port must be 0-65535");
+    c.port = static_cast<std::uint16_t>(port);
+    c.data_dir = a.get_or("data-dir", c.data_dir);
+    c.maps_dir = a.get_or("maps-dir", c.maps_dir);
+    c.web_dir = a.get_or("web-dir", c.web_dir);
+    const long long threads = a.integer("threads", static_cast<long long>(c.io_threads));
+    const long long workers = a.integer("workers", static_cast<long long>(c.workers));
+    const long long jobs = a.integer("max-jobs", static_cast<long long>(c.max_jobs));
+    const long long upload = a.integer("max-upload-mb", static_cast<long long>(c.max_upload_bytes >> 20));
+    if (threads < 1 || threads > 64) throw UsageError("--threads must be 1-64");
+    if (workers < 1 || workers > 64) throw UsageError("--workers must be 1-64");
+    if (jobs < 1 || jobs > 10000) throw UsageError("--max-jobs must be 1-10000");
+    if (upload < 1 || upload > 1024 * 1024) throw UsageError("--max-upload-mb must be 1-1048576");
+    c.io_threads = static_cast<std::size_t>(threads);
+    c.workers = static_cast<std::size_t>(workers);
+    c.max_jobs = static_cast<std::size_t>(jobs);
+    c.max_upload_bytes = static_cast<std::uint64_t>(upload) << 20;
+    if (const char* env = std::getenv("DRIFT_TOKEN")) c.token = env;
+    c.token = a.get_or("token", c.token);
+    c.log_requests = !a.has("quiet");
+    http::HttpServer server(c);
+    server.start();
+    err << "drift serve: listening on http://" << c.host << ":" << server.port() << "/ (maps from " << c.maps_dir
+        << ", data in " << c.data_dir << (c.token.empty() ? "" : ", token required") << ")" << std::endl;
+    server.run_until_signal();
+    err << "drift serve: stopped" << std::endl;
+    return 0;
+  });
+}
+
+}  // namespace drift::cli

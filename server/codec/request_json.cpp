@@ -1,0 +1,134 @@
+#include "server/codec/request_json.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/engine_error.hpp"
+#include "server/codec/engine_json.hpp"
+#include "server/codec/sim_json.hpp"
+
+namespace drift::codec {
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void invalid(const std::string& message) { throw EngineError(ErrorCode::InvalidArgument, message); }
+
+SmoothingParams smoothing_from(const JsonReader& o) {
+  SmoothingParams p;
+  if (o.has("smoothing")) {
+    const json& v = o.value().at("smoothing");
+    if (v.is_string()) {
+      const std::string mode = v.get<std::string>();
+      if (mode == "auto") {
+        p.mode = SmoothingMode::Auto;
+      } else if (mode == "off") {
+        p.mode = SmoothingMode::Off;
+      } else {
+        invalid("options.smoothing: must be \"auto\", \"off\" or {\"k\": K, \"s\": S}, got '" + mode.substr(0, 32) + "'");
+      }
+    } else if (v.is_object()) {
+      const JsonReader manual = o.child("smoothing");
+      manual.only({"k", "s"});
+      p.mode = SmoothingMode::Manual;
+      p.manual_degree = static_cast<int>(manual.integer_or("k", 3, 1, 5));
+      p.manual_s = manual.number_or("s", 0.0, 0.0, 1e9);
+    } else {
+      invalid("options.smoothing: must be \"auto\", \"off\" or {\"k\": K, \"s\": S}");
+    }
+  }
+  p.max_deviation_m = o.number_or("max_deviation", 0.0, 0.0, 100.0);
+  p.validate();
+  return p;
+}
+
+}  // namespace
+
+std::string map_id_from(const JsonReader& r) { return r.string("map", 128); }
+
+RouteOptions route_options_from(const JsonReader& o, const EngineBudget& budget) {
+  o.only({"heuristic", "corner_rule", "width_term", "lambda", "smoothing", "max_deviation", "max_expansions",
+          "max_time_ms"});
+  RouteOptions options;
+  SearchParams& p = options.search;
+  if (o.has("heuristic")) {
+    const std::string name = o.string("heuristic", 32);
+    const auto h = heuristic_from_string(name);
+    if (!h) invalid("options.heuristic: must be euclidean, manhattan, chebyshev or octile, got '" + name + "'");
+    p.heuristic = *h;
+  }
+  p.corner_rule = o.boolean_or("corner_rule", p.corner_rule);
+  if (o.has("width_term")) {
+    const std::string name = o.string("width_term", 32);
+    const auto w = width_term_from_string(name);
+    if (!w) invalid("options.width_term: must be off, h or g, got '" + name + "'");
+    p.width_term = *w;
+  }
+  p.lambda = o.number_or("lambda", p.width_term == WidthTerm::Off ? 0.0 : p.lambda, 0.0, 1000.0);
+  p.max_expansions = o.integer_or("max_expansions", budget.max_expansions, 1, budget.max_expansions);
+  p.max_time_ms = o.number_or("max_time_ms", budget.max_time_ms, 1e-3, budget.max_time_ms);
+  p.validate();
+  options.smoothing = smoothing_from(o);
+  return options;
+}
+
+PlanRequest plan_request_from(const JsonReader& body, const EngineBudget& budget) {
+  body.only({"map", "start", "goal", "options"});
+  PlanRequest r;
+  r.map = map_id_from(body);
+  r.start = body.point("start");
+  r.goal = body.point("goal");
+  if (body.has("options")) {
+    r.options = route_options_from(body.child("options"), budget);
+  } else {
+    r.options = route_options_from(JsonReader(json::object(), "options"), budget);
+  }
+  return r;
+}
+
+Pose2 pose_from(const JsonReader& r, const char* key) {
+  const JsonReader p = r.child(key);
+  const std::size_t n = p.array_size(3);
+  if (n != 2 && n != 3) invalid(p.path() + ": must be [x, y] or [x, y, theta]");
+  double v[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    const json& x = p.value()[i];
+    if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > 1e6) {
+      invalid(p.path() + ": must hold finite numbers of at most 1e6");
+    }
+    v[i] = x.get<double>();
+  }
+  return {v[0], v[1], v[2]};
+}
+
+SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget& budget) {
+  body.only({"map", "start", "goal", "obstacles", "options", "frames", "candidates"});
+  SimulateRequest r;
+  r.map = map_id_from(body);
+  r.scenario.start = pose_from(body, "start");
+  r.scenario.goal = body.point("goal");
+  r.params.max_obstacles = budget.max_obstacles;
+  r.params.max_time = std::min(r.params.max_time, budget.max_sim_time_s);
+  if (body.has("options")) simulation_options_from(body.child("options"), r.params);
+  if (r.params.max_time > budget.max_sim_time_s) {
+    invalid("options.max_time: at most " + std::to_string(budget.max_sim_time_s) + " s on this server");
+  }
+  r.params.max_obstacles = budget.max_obstacles;
+  r.params.search.max_expansions = budget.max_expansions;
+  r.params.search.max_time_ms = budget.max_time_ms;
+  r.params.validate();
+  if (body.has("obstacles")) obstacles_from(body.child("obstacles"), r.scenario, static_cast<std::size_t>(budget.max_obstacles));
+  r.frames = body.boolean_or("frames", false);
+  r.candidates = body.boolean_or("candidates", false);
+  return r;
+}
+
+json plan_result_json(const Route& route, const SearchParams& params, double robot_radius_m) {
+  json j = to_json(route);
+  j["options"] = to_json(params);
+  j["robot_radius_m"] = robot_radius_m;
+  return j;
+}
+
+}  // namespace drift::codec

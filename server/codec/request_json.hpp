@@ -1,0 +1,55 @@
+#pragma once
+// The bodies of the plan and simulate requests (REST and WebSocket share them), decoded
+// strictly, and the plan result as `drift plan` prints it.
+//
+// Plan:     {"map": id, "start": [x, y], "goal": [x, y], "options": {"heuristic": "octile",
+//            "corner_rule": true, "width_term": "off"|"h"|"g", "lambda": 2,
+//            "smoothing": "auto"|"off"|{"k": 3, "s": 0.5}, "max_deviation": m,
+//            "max_expansions": n, "max_time_ms": t}}
+// Simulate: {"map": id, "start": [x, y] or [x, y, theta], "goal": [x, y],
+//            "obstacles": {...} (sim_json.hpp), "options": {"robot", "dwa", "mode",
+//            "predict", "max_time"}, "frames": false, "candidates": false}
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "engine/global/route_planner.hpp"
+#include "engine/nav/fusion_params.hpp"
+#include "engine/nav/scenario.hpp"
+#include "server/codec/json_reader.hpp"
+
+namespace drift::codec {
+
+// What a server allows one request to spend; a request may ask for less, never more.
+struct EngineBudget {
+  long long max_expansions = 50'000'000;
+  double max_time_ms = 20'000.0;
+  double max_sim_time_s = 600.0;
+  int max_obstacles = 64;
+};
+
+struct PlanRequest {
+  std::string map;
+  Point2 start, goal;
+  RouteOptions options;
+};
+
+struct SimulateRequest {
+  std::string map;
+  Scenario scenario;
+  SimulationParams params;
+  bool frames = false;
+  bool candidates = false;
+};
+
+// A map id as a request gives it: a string, checked later by the map store.
+std::string map_id_from(const JsonReader& r);
+RouteOptions route_options_from(const JsonReader& options, const EngineBudget& budget);
+PlanRequest plan_request_from(const JsonReader& body, const EngineBudget& budget);
+SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget& budget);
+Pose2 pose_from(const JsonReader& r, const char* key);  // [x, y] or [x, y, theta]
+
+// The route with the options and robot radius it was planned with: what `drift plan`
+// prints and what the plan route answers.
+nlohmann::json plan_result_json(const Route& route, const SearchParams& params, double robot_radius_m);
+
+}  // namespace drift::codec

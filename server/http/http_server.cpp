@@ -1,0 +1,148 @@
+#include "server/http/http_server.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/strand.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/core/engine_error.hpp"
+#include "server/http/http_session.hpp"
+
+namespace drift::http {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+void log_line(const ServerContext& ctx, const std::string& method, const std::string& path, int status,
+              std::size_t bytes, double ms, const char* extra) {
+  if (!ctx.config.log_requests) return;
+  char ts[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  std::strftime(ts, sizeof ts, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  nlohmann::json j = {{"ts", ts}, {"method", method}, {"path", path}, {"status", status}, {"bytes", bytes},
+                      {"ms", std::round(ms * 1000.0) / 1000.0}};
+  if (extra) j["note"] = extra;
+  const std::string line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  std::cerr << line << std::flush;
+}
+
+struct HttpServer::Impl {
+  explicit Impl(app::ServeConfig c)
+      : config(std::move(c)),
+        store(config.maps_dir, config.data_dir),
+        pool(config.workers, config.max_jobs),
+        jobs(store, pool),
+        api(config, store, jobs, pool, metrics, [this] { return ws_sessions.load(); }),
+        ctx{config, store, pool, jobs, metrics, api, connections, ws_sessions, stopping},
+        ioc(static_cast<int>(config.io_threads)),
+        acceptor(net::make_strand(ioc)),
+        signals(ioc, SIGINT, SIGTERM) {}
+
+  void accept() {
+    acceptor.async_accept(net::make_strand(ioc), [this](boost::system::error_code ec, tcp::socket socket) {
+      if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
+      if (!ec) {
+        boost::system::error_code nodelay_ec;
+        socket.set_option(tcp::no_delay(true), nodelay_ec);
+        start_http_session(std::move(socket), ctx);
+      }
+      accept();
+    });
+  }
+
+  app::ServeConfig config;
+  app::MapStore store;
+  app::WorkerPool pool;
+  app::JobRegistry jobs;
+  app::ServerMetrics metrics;
+  std::atomic<std::size_t> ws_sessions{0};
+  std::atomic<bool> stopping{false};
+  ConnectionList connections;
+  RestApi api;
+  ServerContext ctx;
+  net::io_context ioc;
+  tcp::acceptor acceptor;
+  net::signal_set signals;
+  std::vector<std::thread> threads;
+  std::mutex mutex;
+  std::condition_variable stopped_cv;
+  bool started = false, stopped = false;
+  std::uint16_t port = 0;
+};
+
+HttpServer::HttpServer(app::ServeConfig config) {
+  config.validate();
+  impl_ = std::make_unique<Impl>(std::move(config));
+}
+
+HttpServer::~HttpServer() { shutdown(); }
+
+void HttpServer::start() {
+  Impl& s = *impl_;
+  boost::system::error_code ec;
+  const auto address = net::ip::make_address(s.config.host == "localhost" ? "127.0.0.1" : s.config.host, ec);
+  if (ec) throw EngineError(ErrorCode::InvalidArgument, "--host '" + s.config.host + "' is not an IP address");
+  const tcp::endpoint endpoint(address, s.config.port);
+  s.acceptor.open(endpoint.protocol(), ec);
+  if (!ec) s.acceptor.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) s.acceptor.bind(endpoint, ec);
+  if (!ec) s.acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) {
+    throw EngineError(ErrorCode::IoError, "cannot listen on " + s.config.host + ":" + std::to_string(s.config.port) +
+                                              ": " + ec.message());
+  }
+  s.port = s.acceptor.local_endpoint().port();
+  s.accept();
+  s.signals.async_wait([this](boost::system::error_code e, int) {
+    if (!e) std::thread([this] { shutdown(); }).detach();
+  });
+  for (std::size_t i = 0; i < s.config.io_threads; ++i) s.threads.emplace_back([&s] { s.ioc.run(); });
+  s.started = true;
+}
+
+std::uint16_t HttpServer::port() const { return impl_->port; }
+
+void HttpServer::run_until_signal() {
+  std::unique_lock lock(impl_->mutex);
+  impl_->stopped_cv.wait(lock, [&] { return impl_->stopped; });
+}
+
+void HttpServer::shutdown() {
+  Impl& s = *impl_;
+  {
+    std::lock_guard lock(s.mutex);
+    if (!s.started || s.stopped || s.stopping.exchange(true)) return;
+  }
+  // No new connections; every live one finishes what it does and closes.
+  net::post(s.acceptor.get_executor(), [&s] {
+    boost::system::error_code ec;
+    s.acceptor.close(ec);
+    s.signals.cancel(ec);
+  });
+  s.jobs.cancel_all();
+  for (const auto& c : s.connections.live()) c->shutdown();
+  // Requests in flight get a grace period, then the loop is stopped.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!s.connections.live().empty() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& c : s.connections.live()) c->shutdown();
+  }
+  s.pool.join();
+  s.ioc.stop();
+  for (auto& t : s.threads) {
+    if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
+  }
+  std::lock_guard lock(s.mutex);
+  s.stopped = true;
+  s.stopped_cv.notify_all();
+}
+
+}  // namespace drift::http

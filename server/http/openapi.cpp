@@ -1,0 +1,183 @@
+// The route table and the OpenAPI 3 document built from it, so the two cannot drift apart.
+#include <nlohmann/json.hpp>
+
+#include "server/http/rest_api.hpp"
+
+namespace drift::http {
+
+using nlohmann::json;
+
+const std::vector<RouteSpec>& api_routes() {
+  static const std::vector<RouteSpec> routes = {
+      {"GET", "/api/v1/health", "Liveness and load: uptime, maps, jobs in flight, sessions."},
+      {"GET", "/api/v1/openapi.json", "This document."},
+      {"GET", "/api/v1/maps", "Every map: bundled (read-only) and uploaded."},
+      {"POST", "/api/v1/maps",
+       "Upload a map, streamed to disk. ?name=ID&format=png|pgm with ?yaml=<the ROS YAML text> (or "
+       "?resolution=&origin_x=&origin_y=&negate=) and the image as the body makes a map now (201); "
+       "?format=pcd|ply[&resolution=M] with the cloud as the body starts an import job (202)."},
+      {"GET", "/api/v1/maps/{id}", "A map's metadata: size, resolution, origin, source, created, cell counts."},
+      {"DELETE", "/api/v1/maps/{id}", "Delete an uploaded map (bundled maps are read-only: 403)."},
+      {"GET", "/api/v1/maps/{id}/image", "The map as a PNG (map_saver colours: free 254, occupied 0, unknown 205)."},
+      {"GET", "/api/v1/maps/{id}/grid",
+       "?format=yaml (default): the ROS YAML naming <id>.png; ?format=binary: 'DGRD', u32 version 1, u32 width, "
+       "u32 height, f64 resolution, f64 origin x, f64 origin y (little-endian), then a byte a cell from the "
+       "bottom row up: 0 free, 100 occupied, 255 unknown."},
+      {"GET", "/api/v1/jobs/{id}", "An import job: state (queued, running, done, failed, cancelled), stage, progress 0-1, "
+                                   "and its result or error."},
+      {"DELETE", "/api/v1/jobs/{id}", "Cancel a job; nothing of its map is kept."},
+      {"POST", "/api/v1/plan", "Plan a route: improved A* then adaptive B-spline smoothing; the fields `drift plan` prints."},
+      {"POST", "/api/v1/simulate", "Run the fused planner (A* + smoothing + DWA) to the end: run metrics, and frames on request."},
+      {"GET", "/api/v1/ws", "WebSocket upgrade: live planning and simulation (docs/ws_protocol.md)."},
+      {"GET", "/metrics", "Prometheus text format: requests by route and status, latency histograms, jobs, sessions."},
+  };
+  return routes;
+}
+
+namespace {
+
+json error_schema() {
+  return {{"type", "object"},
+          {"required", {"error"}},
+          {"properties",
+           {{"error",
+             {{"type", "object"},
+              {"required", {"code", "message"}},
+              {"properties", {{"code", {{"type", "string"}}}, {"message", {{"type", "string"}}}}}}}}}};
+}
+
+json point_schema() {
+  return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}};
+}
+
+json plan_options_schema() {
+  return {{"type", "object"},
+          {"additionalProperties", false},
+          {"properties",
+           {{"heuristic", {{"type", "string"}, {"enum", {"euclidean", "manhattan", "chebyshev", "octile"}}}},
+            {"corner_rule", {{"type", "boolean"}}},
+            {"width_term", {{"type", "string"}, {"enum", {"off", "h", "g"}}}},
+            {"lambda", {{"type", "number"}, {"minimum", 0}}},
+            {"smoothing",
+             {{"oneOf",
+               {{{"type", "string"}, {"enum", {"auto", "off"}}},
+                {{"type", "object"},
+                 {"properties", {{"k", {{"type", "integer"}}}, {"s", {{"type", "number"}}}}}}}}}},
+            {"max_deviation", {{"type", "number"}}},
+            {"max_expansions", {{"type", "integer"}}},
+            {"max_time_ms", {{"type", "number"}}}}}};
+}
+
+json response(const char* description, const char* type = "application/json", json schema = {{"type", "object"}}) {
+  return {{"description", description}, {"content", {{type, {{"schema", std::move(schema)}}}}}};
+}
+
+json error_response_ref(const char* description) {
+  return {{"description", description},
+          {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
+}
+
+}  // namespace
+
+std::string openapi_document() {
+  json paths = json::object();
+  for (const RouteSpec& r : api_routes()) {
+    std::string method = r.method;
+    for (char& c : method) c = static_cast<char>(std::tolower(c));
+    const std::string pattern = r.pattern;
+    json op = {{"summary", r.summary}, {"responses", json::object()}};
+    json& resp = op["responses"];
+    resp["401"] = error_response_ref("A token is configured and the request lacks it.");
+    if (pattern.find("{id}") != std::string::npos) {
+      op["parameters"] = {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$"}}}}};
+      resp["404"] = error_response_ref("No such map or job.");
+    }
+    if (pattern == "/api/v1/maps/{id}/image") {
+      resp["200"] = response("The map image.", "image/png", {{"type", "string"}, {"format", "binary"}});
+    } else if (pattern == "/api/v1/maps/{id}/grid") {
+      op["parameters"].push_back({{"name", "format"}, {"in", "query"}, {"schema", {{"type", "string"}, {"enum", {"yaml", "binary"}}}}});
+      resp["200"] = {{"description", "The grid."},
+                     {"content", {{"application/yaml", {{"schema", {{"type", "string"}}}}},
+                                  {"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
+    } else if (pattern == "/metrics") {
+      resp["200"] = response("Prometheus metrics.", "text/plain", {{"type", "string"}});
+    } else if (pattern == "/api/v1/ws") {
+      resp["101"] = {{"description", "Switching protocols to a WebSocket session."}};
+      resp["403"] = error_response_ref("The Origin is not this server's.");
+      resp["426"] = error_response_ref("Not an Upgrade request.");
+    } else {
+      resp["200"] = response("Success.");
+    }
+    if (pattern == "/api/v1/maps" && method == "post") {
+      op["parameters"] = {
+          {{"name", "name"}, {"in", "query"}, {"required", true}, {"schema", {{"type", "string"}}}},
+          {{"name", "format"}, {"in", "query"}, {"required", true}, {"schema", {{"type", "string"}, {"enum", {"png", "pgm", "pcd", "ply"}}}}},
+          {{"name", "yaml"}, {"in", "query"}, {"schema", {{"type", "string"}}}},
+          {{"name", "resolution"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
+          {{"name", "origin_x"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
+          {{"name", "origin_y"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
+          {{"name", "negate"}, {"in", "query"}, {"schema", {{"type", "integer"}, {"enum", {0, 1}}}}}};
+      op["requestBody"] = {{"required", true},
+                           {"content", {{"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
+      resp.erase("200");
+      resp["201"] = response("The map was stored.");
+      resp["202"] = response("The cloud import job started; follow it at Location.");
+      resp["409"] = error_response_ref("A map of that name exists.");
+      resp["413"] = error_response_ref("The upload is over the server's limit.");
+    }
+    if (pattern == "/api/v1/maps/{id}" && method == "delete") resp["403"] = error_response_ref("The map is bundled.");
+    if (pattern == "/api/v1/plan") {
+      op["requestBody"] = {
+          {"required", true},
+          {"content",
+           {{"application/json",
+             {{"schema",
+               {{"type", "object"},
+                {"required", {"map", "start", "goal"}},
+                {"additionalProperties", false},
+                {"properties",
+                 {{"map", {{"type", "string"}}}, {"start", point_schema()}, {"goal", point_schema()},
+                  {"options", plan_options_schema()}}}}},
+              {"example", {{"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"options", {{"width_term", "g"}}}}}}}}}};
+      resp["400"] = error_response_ref("Malformed JSON, a bad field, or a start or goal outside the map or in a wall.");
+      resp["422"] = error_response_ref("No path, or the search reached its budget.");
+      resp["503"] = error_response_ref("Too many jobs at once.");
+    }
+    if (pattern == "/api/v1/simulate") {
+      op["requestBody"] = {
+          {"required", true},
+          {"content",
+           {{"application/json",
+             {{"schema",
+               {{"type", "object"},
+                {"required", {"map", "start", "goal"}},
+                {"properties",
+                 {{"map", {{"type", "string"}}},
+                  {"start", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 3}}},
+                  {"goal", point_schema()},
+                  {"obstacles", {{"type", "object"}, {"description", "{static: [circle | polygon], moving: [velocity | waypoints]}"}}},
+                  {"options", {{"type", "object"}, {"description", "robot, dwa, mode (classic | improved), predict, max_time"}}},
+                  {"frames", {{"type", "boolean"}}},
+                  {"candidates", {{"type", "boolean"}}}}}}}}}}}};
+      resp["400"] = error_response_ref("Malformed JSON or a bad field.");
+      resp["503"] = error_response_ref("Too many jobs at once.");
+    }
+    if (method == "post" && pattern != "/api/v1/maps") resp["413"] = error_response_ref("The body is over the limit.");
+    paths[pattern][method] = std::move(op);
+  }
+  const json doc = {{"openapi", "3.0.3"},
+                    {"info",
+                     {{"title", "Drift"},
+                      {"version", "1.0.0"},
+                      {"description",
+                       "Path planning and simulation for tracked robots in mine roadways. Coordinates are metres in the "
+                       "map frame. With a token configured, send Authorization: Bearer <token>."}}},
+                    {"components",
+                     {{"schemas", {{"Error", error_schema()}}},
+                      {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}},
+                    {"security", {{{"bearer", json::array()}}}},
+                    {"paths", paths}};
+  return doc.dump(2);
+}
+
+}  // namespace drift::http

@@ -1,0 +1,379 @@
+#include "server/http/rest_api.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "engine/nav/simulation.hpp"
+#include "server/app/api_error.hpp"
+#include "server/app/map_json.hpp"
+#include "server/app/planner_cache.hpp"
+#include "server/codec/bounded_json.hpp"
+#include "server/codec/request_json.hpp"
+#include "server/codec/sim_json.hpp"
+#include "server/http/static_files.hpp"
+
+namespace drift::http {
+
+namespace fs = std::filesystem;
+using app::ApiError;
+using nlohmann::json;
+
+ApiResponse json_response(int status, const std::string& body) {
+  ApiResponse r;
+  r.status = status;
+  r.body = body;
+  return r;
+}
+
+ApiResponse error_response(int status, const std::string& code, const std::string& message) {
+  return json_response(status, app::error_body(code, message));
+}
+
+namespace {
+
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+bool is_api(const HttpTarget& t) { return t.segments.size() >= 2 && t.segments[0] == "api" && t.segments[1] == "v1"; }
+
+// Matches "/api/v1/maps/{id}" against the segments; fills the {id}.
+bool matches(const char* pattern, const HttpTarget& t, std::string* id) {
+  std::vector<std::string> parts;
+  std::stringstream in(pattern);
+  std::string part;
+  while (std::getline(in, part, '/')) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  if (parts.size() != t.segments.size()) return false;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].front() == '{') {
+      if (id) *id = t.segments[i];
+    } else if (parts[i] != t.segments[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The handler's outcome as one reply; every error a handler throws becomes its JSON body.
+template <class Fn>
+void guarded(const Reply& reply, Fn fn) {
+  try {
+    fn();
+  } catch (const ApiError& e) {
+    reply(error_response(e.status(), e.code(), e.what()));
+  } catch (const EngineError& e) {
+    const ApiError a = app::api_error_from(e);
+    reply(error_response(a.status(), a.code(), a.what()));
+  } catch (const std::bad_alloc&) {
+    reply(error_response(503, "out_of_memory", "the server ran out of memory for this request"));
+  } catch (const std::exception& e) {
+    reply(error_response(500, "internal", std::string("internal error: ") + e.what()));
+  }
+}
+
+json parse_body(const std::string& body, const codec::JsonLimits& limits) {
+  const json j = codec::parse_bounded_json(body, limits);
+  if (!j.is_object()) throw EngineError(ErrorCode::InvalidArgument, "body: must be a JSON object");
+  return j;
+}
+
+std::string search_status_message(const SearchResult& r, const SearchParams& p, double radius) {
+  switch (r.status) {
+    case SearchStatus::StartOutsideMap: return "the start is outside the map";
+    case SearchStatus::GoalOutsideMap: return "the goal is outside the map";
+    case SearchStatus::StartBlocked:
+      return "the start is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
+    case SearchStatus::GoalBlocked:
+      return "the goal is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
+    case SearchStatus::NoPath: return "no path joins the start and the goal";
+    case SearchStatus::Cancelled: return "the search was cancelled";
+    case SearchStatus::LimitReached:
+      return "the search reached its budget (" + std::to_string(p.max_expansions) + " expansions, " +
+             std::to_string(static_cast<long long>(p.max_time_ms)) + " ms) before the goal";
+    case SearchStatus::Found: break;
+  }
+  return "found";
+}
+
+double query_number(const HttpTarget& t, const char* key, double fallback, double lo, double hi) {
+  const auto v = t.param(key);
+  if (!v) return fallback;
+  std::size_t used = 0;
+  double d = 0;
+  try {
+    d = std::stod(*v, &used);
+  } catch (const std::exception&) {
+    used = std::string::npos;
+  }
+  if (used != v->size() || !std::isfinite(d) || d < lo || d > hi) {
+    throw ApiError(400, "invalid_argument", std::string("query parameter '") + key + "' must be a number in [" +
+                                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return d;
+}
+
+
+}  // namespace
+
+std::string route_pattern(const std::string& method, const HttpTarget& t) {
+  for (const RouteSpec& r : api_routes()) {
+    if (matches(r.pattern, t, nullptr) && method == r.method) return r.pattern;
+  }
+  for (const RouteSpec& r : api_routes()) {
+    if (matches(r.pattern, t, nullptr)) return r.pattern;
+  }
+  if (!is_api(t) && !(t.segments.size() == 1 && t.segments[0] == "metrics")) return "static";
+  return "unknown";
+}
+
+bool is_upload(const std::string& method, const HttpTarget& t) {
+  return method == "POST" && t.segments.size() == 3 && is_api(t) && t.segments[2] == "maps";
+}
+
+RestApi::RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobRegistry& jobs, app::WorkerPool& pool,
+                 app::ServerMetrics& metrics, std::function<std::size_t()> sessions)
+    : config_(config), store_(store), jobs_(jobs), pool_(pool), metrics_(metrics), sessions_(std::move(sessions)) {}
+
+ApiResponse RestApi::health() const {
+  const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  return json_response(200, dump({{"status", "ok"},
+                                  {"uptime_s", uptime},
+                                  {"maps", store_.list().size()},
+                                  {"jobs_in_flight", pool_.jobs_in_flight()},
+                                  {"jobs_limit", pool_.max_jobs()},
+                                  {"sessions", sessions_()}}));
+}
+
+void RestApi::handle(ApiRequest req, const Reply& reply) {
+  guarded(reply, [&] {
+    const HttpTarget& t = req.target;
+    const std::string& m = req.method;
+    std::string id;
+    if (t.segments.size() == 1 && t.segments[0] == "metrics") {
+      if (m != "GET") throw ApiError(405, "method_not_allowed", "/metrics takes GET");
+      app::ServerMetrics::Gauges g;
+      g.jobs_in_flight = pool_.jobs_in_flight();
+      g.jobs_limit = pool_.max_jobs();
+      g.import_jobs = jobs_.running();
+      g.sessions = sessions_();
+      g.maps = store_.list().size();
+      ApiResponse r;
+      r.content_type = "text/plain; version=0.0.4";
+      r.body = metrics_.render(g);
+      return reply(std::move(r));
+    }
+    if (!is_api(t)) {
+      if (m != "GET" && m != "HEAD") throw ApiError(405, "method_not_allowed", "static files take GET");
+      return reply(serve_static(config_.web_dir, t, req.if_none_match));
+    }
+    // Which route, and is it the method that is wrong?
+    const RouteSpec* route = nullptr;
+    std::string allowed;
+    for (const RouteSpec& r : api_routes()) {
+      if (!matches(r.pattern, t, &id)) continue;
+      if (m == r.method) {
+        route = &r;
+        break;
+      }
+      allowed += (allowed.empty() ? "" : ", ") + std::string(r.method);
+    }
+    if (!route) {
+      if (!allowed.empty()) {
+        ApiResponse r = error_response(405, "method_not_allowed", t.path + " takes " + allowed);
+        r.headers.emplace_back("Allow", allowed);
+        return reply(std::move(r));
+      }
+      throw ApiError(404, "not_found", "no route " + t.path.substr(0, 200));
+    }
+    const std::string p = route->pattern;
+    if (p == "/api/v1/health") return reply(health());
+    if (p == "/api/v1/openapi.json") return reply(json_response(200, openapi_document()));
+    if (p == "/api/v1/maps" && m == "GET") {
+      json maps = json::array();
+      for (const app::MapInfo& info : store_.list()) maps.push_back(app::to_json(info));
+      return reply(json_response(200, dump({{"maps", maps}})));
+    }
+    if (p == "/api/v1/maps" && m == "POST") return reply(upload_map(req));
+    if (p == "/api/v1/maps/{id}" && m == "GET") return reply(json_response(200, dump(app::to_json(store_.info(id)))));
+    if (p == "/api/v1/maps/{id}" && m == "DELETE") {
+      store_.remove(id);
+      return reply(json_response(200, dump({{"deleted", id}})));
+    }
+    if (p == "/api/v1/maps/{id}/image") {
+      ApiResponse r;
+      r.content_type = "image/png";
+      r.body = ros_map_image_bytes(store_.grid(id), ".png");
+      return reply(std::move(r));
+    }
+    if (p == "/api/v1/maps/{id}/grid") return reply(map_grid(id, t));
+    if (p == "/api/v1/jobs/{id}") {
+      if (m == "DELETE" && !jobs_.cancel(id)) throw ApiError(404, "not_found", "no job '" + id.substr(0, 64) + "'");
+      const auto view = jobs_.view(id);
+      if (!view) throw ApiError(404, "not_found", "no job '" + id.substr(0, 64) + "'");
+      return reply(json_response(200, dump(*view)));
+    }
+    if (p == "/api/v1/plan") return plan(req, reply);
+    if (p == "/api/v1/simulate") return simulate(req, reply);
+    if (p == "/api/v1/ws") throw ApiError(426, "upgrade_required", "/api/v1/ws is a WebSocket: send an Upgrade request");
+    throw ApiError(404, "not_found", "no route " + t.path.substr(0, 200));
+  });
+}
+
+ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) const {
+  const std::string format = t.param("format").value_or("yaml");
+  const OccupancyGrid g = store_.grid(id);
+  ApiResponse r;
+  if (format == "yaml") {
+    r.content_type = "application/yaml";
+    std::ostringstream y;
+    y.precision(17);
+    y << "image: " << id << ".png\nmode: trinary\nresolution: " << g.resolution() << "\norigin: [" << g.origin().x
+      << ", " << g.origin().y << ", " << g.origin_yaw() << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    r.body = y.str();
+    return r;
+  }
+  if (format != "binary") throw ApiError(400, "invalid_argument", "format must be yaml or binary");
+  // "DGRD", u32 version 1, u32 width, u32 height, f64 resolution, f64 origin x, f64 origin y,
+  // then one byte a cell, row 0 = the bottom (y = origin y): 0 free, 100 occupied, 255 unknown.
+  r.content_type = "application/octet-stream";
+  const std::uint32_t head[4] = {0x44524744u, 1u, static_cast<std::uint32_t>(g.width()),
+                                 static_cast<std::uint32_t>(g.height())};
+  const double geo[3] = {g.resolution(), g.origin().x, g.origin().y};
+  r.body.resize(sizeof head + sizeof geo + static_cast<std::size_t>(g.cell_count()));
+  std::memcpy(r.body.data(), "DGRD", 4);
+  std::memcpy(r.body.data() + 4, head + 1, 12);
+  std::memcpy(r.body.data() + 16, geo, sizeof geo);
+  char* cells = r.body.data() + 16 + sizeof geo;
+  for (std::size_t i = 0; i < g.cells().size(); ++i) {
+    const CellState s = g.cells()[i];
+    cells[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
+  }
+  return r;
+}
+
+ApiResponse RestApi::upload_map(const ApiRequest& req) {
+  const HttpTarget& t = req.target;
+  const auto name = t.param("name");
+  const auto format = t.param("format");
+  if (!name) throw ApiError(400, "invalid_argument", "query parameter 'name' (the new map's id) is required");
+  if (!format) throw ApiError(400, "invalid_argument", "query parameter 'format' (png, pgm, pcd or ply) is required");
+  if (*format != "png" && *format != "pgm" && *format != "pcd" && *format != "ply") {
+    throw ApiError(400, "invalid_argument", "format must be png or pgm (a ROS map image) or pcd or ply (a cloud)");
+  }
+  if (req.upload.empty() || req.upload_bytes == 0) throw ApiError(400, "invalid_argument", "the upload is empty");
+  // The upload file is ours from here: it becomes the map or it goes.
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!path.empty()) fs::remove(path, ec);
+    }
+  } cleanup{req.upload};
+  store_.reserve(*name);
+  try {
+    if (*format == "pcd" || *format == "ply") {
+      ImportParams params;
+      params.resolution = query_number(t, "resolution", params.resolution, 0.01, 10.0);
+      params.voxel = params.resolution;
+      params.validate();
+      // The importer reads by extension.
+      const fs::path cloud = fs::path(req.upload).replace_extension("." + *format);
+      fs::rename(req.upload, cloud);
+      cleanup.path.clear();
+      const std::string job = jobs_.start_import(*name, cloud, params);
+      ApiResponse r = json_response(202, dump({{"job", *jobs_.view(job)}}));
+      r.headers.emplace_back("Location", "/api/v1/jobs/" + job);
+      return r;
+    }
+    RosMapInfo info;
+    if (const auto yaml = t.param("yaml")) {
+      info = parse_ros_map_yaml(*yaml);
+    } else {
+      info.resolution = query_number(t, "resolution", 0.0, 1e-4, 1e3);
+      if (info.resolution == 0.0) {
+        throw ApiError(400, "invalid_argument", "a ROS map needs 'yaml' (the YAML text) or 'resolution' in the query");
+      }
+      info.origin[0] = query_number(t, "origin_x", 0.0, -1e6, 1e6);
+      info.origin[1] = query_number(t, "origin_y", 0.0, -1e6, 1e6);
+      info.negate = query_number(t, "negate", 0.0, 0.0, 1.0) != 0.0;
+    }
+    // The image goes through the engine's reader, which checks everything, from a YAML
+    // that names the uploaded file.
+    const fs::path image = fs::path(req.upload).replace_extension("." + *format);
+    fs::rename(req.upload, image);
+    cleanup.path = image;
+    const fs::path yaml = fs::path(req.upload).replace_extension(".yaml");
+    std::ostringstream y;
+    y.precision(17);
+    y << "image: " << image.filename().string() << "\nmode: " << info.mode << "\nresolution: " << info.resolution
+      << "\norigin: [" << info.origin[0] << ", " << info.origin[1] << ", " << info.origin[2]
+      << "]\nnegate: " << (info.negate ? 1 : 0) << "\noccupied_thresh: " << info.occupied_thresh
+      << "\nfree_thresh: " << info.free_thresh << "\n";
+    write_file_atomically(yaml.string(), y.str());
+    struct RemoveYaml {
+      fs::path p;
+      ~RemoveYaml() {
+        std::error_code ec;
+        fs::remove(p, ec);
+      }
+    } remove_yaml{yaml};
+    const OccupancyGrid grid = read_ros_map(yaml.string());
+    const app::MapInfo stored = store_.commit(*name, grid, "upload");
+    ApiResponse r = json_response(201, dump({{"map", app::to_json(stored)}}));
+    r.headers.emplace_back("Location", "/api/v1/maps/" + *name);
+    return r;
+  } catch (...) {
+    store_.release(*name);
+    throw;
+  }
+}
+
+void RestApi::plan(const ApiRequest& req, const Reply& reply) {
+  const json body = parse_body(req.body, config_.json);
+  const codec::PlanRequest pr = codec::plan_request_from(codec::JsonReader(body, ""), config_.budget);
+  store_.info(pr.map);  // a 404 now, not from a worker
+  const double radius = PlanningMapParams{}.robot_radius;
+  pool_.submit_job([this, pr, radius, reply] {
+    guarded(reply, [&] {
+      const auto map = store_.planning_map(pr.map, radius);
+      RoutePlanner& planner = app::thread_planner_for(map);
+      const Route route = planner.plan(pr.start, pr.goal, pr.options);
+      const int status = app::http_status_of(route.search.status);
+      if (status != 200) {
+        return reply(error_response(status, to_string(route.search.status),
+                                    search_status_message(route.search, pr.options.search, radius)));
+      }
+      reply(json_response(200, dump(codec::plan_result_json(route, pr.options.search, radius))));
+    });
+  });
+}
+
+void RestApi::simulate(const ApiRequest& req, const Reply& reply) {
+  const json body = parse_body(req.body, config_.json);
+  const codec::SimulateRequest sr = codec::simulate_request_from(codec::JsonReader(body, ""), config_.budget);
+  store_.info(sr.map);
+  pool_.submit_job([this, sr, reply] {
+    guarded(reply, [&] {
+      const auto map = store_.planning_map(sr.map, sr.params.robot.radius);
+      Simulation sim(*map, sr.scenario, sr.params);
+      json frames = json::array();
+      do {
+        const Frame f = sim.step();
+        if (sr.frames) frames.push_back(codec::to_json(f, sr.candidates));
+      } while (!sim.done());
+      json out = {{"metrics", codec::to_json(sim.metrics())},
+                  {"path", json::array()},
+                  {"path_version", sim.path_version()}};
+      for (const Point2& q : sim.global_path()) out["path"].push_back({q.x, q.y});
+      if (sr.frames) out["frames"] = std::move(frames);
+      reply(json_response(200, dump(out)));
+    });
+  });
+}
+
+}  // namespace drift::http
