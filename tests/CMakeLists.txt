@@ -49,7 +49,14 @@ add_executable(drift_server_tests
   server/cli/cli_args_test.cpp
   server/cli/simulate_command_test.cpp
   server/cli/import_command_test.cpp
+  server/http/rest_api_test.cpp
+  server/http/ws_session_test.cpp
+  server/http/upload_test.cpp
+  server/http/codec_test.cpp
+  support/test_client.cpp
 )
+add_dependencies(drift_server_tests drift)
+target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
 target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
-gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)
 

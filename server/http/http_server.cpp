@@ -44,7 +44,7 @@ struct HttpServer::Impl {
         ctx{config, store, pool, jobs, metrics, api, connections, ws_sessions, stopping},
         ioc(static_cast<int>(config.io_threads)),
         acceptor(net::make_strand(ioc)),
-        signals(ioc, SIGINT, SIGTERM) {}
+        signals(ioc) {}
 
   void accept() {
     acceptor.async_accept(net::make_strand(ioc), [this](boost::system::error_code ec, tcp::socket socket) {
@@ -74,7 +74,7 @@ struct HttpServer::Impl {
   std::vector<std::thread> threads;
   std::mutex mutex;
   std::condition_variable stopped_cv;
-  bool started = false, stopped = false;
+  bool started = false, stopped = false, signalled = false;
   std::uint16_t port = 0;
 };
 
@@ -101,9 +101,6 @@ void HttpServer::start() {
   }
   s.port = s.acceptor.local_endpoint().port();
   s.accept();
-  s.signals.async_wait([this](boost::system::error_code e, int) {
-    if (!e) std::thread([this] { shutdown(); }).detach();
-  });
   for (std::size_t i = 0; i < s.config.io_threads; ++i) s.threads.emplace_back([&s] { s.ioc.run(); });
   s.started = true;
 }
@@ -111,15 +108,33 @@ void HttpServer::start() {
 std::uint16_t HttpServer::port() const { return impl_->port; }
 
 void HttpServer::run_until_signal() {
-  std::unique_lock lock(impl_->mutex);
-  impl_->stopped_cv.wait(lock, [&] { return impl_->stopped; });
+  Impl& s = *impl_;
+  // Only `drift serve` listens for signals; a server inside a test leaves them alone.
+  s.signals.add(SIGINT);
+  s.signals.add(SIGTERM);
+  s.signals.async_wait([&s](boost::system::error_code e, int) {
+    if (e) return;
+    std::lock_guard lock(s.mutex);
+    s.signalled = true;
+    s.stopped_cv.notify_all();
+  });
+  {
+    std::unique_lock lock(s.mutex);
+    s.stopped_cv.wait(lock, [&] { return s.signalled || s.stopped; });
+  }
+  shutdown();
 }
 
 void HttpServer::shutdown() {
   Impl& s = *impl_;
   {
-    std::lock_guard lock(s.mutex);
-    if (!s.started || s.stopped || s.stopping.exchange(true)) return;
+    std::unique_lock lock(s.mutex);
+    if (!s.started || s.stopped) return;
+    if (s.stopping.exchange(true)) {
+      // Another thread is shutting down: wait for it to finish.
+      s.stopped_cv.wait(lock, [&] { return s.stopped; });
+      return;
+    }
   }
   // No new connections; every live one finishes what it does and closes.
   net::post(s.acceptor.get_executor(), [&s] {
@@ -133,7 +148,6 @@ void HttpServer::shutdown() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!s.connections.live().empty() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    for (const auto& c : s.connections.live()) c->shutdown();
   }
   s.pool.join();
   s.ioc.stop();

@@ -82,6 +82,12 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
         ec == net::error::connection_reset || ec == net::error::eof) {
       return close();
     }
+    if (ec == bhttp::error::body_limit) {
+      // The header declared a body larger than anything this server takes.
+      method_ = "?";
+      path_ = "?";
+      return respond(error_response(413, "too_large", "the declared body is over the server's limit"), true);
+    }
     if (ec) {
       method_ = "?";
       path_ = "?";

@@ -15,7 +15,9 @@ int hex(char c) {
   return -1;
 }
 
-std::string decode(std::string_view s, bool plus_is_space) {
+// Query values may hold line breaks and tabs (a YAML text); paths and names may not.
+std::string decode(std::string_view s, bool query_value) {
+  const bool plus_is_space = query_value;
   std::string out;
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -29,7 +31,10 @@ std::string decode(std::string_view s, bool plus_is_space) {
     } else if (c == '+' && plus_is_space) {
       c = ' ';
     }
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) bad("control characters are not allowed");
+    const bool whitespace = c == '\n' || c == '\r' || c == '\t';
+    if ((static_cast<unsigned char>(c) < 0x20 && !(query_value && whitespace)) || c == 0x7f) {
+      bad("control characters are not allowed");
+    }
     out.push_back(c);
   }
   return out;
@@ -64,7 +69,7 @@ HttpTarget parse_target(std::string_view target, std::size_t max_length) {
       const std::string_view pair = rest.substr(0, amp);
       if (!pair.empty()) {
         const auto eq = pair.find('=');
-        const std::string key = decode(pair.substr(0, eq), true);
+        const std::string key = decode(pair.substr(0, eq), false);
         const std::string value = eq == std::string_view::npos ? "" : decode(pair.substr(eq + 1), true);
         if (key.empty()) bad("empty query parameter name");
         if (!t.query.emplace(key, value).second) bad("query parameter '" + key.substr(0, 64) + "' given twice");

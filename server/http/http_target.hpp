@@ -1,7 +1,8 @@
 #pragma once
 // The request target ("/api/v1/maps/demo?format=binary") split into a decoded path and
 // query parameters. Strict: a bad percent escape, a control or NUL byte, a path that does
-// not start with '/', or a repeated parameter is an ApiError(400).
+// not start with '/', or a repeated parameter is an ApiError(400). Query values alone may
+// hold tabs and line breaks.
 #include <map>
 #include <optional>
 #include <string>

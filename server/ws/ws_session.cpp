@@ -4,6 +4,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
+#include <atomic>
 #include <chrono>
 #include <nlohmann/json.hpp>
 
@@ -40,6 +41,7 @@ json points_json(std::span<const Point2> pts) {
 // A simulation a session drives: the worker that steps it holds the mutex.
 struct SimRun {
   std::mutex m;
+  std::atomic<bool> cancelled{false};
   std::shared_ptr<const PlanningMap> map;
   std::unique_ptr<Simulation> sim;
   bool candidates = false;
@@ -67,9 +69,13 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
 
   void shutdown() override {
     net::post(ws_.get_executor(), [self = shared_from_this()] {
-      if (self->closed_) return;
+      if (self->closed_ || self->shutting_down_) return;
+      self->shutting_down_ = true;
       self->stop_jobs();
       self->ws_.async_close(websocket::close_code::going_away, [self](beast::error_code) { self->on_closed(); });
+      // A client that does not answer the close gets a second, then the socket goes.
+      self->timer_.expires_after(std::chrono::seconds(1));
+      self->timer_.async_wait([self](beast::error_code) { self->on_closed(); });
     });
   }
 
@@ -161,6 +167,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
 
   void stop_jobs() {
     if (cancel_) cancel_->cancel();
+    if (sim_) sim_->cancelled = true;
     timer_.cancel();
     sim_.reset();
     job_ = Job::None;
@@ -211,6 +218,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         need_sim();
         if (paused_) {
           paused_ = false;
+          pending_steps_ = 0;
           next_due_ = Clock::now();
           tick();
         }
@@ -218,7 +226,11 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
       case CommandType::Step:
         need_sim();
         if (!paused_) throw app::ApiError(409, "conflict", "step works while paused");
-        if (sim_ready_ && !step_in_flight_) do_step();
+        ++pending_steps_;  // steps asked for while one runs are run after it
+        if (sim_ready_ && !step_in_flight_) {
+          --pending_steps_;
+          do_step();
+        }
         return ack(c);
       case CommandType::SetSpeed:
         speed_ = c.speed;
@@ -238,7 +250,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         if (job_ == Job::Simulate) {
           auto run = sim_;
           stop_jobs();
-          if (run && run->sim) {
+          if (!sim_ready_) {
+            push({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"}});
+          } else if (run) {
             ctx_.pool.submit_task([self = shared_from_this(), run] {
               std::lock_guard lock(run->m);
               self->push({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"},
@@ -355,6 +369,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         run->map = map;
         run->sim = std::make_unique<Simulation>(*map, sr.scenario, sr.params);
         run->path_version = run->sim->path_version();
+        if (run->cancelled) return;  // the client cancelled while it was set up
         json m = {{"type", "simulation"},
                   {"map", sr.map},
                   {"dt", sr.params.robot.dt},
@@ -381,6 +396,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     sim_ = run;
     sim_ready_ = false;
     paused_ = false;
+    pending_steps_ = 0;
     step_in_flight_ = false;
     speed_ = c.speed;
     period_s_ = c.simulate.params.robot.dt;
@@ -445,6 +461,13 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
       job_ = Job::None;
       return;
     }
+    if (paused_) {
+      if (pending_steps_ > 0) {
+        --pending_steps_;
+        do_step();
+      }
+      return;
+    }
     // Frames keep to an absolute schedule; after a long step (a replan) it starts afresh
     // instead of rushing to catch up.
     const Clock::time_point now = Clock::now();
@@ -499,11 +522,12 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   OutgoingQueue queue_;
   net::steady_timer timer_;
   std::string writing_;
-  bool accepted_ = false, closed_ = false, closed_by_us_ = false;
+  bool accepted_ = false, closed_ = false, closed_by_us_ = false, shutting_down_ = false;
   Job job_ = Job::None;
   std::shared_ptr<CancelToken> cancel_;
   std::shared_ptr<SimRun> sim_;
   bool sim_ready_ = false, paused_ = false, step_in_flight_ = false;
+  int pending_steps_ = 0;
   double speed_ = 1.0, period_s_ = 0.1;
   Clock::time_point next_due_;
 };

@@ -1,0 +1,284 @@
+// The REST routes over loopback with a real client: happy paths and errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/core/engine_error.hpp"
+#include "server/cli/commands.hpp"
+#include "server/http/rest_api.hpp"
+#include "tests/server/http/test_server.hpp"
+#include "tests/support/test_client.hpp"
+
+namespace drift::test {
+namespace {
+
+using nlohmann::json;
+
+const json kDemoPlan = {{"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}};
+
+TEST(RestApi, HealthAndMaps) {
+  TestServer s;
+  const HttpReply h = http_get(s.port(), "/api/v1/health");
+  ASSERT_EQ(h.status, 200);
+  EXPECT_EQ(h.json()["status"], "ok");
+  EXPECT_EQ(h.json()["maps"], 3);
+
+  const json maps = http_get(s.port(), "/api/v1/maps").json()["maps"];
+  ASSERT_EQ(maps.size(), 3u);
+  EXPECT_EQ(maps[0]["id"], "demo");
+  EXPECT_EQ(maps[0]["width"], 800);
+  EXPECT_EQ(maps[0]["height"], 500);
+  EXPECT_EQ(maps[0]["source"], "bundled");
+  EXPECT_TRUE(maps[0]["read_only"].get<bool>());
+
+  const HttpReply m = http_get(s.port(), "/api/v1/maps/mine_b");
+  ASSERT_EQ(m.status, 200);
+  EXPECT_DOUBLE_EQ(m.json()["resolution"].get<double>(), 0.1);
+  EXPECT_EQ(m.json()["width"], 2000);
+
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/nope").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/nope").json()["error"]["code"], "not_found");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/..%2F..%2Fetc").status, 404);  // no such route
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/%2E%2E").status, 400);          // not a map id
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/" + std::string(100, 'a')).status, 400);
+  EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/demo").status, 403);  // bundled
+}
+
+TEST(RestApi, ImageAndGrid) {
+  TestServer s;
+  const HttpReply png = http_get(s.port(), "/api/v1/maps/demo/image");
+  ASSERT_EQ(png.status, 200);
+  EXPECT_EQ(png.header("Content-Type"), "image/png");
+  EXPECT_EQ(png.body.substr(1, 3), "PNG");
+
+  const HttpReply yaml = http_get(s.port(), "/api/v1/maps/demo/grid");
+  ASSERT_EQ(yaml.status, 200);
+  EXPECT_NE(yaml.body.find("resolution: 0.1"), std::string::npos);
+  EXPECT_NE(yaml.body.find("image: demo.png"), std::string::npos);
+
+  const HttpReply bin = http_get(s.port(), "/api/v1/maps/demo/grid?format=binary");
+  ASSERT_EQ(bin.status, 200);
+  ASSERT_EQ(bin.body.size(), 40u + 800u * 500u);
+  EXPECT_EQ(bin.body.substr(0, 4), "DGRD");
+  std::size_t free_cells = 0;
+  for (std::size_t i = 40; i < bin.body.size(); ++i) free_cells += bin.body[i] == 0;
+  EXPECT_EQ(free_cells, http_get(s.port(), "/api/v1/maps/demo").json()["cells"]["free"].get<std::size_t>());
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/demo/grid?format=jpeg").status, 400);
+}
+
+TEST(RestApi, PlanMatchesTheCli) {
+  TestServer s;
+  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", kDemoPlan);
+  ASSERT_EQ(r.status, 200) << r.body;
+  std::ostringstream out, err;
+  ASSERT_EQ(cli::run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5"},
+                          out, err),
+            0);
+  const json cli = json::parse(out.str());
+  const json rest = r.json();
+  EXPECT_EQ(rest["path"], cli["path"]);
+  EXPECT_EQ(rest["smoothed_path"], cli["smoothed_path"]);
+  EXPECT_EQ(rest["metrics"], cli["metrics"]);
+  EXPECT_EQ(rest["counters"]["opened"], cli["counters"]["opened"]);
+  EXPECT_EQ(rest["options"], cli["options"]);
+
+  // Options travel: classic octile without smoothing.
+  json classic = kDemoPlan;
+  classic["options"] = {{"heuristic", "octile"}, {"width_term", "off"}, {"corner_rule", false}, {"smoothing", "off"}};
+  std::ostringstream out2, err2;
+  ASSERT_EQ(cli::run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5",
+                           "--heuristic", "octile", "--width-term", "off", "--corner-rule", "off", "--smooth", "off"},
+                          out2, err2),
+            0);
+  const json rc = http_post_json(s.port(), "/api/v1/plan", classic).json();
+  EXPECT_EQ(rc["path"], json::parse(out2.str())["path"]);
+  EXPECT_FALSE(rc.contains("smoothed_path"));
+}
+
+TEST(RestApi, PlanErrors) {
+  TestServer s;
+  auto code = [&](const HttpReply& r) { return r.json()["error"]["code"].get<std::string>(); };
+  const HttpReply malformed = http_request(s.port(), "POST", "/api/v1/plan", "{\"map\": \"demo\",");
+  EXPECT_EQ(malformed.status, 400);
+  EXPECT_EQ(code(malformed), "invalid_format");
+
+  json h = kDemoPlan;
+  h["options"] = {{"heuristic", "dijkstra"}};
+  const HttpReply bad_h = http_post_json(s.port(), "/api/v1/plan", h);
+  EXPECT_EQ(bad_h.status, 400);
+  EXPECT_NE(bad_h.body.find("options.heuristic"), std::string::npos);
+
+  json wall = kDemoPlan;
+  wall["start"] = {0.05, 0.05};
+  const HttpReply in_wall = http_post_json(s.port(), "/api/v1/plan", wall);
+  EXPECT_EQ(in_wall.status, 400);
+  EXPECT_EQ(code(in_wall), "start_blocked");
+
+  json outside = kDemoPlan;
+  outside["goal"] = {500, 500};
+  EXPECT_EQ(code(http_post_json(s.port(), "/api/v1/plan", outside)), "goal_outside_map");
+
+  json budget = kDemoPlan;
+  budget["options"] = {{"max_expansions", 10}};
+  const HttpReply limited = http_post_json(s.port(), "/api/v1/plan", budget);
+  EXPECT_EQ(limited.status, 422);
+  EXPECT_EQ(code(limited), "limit_reached");
+  budget["options"] = {{"max_expansions", 1LL << 40}};  // more than the server allows
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", budget).status, 400);
+
+  json extra = kDemoPlan;
+  extra["colour"] = "red";
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", extra).status, 400);
+  json nan = kDemoPlan;
+  EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/plan", R"({"map":"demo","start":[NaN,1],"goal":[1,1]})").status, 400);
+  nan["start"] = {1e300, 1};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", nan).status, 400);
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", json::array({1, 2})).status, 400);
+
+  // Too large and too deep.
+  const HttpReply big = http_request(s.port(), "POST", "/api/v1/plan", std::string(3 << 20, ' '));
+  EXPECT_EQ(big.status, 413);
+  EXPECT_EQ(code(big), "too_large");
+  const HttpReply deep = http_request(s.port(), "POST", "/api/v1/plan", std::string(100, '[') + std::string(100, ']'));
+  EXPECT_EQ(deep.status, 413);
+
+  EXPECT_EQ(http_get(s.port(), "/api/v1/plan").status, 405);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/plan").header("Allow"), "POST");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/nothing").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);  // still serving
+}
+
+TEST(RestApi, NoPathIs422) {
+  TestServer s;
+  // Upload a map of two rooms with a wall between them.
+  std::string pgm = "P5\n40 20\n255\n";
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 40; ++x) pgm.push_back(static_cast<char>(x == 20 || x == 0 || y == 0 || x == 39 || y == 19 ? 0 : 254));
+  }
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=two_rooms&format=pgm&resolution=0.5", pgm,
+                                    {{"Content-Type", "application/octet-stream"}});
+  ASSERT_EQ(up.status, 201) << up.body;
+  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", {{"map", "two_rooms"}, {"start", {4, 5}}, {"goal", {16, 5}}});
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.json()["error"]["code"], "no_path");
+}
+
+TEST(RestApi, Simulate) {
+  TestServer s;
+  json body = {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}, {"frames", true}};
+  const HttpReply r = http_post_json(s.port(), "/api/v1/simulate", body);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = r.json();
+  EXPECT_EQ(j["metrics"]["status"], "reached");
+  // One frame a step, and the first frame is the start (step 0).
+  EXPECT_EQ(j["frames"].size(), j["metrics"]["steps"].get<std::size_t>() + 1);
+  EXPECT_EQ(j["frames"].back()["status"], "reached");
+  body["obstacles"] = {{"static", {{{"circle", {20, 11.5}}, {"radius", -1}}}}};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", body).status, 400);
+  body.erase("obstacles");
+  body["options"] = {{"mode", "fuzzy"}};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", body).status, 400);
+  body["options"] = {{"max_time", 100000}};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", body).status, 400);
+}
+
+TEST(RestApi, OpenApiListsEveryRouteAndEveryDocumentedRouteAnswers) {
+  TestServer s;
+  const HttpReply doc = http_get(s.port(), "/api/v1/openapi.json");
+  ASSERT_EQ(doc.status, 200);
+  const json paths = doc.json()["paths"];
+  for (const http::RouteSpec& r : http::api_routes()) {
+    std::string method = r.method;
+    for (char& c : method) c = static_cast<char>(std::tolower(c));
+    EXPECT_TRUE(paths.contains(r.pattern) && paths[r.pattern].contains(method)) << r.method << " " << r.pattern;
+  }
+  std::size_t documented = 0;
+  for (const auto& [path, methods] : paths.items()) {
+    for (const auto& [method, op] : methods.items()) {
+      ++documented;
+      std::string target = path;
+      const auto brace = target.find("{id}");
+      if (brace != std::string::npos) target.replace(brace, 4, path.find("/jobs/") != std::string::npos ? "job-999" : "nope");
+      std::string upper = method;
+      for (char& c : upper) c = static_cast<char>(std::toupper(c));
+      const HttpReply r = http_request(s.port(), upper, target, upper == "POST" ? "{}" : "");
+      // Answered by its route: never the router's "no route" or "method not allowed".
+      EXPECT_NE(r.status, 405) << upper << " " << target;
+      EXPECT_EQ(r.body.find("no route"), std::string::npos) << upper << " " << target << ": " << r.body;
+      EXPECT_TRUE(op["responses"].contains(std::to_string(r.status)) || r.status == 400)
+          << upper << " " << target << " answered " << r.status;
+    }
+  }
+  EXPECT_EQ(documented, http::api_routes().size());
+}
+
+TEST(RestApi, TokenGuardsTheApi) {
+  TestServer s([](app::ServeConfig& c) { c.token = "correct-horse-battery"; });
+  const HttpReply none = http_get(s.port(), "/api/v1/health");
+  EXPECT_EQ(none.status, 401);
+  EXPECT_EQ(none.json()["error"]["code"], "unauthorized");
+  EXPECT_EQ(none.header("WWW-Authenticate"), "Bearer");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health", {{"Authorization", "Bearer wrong-horse-battery"}}).status, 401);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health", {{"Authorization", "Bearer correct-horse-battery"}}).status, 200);
+  EXPECT_EQ(http_get(s.port(), "/metrics").status, 401);
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", kDemoPlan).status, 401);
+  // The page itself loads, so it can ask for the token.
+  EXPECT_EQ(http_get(s.port(), "/").status, 200);
+  EXPECT_THROW(WsClient(s.port()), std::exception);
+  EXPECT_NO_THROW(WsClient(s.port(), "/api/v1/ws?token=correct-horse-battery"));
+}
+
+TEST(RestApi, RefusesAnOpenBindWithoutAToken) {
+  app::ServeConfig c;
+  c.host = "0.0.0.0";
+  EXPECT_THROW(http::HttpServer{c}, EngineError);
+  try {
+    http::HttpServer server(c);
+  } catch (const EngineError& e) {
+    EXPECT_NE(std::string(e.what()).find("token"), std::string::npos);
+  }
+}
+
+TEST(RestApi, StaticFiles) {
+  TestServer s;
+  const HttpReply index = http_get(s.port(), "/");
+  ASSERT_EQ(index.status, 200);
+  EXPECT_EQ(index.header("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_EQ(index.header("Cache-Control"), "no-cache");
+  const HttpReply js = http_get(s.port(), "/js/app.js");
+  EXPECT_EQ(js.header("Content-Type"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(http_get(s.port(), "/js/app.js", {{"If-None-Match", js.header("ETag")}}).status, 304);
+  EXPECT_EQ(http_get(s.port(), "/../secret.txt").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/%2e%2e/secret.txt").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/js/%2e%2e/%2e%2e/secret.txt").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/.hidden").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/nothing.html").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/%zz").status, 400);
+  EXPECT_EQ(http_request(s.port(), "POST", "/index.html", "x").status, 405);
+}
+
+TEST(RestApi, MetricsCountRequestsByRoute) {
+  TestServer s;
+  http_get(s.port(), "/api/v1/maps/demo");
+  http_get(s.port(), "/api/v1/maps/nope");
+  const HttpReply m = http_get(s.port(), "/metrics");
+  ASSERT_EQ(m.status, 200);
+  EXPECT_NE(m.body.find("drift_http_requests_total{route=\"/api/v1/maps/{id}\",method=\"GET\",status=\"200\"} 1"),
+            std::string::npos)
+      << m.body;
+  EXPECT_NE(m.body.find("status=\"404\"} 1"), std::string::npos);
+  EXPECT_NE(m.body.find("drift_http_request_duration_seconds_bucket{route=\"/api/v1/maps/{id}\",le=\"+Inf\"} 2"),
+            std::string::npos);
+  EXPECT_NE(m.body.find("drift_ws_sessions 0"), std::string::npos);
+}
+
+TEST(RestApi, MalformedHttpIsAnsweredAndTheServerGoesOn) {
+  TestServer s;
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health", {{"X-Big", std::string(20000, 'a')}}).status, 431);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps?name=a&name=b").status, 400);  // repeated parameter
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);
+}
+
+}  // namespace
+}  // namespace drift::test

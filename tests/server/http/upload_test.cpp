@@ -1,0 +1,234 @@
+// Uploads: ROS maps and point clouds into the store, import jobs, restarts, and crashes in
+// the middle (a real `drift serve` process killed with SIGKILL).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/core/file_io.hpp"
+#include "tests/server/http/test_server.hpp"
+#include "tests/support/test_client.hpp"
+
+namespace drift::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const Headers kBinary = {{"Content-Type", "application/octet-stream"}};
+
+std::string demo_png() { return read_file(std::string(DRIFT_MAPS_DIR) + "/demo.png", 1 << 24); }
+std::string demo_cloud() { return read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26); }
+
+json wait_for_job(std::uint16_t port, const std::string& id, std::vector<double>* progress = nullptr) {
+  for (int i = 0; i < 1200; ++i) {
+    const json j = http_get(port, "/api/v1/jobs/" + id).json();
+    if (progress) progress->push_back(j["progress"].get<double>());
+    const std::string state = j["state"];
+    if (state != "queued" && state != "running") return j;
+    std::this_thread::sleep_for(100ms);
+  }
+  return {};
+}
+
+TEST(Upload, RosMapBecomesAMapThatPlansAndSurvivesARestart) {
+  const fs::path data = fresh_dir("upload_data");
+  {
+    TestServer s({}, data);
+    const std::string yaml = "image: whatever.png\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                             "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    std::string escaped;
+    for (char c : yaml) {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(c));
+      escaped += buf;
+    }
+    const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=copy&format=png&yaml=" + escaped, demo_png(), kBinary);
+    ASSERT_EQ(up.status, 201) << up.body;
+    EXPECT_EQ(up.json()["map"]["width"], 800);
+    EXPECT_EQ(up.json()["map"]["source"], "upload");
+    EXPECT_EQ(up.header("Location"), "/api/v1/maps/copy");
+    // The same name again, a bundled name, and a bad one.
+    EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps?name=copy&format=png&resolution=0.1", demo_png(), kBinary).status, 409);
+    EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps?name=demo&format=png&resolution=0.1", demo_png(), kBinary).status, 409);
+    EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps?name=..%2Fx&format=png&resolution=0.1", demo_png(), kBinary).status, 400);
+    EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps?name=x&format=gif&resolution=0.1", demo_png(), kBinary).status, 400);
+    EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps?name=x&format=png", demo_png(), kBinary).status, 400);
+    const HttpReply corrupt = http_request(s.port(), "POST", "/api/v1/maps?name=broken&format=png&resolution=0.1",
+                                           "not a png at all", kBinary);
+    EXPECT_EQ(corrupt.status, 400) << corrupt.body;
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/broken").status, 404);
+    const HttpReply plan = http_post_json(s.port(), "/api/v1/plan", {{"map", "copy"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}});
+    EXPECT_EQ(plan.status, 200);
+  }
+  {
+    TestServer s({}, data);  // a restart on the same data dir
+    const HttpReply m = http_get(s.port(), "/api/v1/maps/copy");
+    ASSERT_EQ(m.status, 200);
+    EXPECT_EQ(m.json()["source"], "upload");
+    EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/copy").status, 200);
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/copy").status, 404);
+  }
+  {
+    TestServer s({}, data);
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/copy").status, 404);
+    EXPECT_TRUE(fs::is_empty(data / "maps"));
+    EXPECT_TRUE(fs::is_empty(data / "incoming"));
+  }
+  fs::remove_all(data);
+}
+
+TEST(Upload, CloudImportJobReachesDoneAndTheMapPlans) {
+  TestServer s;
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
+  ASSERT_EQ(up.status, 202) << up.body;
+  const std::string job = up.json()["job"]["id"];
+  std::vector<double> progress;
+  const json done = wait_for_job(s.port(), job, &progress);
+  ASSERT_EQ(done["state"], "done") << done;
+  EXPECT_DOUBLE_EQ(done["progress"].get<double>(), 1.0);
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_EQ(done["result"]["map"]["source"], "cloud");
+  EXPECT_GT(done["result"]["report"]["free_cells"].get<long>(), 10000);
+  const HttpReply plan = http_post_json(s.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}});
+  EXPECT_EQ(plan.status, 200) << plan.body;
+  EXPECT_EQ(http_get(s.port(), "/api/v1/jobs/job-999").status, 404);
+}
+
+TEST(Upload, CorruptCloudFailsItsJobAndLeavesNoMap) {
+  TestServer s;
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=junk&format=pcd",
+                                    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y\nSIZE 4\nbroken", kBinary);
+  ASSERT_EQ(up.status, 202) << up.body;
+  const json done = wait_for_job(s.port(), up.json()["job"]["id"]);
+  EXPECT_EQ(done["state"], "failed");
+  EXPECT_EQ(done["error"]["code"], "invalid_format") << done;
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/junk").status, 404);
+  // The name is free again.
+  const HttpReply again = http_request(s.port(), "POST", "/api/v1/maps?name=junk&format=png&resolution=0.1", demo_png(), kBinary);
+  EXPECT_EQ(again.status, 201);
+}
+
+TEST(Upload, CancelledImportLeavesNoMap) {
+  TestServer s([](app::ServeConfig& c) { c.workers = 1; });
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=cancelled&format=pcd", demo_cloud(), kBinary);
+  ASSERT_EQ(up.status, 202);
+  const std::string job = up.json()["job"]["id"];
+  EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/jobs/" + job).status, 200);
+  const json done = wait_for_job(s.port(), job);
+  EXPECT_TRUE(done["state"] == "cancelled" || done["state"] == "done") << done;
+  if (done["state"] == "cancelled") {
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/cancelled").status, 404);
+  }
+}
+
+TEST(Upload, TooLargeIsRefused) {
+  TestServer s([](app::ServeConfig& c) { c.max_upload_bytes = 1 << 20; });
+  const HttpReply r = http_request(s.port(), "POST", "/api/v1/maps?name=big&format=pcd", std::string(2 << 20, 'x'), kBinary);
+  EXPECT_EQ(r.status, 413);
+  EXPECT_EQ(r.json()["error"]["code"], "too_large");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);
+}
+
+// --- a real process, killed -------------------------------------------------------------
+
+class ServerProcess {
+ public:
+  explicit ServerProcess(const fs::path& data) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("pipe");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], 2);
+      ::close(fds[0]);
+      ::execl(DRIFT_BINARY, DRIFT_BINARY, "serve", "--port", "0", "--data-dir", data.c_str(), "--maps-dir", DRIFT_MAPS_DIR,
+              "--quiet", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    // "drift serve: listening on http://127.0.0.1:PORT/ ..."
+    std::string line;
+    char c;
+    while (::read(fds[0], &c, 1) == 1 && c != '\n') line.push_back(c);
+    ::close(fds[0]);
+    const auto at = line.find("127.0.0.1:");
+    if (at == std::string::npos) throw std::runtime_error("server did not start: " + line);
+    port_ = static_cast<std::uint16_t>(std::stoi(line.substr(at + 10)));
+  }
+  ~ServerProcess() { kill(SIGKILL); }
+  std::uint16_t port() const { return port_; }
+  void kill(int sig) {
+    if (pid_ <= 0) return;
+    ::kill(pid_, sig);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::uint16_t port_ = 0;
+};
+
+TEST(CrashSafety, KilledDuringAnUploadAndAnImportLeavesEveryEarlierMapAndNoPartialOne) {
+  const fs::path data = fresh_dir("crash_data");
+  {
+    ServerProcess p(data);
+    ASSERT_EQ(http_request(p.port(), "POST", "/api/v1/maps?name=earlier&format=png&resolution=0.1", demo_png(), kBinary).status, 201);
+    // Half an upload: the headers promise 8 MB, 1 MB arrives, then the server dies.
+    boost::asio::io_context ioc;
+    boost::asio::ip::tcp::socket sock(ioc);
+    sock.connect({boost::asio::ip::make_address("127.0.0.1"), p.port()});
+    const std::string head = "POST /api/v1/maps?name=partial&format=pcd HTTP/1.1\r\nHost: x\r\nContent-Length: 8388608\r\n\r\n";
+    boost::asio::write(sock, boost::asio::buffer(head));
+    boost::asio::write(sock, boost::asio::buffer(std::string(1 << 20, 'x')));
+    // And an import under way.
+    const HttpReply up = http_request(p.port(), "POST", "/api/v1/maps?name=importing&format=pcd", demo_cloud(), kBinary);
+    ASSERT_EQ(up.status, 202);
+    std::this_thread::sleep_for(300ms);
+    p.kill(SIGKILL);
+  }
+  {
+    ServerProcess p(data);
+    const json maps = http_get(p.port(), "/api/v1/maps").json()["maps"];
+    std::vector<std::string> ids;
+    for (const json& m : maps) ids.push_back(m["id"]);
+    EXPECT_NE(std::find(ids.begin(), ids.end(), "earlier"), ids.end());
+    EXPECT_EQ(std::find(ids.begin(), ids.end(), "partial"), ids.end());
+    // The import may have finished before the kill; if it did not, nothing of it shows.
+    const HttpReply earlier = http_post_json(p.port(), "/api/v1/plan", {{"map", "earlier"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}});
+    EXPECT_EQ(earlier.status, 200);
+    EXPECT_TRUE(fs::is_empty(data / "incoming"));
+    for (const auto& e : fs::directory_iterator(data / "maps")) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+  }
+  fs::remove_all(data);
+}
+
+TEST(GracefulShutdown, StopsWithSessionsOpenAndARequestInFlight) {
+  auto s = std::make_unique<TestServer>();
+  WsClient ws(s->port());
+  ws.read();
+  ws.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 1}});
+  std::thread plan([port = s->port()] {
+    http_post_json(port, "/api/v1/plan", {{"map", "mine_b"}, {"start", {5, 15}}, {"goal", {190, 100}}});
+  });
+  std::this_thread::sleep_for(200ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  s->stop();
+  plan.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 15s);  // bounded, not hanging
+}
+
+}  // namespace
+}  // namespace drift::test

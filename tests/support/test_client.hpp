@@ -1,0 +1,70 @@
+#pragma once
+// A small blocking HTTP and WebSocket client over loopback (Boost.Beast) for the server
+// tests. Every read has a deadline, so a misbehaving server fails a test instead of
+// hanging it.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace drift::test {
+
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+struct HttpReply {
+  int status = 0;
+  std::string body;
+  Headers headers;
+  std::string header(const std::string& name) const;
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+HttpReply http_request(std::uint16_t port, const std::string& method, const std::string& target,
+                       const std::string& body = "", const Headers& headers = {});
+HttpReply http_get(std::uint16_t port, const std::string& target, const Headers& headers = {});
+HttpReply http_post_json(std::uint16_t port, const std::string& target, const nlohmann::json& body,
+                         const Headers& headers = {});
+
+struct WsMessage {
+  bool binary = false;
+  std::string data;
+  nlohmann::json json() const { return nlohmann::json::parse(data); }
+  std::string type() const;  // the "type" of a text message; "binary" for binary ones
+};
+
+class WsClient {
+ public:
+  // receive_buffer > 0 shrinks the socket's receive buffer (a slow client's backlog shows sooner).
+  WsClient(std::uint16_t port, const std::string& target = "/api/v1/ws", const Headers& headers = {},
+           int receive_buffer = 0);
+  ~WsClient();
+  void send(const nlohmann::json& message);
+  void send_raw(const std::string& text, bool binary = false);
+  // Throws std::runtime_error when nothing arrives in time or the socket closed.
+  WsMessage read(std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  // Reads until a text message of this type; the others are handed to `seen`.
+  template <class Fn>
+  WsMessage read_until(const std::string& type, Fn seen, std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      WsMessage m = read(left.count() > 0 ? left : std::chrono::milliseconds(1));
+      if (!m.binary && m.type() == type) return m;
+      seen(m);
+    }
+  }
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Resident memory of this process [bytes], from /proc/self/status.
+std::size_t resident_bytes();
+
+}  // namespace drift::test
