@@ -23,6 +23,9 @@ add_compile_options(-Wall -Wextra)
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 reports false -Wmaybe-uninitialized inside Boost.Beast's parser once the
+  # sanitizers change its inlining (boost::optional in basic_parser::content_length).
+  add_compile_options(-Wno-maybe-uninitialized)
   # Under ASan Eigen switches to its own aligned allocator, while the (uninstrumented) PCL
   # libraries use plain malloc: a cloud allocated inside PCL and freed here would not match.
   # glibc's malloc is 16-byte aligned on x86-64, which is what both need.

@@ -11,3 +11,8 @@ target_link_libraries(drift_dwa_bench PRIVATE drift_test_support benchmark::benc
 
 add_executable(drift_import_bench import_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::benchmark)
+
+# A load client for a running `drift serve` (REST latency and overhead, WebSocket frame timing).
+add_executable(drift_load load_client.cpp)
+target_link_libraries(drift_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(drift_load SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})

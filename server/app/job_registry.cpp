@@ -54,7 +54,10 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
     pool_.submit_job([this, job, cloud, params] {
       {
         std::lock_guard lock(mutex_);
-        if (job->state == "queued") job->state = "running";
+        if (job->state == "queued") {
+          job->state = "running";
+          job->stage = "starting";
+        }
       }
       JobProgress progress(mutex_, job->stage, job->progress);
       json result, error;

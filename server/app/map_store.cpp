@@ -161,6 +161,10 @@ std::shared_ptr<const PlanningMap> MapStore::planning_map(const std::string& id,
   return map;
 }
 
+std::shared_ptr<const PlanningMap> MapStore::default_planning_map(const std::string& id) {
+  return planning_map(id, PlanningMapParams{}.robot_radius);
+}
+
 void MapStore::reserve(const std::string& id) {
   std::lock_guard lock(mutex_);
   if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map name must be 1-64 letters, digits, '_' or '-'");

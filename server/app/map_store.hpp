@@ -43,7 +43,9 @@ class MapStore {
   std::vector<MapInfo> list() const;
   // These throw ApiError: 400 for a bad id, 404 for an unknown one.
   MapInfo info(const std::string& id) const;
-  OccupancyGrid grid(const std::string& id) const;
+  OccupancyGrid grid(const std::string& id) const;  // read from disk
+  // The grid as loaded, from the cached planning map (built on first use).
+  std::shared_ptr<const PlanningMap> default_planning_map(const std::string& id);
   std::shared_ptr<const PlanningMap> planning_map(const std::string& id, double robot_radius);
 
   // Reserves a new id (409 when taken or being written) until commit or release.

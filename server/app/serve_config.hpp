@@ -17,7 +17,7 @@ struct ServeConfig {
   std::string web_dir = "web";
   std::size_t io_threads = 2;
   std::size_t workers = 2;            // engine threads
-  std::size_t max_jobs = 16;          // plans, whole simulations and imports queued or running
+  std::size_t max_jobs = 64;          // plans, simulation set-ups and imports waiting for a worker
   std::size_t max_sessions = 128;     // WebSocket sessions at once
   std::uint64_t max_upload_bytes = 512ull << 20;
   codec::JsonLimits json;             // request bodies and WebSocket messages

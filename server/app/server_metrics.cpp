@@ -43,8 +43,8 @@ std::string ServerMetrics::render(const Gauges& g) const {
   auto counter = [&](const char* name, const char* help, std::uint64_t v) {
     out << "# HELP " << name << " " << help << "\n# TYPE " << name << " counter\n" << name << " " << v << "\n";
   };
-  gauge("drift_jobs_in_flight", "Engine jobs queued or running on the worker pool.", static_cast<double>(g.jobs_in_flight));
-  gauge("drift_jobs_limit", "Engine jobs admitted at once.", static_cast<double>(g.jobs_limit));
+  gauge("drift_jobs_waiting", "Engine jobs waiting for a worker thread.", static_cast<double>(g.jobs_waiting));
+  gauge("drift_jobs_limit", "Engine jobs that may wait at once.", static_cast<double>(g.jobs_limit));
   gauge("drift_import_jobs_running", "Cloud imports queued or running.", static_cast<double>(g.import_jobs));
   gauge("drift_ws_sessions", "Open WebSocket sessions.", static_cast<double>(g.sessions));
   gauge("drift_maps", "Maps in the store.", static_cast<double>(g.maps));

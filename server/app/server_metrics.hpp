@@ -21,7 +21,7 @@ class ServerMetrics {
   void session_opened() { sessions_total_++; }
 
   struct Gauges {
-    std::size_t jobs_in_flight = 0, jobs_limit = 0, import_jobs = 0, sessions = 0, maps = 0;
+    std::size_t jobs_waiting = 0, jobs_limit = 0, import_jobs = 0, sessions = 0, maps = 0;
   };
   std::string render(const Gauges& g) const;
 

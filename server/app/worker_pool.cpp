@@ -36,9 +36,11 @@ void WorkerPool::submit_job(std::function<void()> job) {
     jobs_.fetch_sub(1);
     throw ApiError(503, "busy", "the server is running " + std::to_string(max_jobs_) + " jobs; try again shortly");
   }
+  // The limit is on jobs waiting: one leaves the count as it starts (the threads bound
+  // the running ones), so a reply sent from inside a job never races its own slot.
   boost::asio::post(impl_->pool, [this, job = std::move(job)] {
-    run_guarded(job);
     jobs_.fetch_sub(1);
+    run_guarded(job);
   });
 }
 

@@ -16,10 +16,10 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  // Throws ApiError(503, "busy") when max_jobs are queued or running.
+  // Throws ApiError(503, "busy") when max_jobs are waiting for a thread.
   void submit_job(std::function<void()> job);
   void submit_task(std::function<void()> task);
-  std::size_t jobs_in_flight() const { return jobs_.load(); }
+  std::size_t jobs_waiting() const { return jobs_.load(); }
   std::size_t max_jobs() const { return max_jobs_; }
   void join();  // finishes everything queued and stops the threads
 

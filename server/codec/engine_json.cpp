@@ -1,10 +1,25 @@
 #include "server/codec/engine_json.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace drift::codec {
 
 using nlohmann::json;
+
+namespace {
+
+// Long lists (paths, curvature) in micrometres or millionths: far below anything a robot
+// or a plot resolves, and half the bytes and encoding time of 17 digits.
+double micro(double v) { return std::round(v * 1e6) / 1e6; }
+
+json micro_list(const std::vector<double>& values) {
+  json out = json::array();
+  for (double v : values) out.push_back(micro(v));
+  return out;
+}
+
+}  // namespace
 
 std::string error_json(const EngineError& e) {
   // A message may quote a file's bytes: invalid UTF-8 is replaced, never thrown on.
@@ -56,7 +71,7 @@ json to_json(const SmoothingReport& r) {
           {"residual", r.residual},
           {"fits", r.fits},
           {"collisions", r.collisions},
-          {"curvature", r.curvature}};
+          {"curvature", micro_list(r.curvature)}};
 }
 
 json to_json(const ImportReport& r) {
@@ -79,7 +94,7 @@ namespace {
 
 json points_json(const std::vector<Point2>& points) {
   json out = json::array();
-  for (const Point2& p : points) out.push_back({p.x, p.y});
+  for (const Point2& p : points) out.push_back({micro(p.x), micro(p.y)});
   return out;
 }
 

@@ -144,7 +144,7 @@ ApiResponse RestApi::health() const {
   return json_response(200, dump({{"status", "ok"},
                                   {"uptime_s", uptime},
                                   {"maps", store_.list().size()},
-                                  {"jobs_in_flight", pool_.jobs_in_flight()},
+                                  {"jobs_waiting", pool_.jobs_waiting()},
                                   {"jobs_limit", pool_.max_jobs()},
                                   {"sessions", sessions_()}}));
 }
@@ -157,7 +157,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     if (t.segments.size() == 1 && t.segments[0] == "metrics") {
       if (m != "GET") throw ApiError(405, "method_not_allowed", "/metrics takes GET");
       app::ServerMetrics::Gauges g;
-      g.jobs_in_flight = pool_.jobs_in_flight();
+      g.jobs_waiting = pool_.jobs_waiting();
       g.jobs_limit = pool_.max_jobs();
       g.import_jobs = jobs_.running();
       g.sessions = sessions_();
@@ -207,7 +207,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     if (p == "/api/v1/maps/{id}/image") {
       ApiResponse r;
       r.content_type = "image/png";
-      r.body = ros_map_image_bytes(store_.grid(id), ".png");
+      r.body = ros_map_image_bytes(store_.default_planning_map(id)->grid(), ".png");
       return reply(std::move(r));
     }
     if (p == "/api/v1/maps/{id}/grid") return reply(map_grid(id, t));
@@ -224,9 +224,10 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
   });
 }
 
-ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) const {
+ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) {
   const std::string format = t.param("format").value_or("yaml");
-  const OccupancyGrid g = store_.grid(id);
+  const auto map = store_.default_planning_map(id);
+  const OccupancyGrid& g = map->grid();
   ApiResponse r;
   if (format == "yaml") {
     r.content_type = "application/yaml";
@@ -342,13 +343,21 @@ void RestApi::plan(const ApiRequest& req, const Reply& reply) {
     guarded(reply, [&] {
       const auto map = store_.planning_map(pr.map, radius);
       RoutePlanner& planner = app::thread_planner_for(map);
+      const auto t0 = std::chrono::steady_clock::now();
       const Route route = planner.plan(pr.start, pr.goal, pr.options);
+      const double engine_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      // Server-Timing lets a client tell engine time from the server's own overhead.
+
       const int status = app::http_status_of(route.search.status);
-      if (status != 200) {
-        return reply(error_response(status, to_string(route.search.status),
-                                    search_status_message(route.search, pr.options.search, radius)));
-      }
-      reply(json_response(200, dump(codec::plan_result_json(route, pr.options.search, radius))));
+      ApiResponse out = status != 200 ? error_response(status, to_string(route.search.status),
+                                                       search_status_message(route.search, pr.options.search, radius))
+                                      : json_response(200, dump(codec::plan_result_json(route, pr.options.search, radius)));
+      const double encode_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - engine_ms;
+      // Server-Timing lets a client tell engine time from the server's own overhead.
+      out.headers.emplace_back("Server-Timing",
+                               "engine;dur=" + std::to_string(engine_ms) + ", encode;dur=" + std::to_string(encode_ms));
+      reply(std::move(out));
     });
   });
 }

@@ -66,7 +66,7 @@ class RestApi {
  private:
   ApiResponse health() const;
   ApiResponse upload_map(const ApiRequest& r);
-  ApiResponse map_grid(const std::string& id, const HttpTarget& t) const;
+  ApiResponse map_grid(const std::string& id, const HttpTarget& t);
   void plan(const ApiRequest& r, const Reply& reply);
   void simulate(const ApiRequest& r, const Reply& reply);
   ApiResponse static_file(const ApiRequest& r) const;

@@ -342,12 +342,13 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         if (!ref.empty()) m["ref"] = ref;
         self->push(m);
       }
-      self->push(done);
-      net::post(self->ws_.get_executor(), [self, cancel] {
+      // The session is free again before the client can read "done" and send its next job.
+      net::post(self->ws_.get_executor(), [self, cancel, done] {
         if (self->cancel_ == cancel) {
           self->job_ = Job::None;
           self->cancel_.reset();
         }
+        self->send(done);
       });
     });
     job_ = Job::Plan;
@@ -386,9 +387,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         json m = {{"type", "error"}, {"error", {{"code", code}, {"message", message}}}};
         if (!run->ref.empty()) m["ref"] = run->ref;
         self->push(m);
-        self->push({{"type", "done"}, {"job", "simulate"}, {"status", "error"}});
         net::post(self->ws_.get_executor(), [self, run] {
           if (self->sim_ == run) self->stop_jobs();
+          self->send({{"type", "done"}, {"job", "simulate"}, {"status", "error"}});
         });
       }
     });
@@ -406,6 +407,10 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     if (sim_ != run || closed_) return;
     sim_ready_ = true;
     next_due_ = Clock::now();
+    if (paused_ && pending_steps_ > 0) {  // paused and stepped while it was set up
+      --pending_steps_;
+      return do_step();
+    }
     tick();
   }
 
@@ -430,6 +435,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     auto run = sim_;
     ctx_.pool.submit_task([self = shared_from_this(), run] {
       bool done = false;
+      json done_message;
       {
         std::lock_guard lock(run->m);
         if (!run->sim) return;
@@ -446,10 +452,14 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
           json d = {{"type", "done"}, {"job", "simulate"}, {"status", to_string(run->sim->metrics().status)},
                     {"metrics", codec::to_json(run->sim->metrics())}};
           if (!run->ref.empty()) d["ref"] = run->ref;
-          self->push(d);
+          done_message = std::move(d);
         }
       }
-      net::post(self->ws_.get_executor(), [self, run, done] { self->on_stepped(run, done); });
+      net::post(self->ws_.get_executor(), [self, run, done, done_message] {
+        const bool current = self->sim_ == run;  // not cancelled meanwhile
+        self->on_stepped(run, done);
+        if (done && current) self->send(done_message);  // after the session is free for the next job
+      });
     });
   }
 
