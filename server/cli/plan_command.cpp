@@ -159,7 +159,7 @@ int run_single(const CliArgs& a, std::ostream& out) {
   } else {
     route = planner.plan(start, goal, options);
   }
-  out << codec::plan_result_json(route, params, map_params.robot_radius).dump() << "\n";
+  out << codec::plan_result_text(route, params, map_params.robot_radius) << "\n";
   return route.search.status == SearchStatus::Found ? 0 : 3;
 }
 

@@ -1,5 +1,6 @@
 #include "server/codec/engine_json.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -100,20 +101,106 @@ json points_json(const std::vector<Point2>& points) {
 
 }  // namespace
 
-json to_json(const Route& r) {
+namespace {
+
+json route_head(const Route& r) {
   json j = {{"status", to_string(r.search.status)},
-            {"path", points_json(r.path_m)},
             {"length_m", r.search.length_m},
             {"cost", r.search.cost},
             {"metrics", to_json(r.metrics)},
             {"shape", to_json(r.raw_shape)},
             {"counters", to_json(r.search.counters)}};
+  if (!r.smoothed.points.empty()) j["smoothed_shape"] = to_json(r.smoothed_shape);
+  return j;
+}
+
+// v rounded to a millionth, written the way a JSON reader reads back micro(v): integers,
+// no exponent, no trailing zeros.
+void append_micro(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  long long n = std::llround(v * 1e6);
+  if (n < 0) {
+    out += '-';
+    n = -n;
+  }
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, n / 1000000);
+  out.append(buf, end);
+  long long frac = n % 1000000;
+  if (frac != 0) {
+    char digits[7] = {'0', '0', '0', '0', '0', '0', '\0'};
+    for (int i = 5; i >= 0; --i, frac /= 10) digits[i] = static_cast<char>('0' + frac % 10);
+    int len = 6;
+    while (digits[len - 1] == '0') --len;
+    out += '.';
+    out.append(digits, static_cast<std::size_t>(len));
+  } else {
+    out += ".0";
+  }
+}
+
+void append_points(std::string& out, const std::vector<Point2>& points) {
+  out += '[';
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i) out += ',';
+    out += '[';
+    append_micro(out, points[i].x);
+    out += ',';
+    append_micro(out, points[i].y);
+    out += ']';
+  }
+  out += ']';
+}
+
+void append_values(std::string& out, const std::vector<double>& values) {
+  out += '[';
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    append_micro(out, values[i]);
+  }
+  out += ']';
+}
+
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+}  // namespace
+
+json to_json(const Route& r) {
+  json j = route_head(r);
+  j["path"] = points_json(r.path_m);
   if (!r.smoothed.points.empty()) {
     j["smoothed_path"] = points_json(r.smoothed.points);
-    j["smoothed_shape"] = to_json(r.smoothed_shape);
     j["smoothing"] = to_json(r.smoothed.report);
   }
   return j;
+}
+
+std::string route_text(const Route& r, const json& extra) {
+  json head = route_head(r);
+  for (const auto& [k, v] : extra.items()) head[k] = v;
+  std::string out = dump(head);
+  out.pop_back();  // the closing brace: the long lists follow
+  out.reserve(out.size() + 24 * (r.path_m.size() + r.smoothed.points.size()) + 12 * r.smoothed.report.curvature.size());
+  out += ",\"path\":";
+  append_points(out, r.path_m);
+  if (!r.smoothed.points.empty()) {
+    out += ",\"smoothed_path\":";
+    append_points(out, r.smoothed.points);
+    json report = to_json(r.smoothed.report);
+    report.erase("curvature");
+    std::string rep = dump(report);
+    rep.pop_back();
+    out += ",\"smoothing\":";
+    out += rep;
+    out += ",\"curvature\":";
+    append_values(out, r.smoothed.report.curvature);
+    out += '}';
+  }
+  out += '}';
+  return out;
 }
 
 }  // namespace drift::codec

@@ -1,6 +1,6 @@
 #pragma once
 // JSON encodings of engine results, shared by the CLI and (later) the HTTP routes.
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include <string>
 
@@ -23,5 +23,9 @@ nlohmann::json to_json(const ImportReport& r);
 // status, path [[x, y] m], length_m, cost, metrics, counters, shape; and when smoothing
 // ran: smoothed_path [[x, y] m], smoothed_shape and smoothing (the report).
 nlohmann::json to_json(const Route& r);
+// The same as to_json(r) with the fields of extra added, as text, written directly: the
+// long lists (paths, curvature) cost a tenth of building them as JSON values. A reader
+// gets exactly what to_json gives (keys in another order).
+std::string route_text(const Route& r, const nlohmann::json& extra);
 
 }  // namespace drift::codec

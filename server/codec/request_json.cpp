@@ -132,3 +132,11 @@ json plan_result_json(const Route& route, const SearchParams& params, double rob
 }
 
 }  // namespace drift::codec
+
+namespace drift::codec {
+
+std::string plan_result_text(const Route& route, const SearchParams& params, double robot_radius_m) {
+  return route_text(route, {{"options", to_json(params)}, {"robot_radius_m", robot_radius_m}});
+}
+
+}  // namespace drift::codec

@@ -51,5 +51,7 @@ Pose2 pose_from(const JsonReader& r, const char* key);  // [x, y] or [x, y, thet
 // The route with the options and robot radius it was planned with: what `drift plan`
 // prints and what the plan route answers.
 nlohmann::json plan_result_json(const Route& route, const SearchParams& params, double robot_radius_m);
+// The same as text, fast (route_text): what the CLI prints and the REST route answers.
+std::string plan_result_text(const Route& route, const SearchParams& params, double robot_radius_m);
 
 }  // namespace drift::codec

@@ -351,7 +351,7 @@ void RestApi::plan(const ApiRequest& req, const Reply& reply) {
       const int status = app::http_status_of(route.search.status);
       ApiResponse out = status != 200 ? error_response(status, to_string(route.search.status),
                                                        search_status_message(route.search, pr.options.search, radius))
-                                      : json_response(200, dump(codec::plan_result_json(route, pr.options.search, radius)));
+                                      : json_response(200, codec::plan_result_text(route, pr.options.search, radius));
       const double encode_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - engine_ms;
       // Server-Timing lets a client tell engine time from the server's own overhead.

@@ -11,6 +11,10 @@
 #include "server/http/http_target.hpp"
 #include "server/ws/outgoing_queue.hpp"
 #include "server/ws/ws_command.hpp"
+#include "engine/global/route_planner.hpp"
+#include "engine/grid/map_file.hpp"
+#include "server/codec/engine_json.hpp"
+#include "server/codec/request_json.hpp"
 
 namespace drift {
 namespace {
@@ -118,6 +122,30 @@ TEST(ApiError, TableOfStatuses) {
   EXPECT_EQ(app::http_status_of(SearchStatus::StartBlocked), 400);
   EXPECT_EQ(app::http_status_of(SearchStatus::NoPath), 422);
   EXPECT_EQ(app::http_status_of(SearchStatus::LimitReached), 422);
+}
+
+}  // namespace
+}  // namespace drift
+
+namespace drift {
+namespace {
+
+TEST(RouteText, ReadsBackExactlyAsTheJsonValue) {
+  const OccupancyGrid grid = read_map_file(std::string(DRIFT_MAPS_DIR) + "/demo.yaml");
+  const PlanningMap map(grid, PlanningMapParams{});
+  RoutePlanner planner(map);
+  const Route route = planner.plan(Point2{4, 11.5}, Point2{76, 31.5}, RouteOptions{});
+  ASSERT_EQ(route.search.status, SearchStatus::Found);
+  const nlohmann::json value = codec::plan_result_json(route, RouteOptions{}.search, 0.6);
+  const nlohmann::json text = nlohmann::json::parse(codec::plan_result_text(route, RouteOptions{}.search, 0.6));
+  EXPECT_EQ(text, value);
+  EXPECT_EQ(text["smoothing"]["curvature"].size(), route.smoothed.points.size());
+  // Negative, whole and tiny numbers.
+  Route r;
+  r.path_m = {{-1.5, 2.0}, {1e-7, -0.000001}, {123456.123456, -0.25}};
+  const nlohmann::json small = nlohmann::json::parse(codec::route_text(r, nlohmann::json::object()));
+  EXPECT_EQ(small["path"], codec::to_json(r)["path"]);
+  EXPECT_EQ(small["path"][1][1], -0.000001);
 }
 
 }  // namespace

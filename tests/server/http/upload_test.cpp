@@ -87,8 +87,10 @@ TEST(Upload, RosMapBecomesAMapThatPlansAndSurvivesARestart) {
   fs::remove_all(data);
 }
 
-TEST(Upload, CloudImportJobReachesDoneAndTheMapPlans) {
-  TestServer s;
+TEST(Upload, CloudImportJobReachesDoneAndTheMapPlansAndSurvivesARestart) {
+  const fs::path data = fresh_dir("cloud_data");
+  auto server = std::make_unique<TestServer>(std::function<void(app::ServeConfig&)>{}, data);
+  TestServer& s = *server;
   const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
   ASSERT_EQ(up.status, 202) << up.body;
   const std::string job = up.json()["job"]["id"];
@@ -102,6 +104,12 @@ TEST(Upload, CloudImportJobReachesDoneAndTheMapPlans) {
   const HttpReply plan = http_post_json(s.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}});
   EXPECT_EQ(plan.status, 200) << plan.body;
   EXPECT_EQ(http_get(s.port(), "/api/v1/jobs/job-999").status, 404);
+  server.reset();
+  TestServer again({}, data);
+  EXPECT_EQ(http_get(again.port(), "/api/v1/maps/scanned").json()["source"], "cloud");
+  const HttpReply replan = http_post_json(again.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}});
+  EXPECT_EQ(replan.json()["path"], plan.json()["path"]);
+  fs::remove_all(data);
 }
 
 TEST(Upload, CorruptCloudFailsItsJobAndLeavesNoMap) {
