@@ -23,6 +23,7 @@ for c in 2 16 64; do
   echo "== wrk, $c connections"
   wrk -t 2 -c "$c" -d 10s --latency -s bench/rest_plan.lua "http://127.0.0.1:$port/api/v1/plan" |
     grep -E "Requests/sec|Latency  |50%|99%|Non-2xx|Socket errors"
+  sleep 2  # wrk leaves plans of closed connections behind; let them finish
 done
 echo "== REST overhead (sequential plans)"
 $load rest --port "$port" --requests 500

@@ -21,9 +21,12 @@ void run_guarded(const std::function<void()>& task) {
 
 }  // namespace
 
+// Two sets of threads: jobs (plans, simulation set-ups, imports: milliseconds to seconds)
+// and tasks (one simulation step: well under a millisecond), so a burst of plans never
+// holds up the frames of the simulations already running.
 struct WorkerPool::Impl {
-  explicit Impl(std::size_t threads) : pool(threads) {}
-  boost::asio::thread_pool pool;
+  explicit Impl(std::size_t threads) : jobs(threads), tasks(threads) {}
+  boost::asio::thread_pool jobs, tasks;
 };
 
 WorkerPool::WorkerPool(std::size_t threads, std::size_t max_jobs)
@@ -38,16 +41,19 @@ void WorkerPool::submit_job(std::function<void()> job) {
   }
   // The limit is on jobs waiting: one leaves the count as it starts (the threads bound
   // the running ones), so a reply sent from inside a job never races its own slot.
-  boost::asio::post(impl_->pool, [this, job = std::move(job)] {
+  boost::asio::post(impl_->jobs, [this, job = std::move(job)] {
     jobs_.fetch_sub(1);
     run_guarded(job);
   });
 }
 
 void WorkerPool::submit_task(std::function<void()> task) {
-  boost::asio::post(impl_->pool, [task = std::move(task)] { run_guarded(task); });
+  boost::asio::post(impl_->tasks, [task = std::move(task)] { run_guarded(task); });
 }
 
-void WorkerPool::join() { impl_->pool.join(); }
+void WorkerPool::join() {
+  impl_->jobs.join();
+  impl_->tasks.join();
+}
 
 }  // namespace drift::app

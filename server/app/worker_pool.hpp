@@ -1,7 +1,8 @@
 #pragma once
 // WorkerPool: the threads engine work runs on, apart from the network threads, so a long
 // plan or import never stalls another connection. Jobs (plans, simulations run whole,
-// imports) are admitted up to a limit; small tasks (one simulation step) always are.
+// imports) are admitted up to a limit; small tasks (one simulation step) always are, and
+// run on threads of their own.
 #include <atomic>
 #include <cstddef>
 #include <functional>
