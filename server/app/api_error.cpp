@@ -41,6 +41,24 @@ int http_status_of(SearchStatus s) {
   return 500;
 }
 
+std::string search_status_message(const SearchResult& r, const SearchParams& p, double radius) {
+  switch (r.status) {
+    case SearchStatus::StartOutsideMap: return "the start is outside the map";
+    case SearchStatus::GoalOutsideMap: return "the goal is outside the map";
+    case SearchStatus::StartBlocked:
+      return "the start is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
+    case SearchStatus::GoalBlocked:
+      return "the goal is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
+    case SearchStatus::NoPath: return "no path joins the start and the goal";
+    case SearchStatus::Cancelled: return "the search was cancelled";
+    case SearchStatus::LimitReached:
+      return "the search reached its budget (" + std::to_string(p.max_expansions) + " expansions, " +
+             std::to_string(static_cast<long long>(p.max_time_ms)) + " ms) before the goal";
+    case SearchStatus::Found: break;
+  }
+  return "found";
+}
+
 std::string error_body(const std::string& code, const std::string& message) {
   return nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump(-1, ' ', false,
                                                                                 nlohmann::json::error_handler_t::replace);

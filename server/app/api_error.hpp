@@ -28,6 +28,9 @@ ApiError api_error_from(const EngineError& e);
 // budget reached -> 422. The code is the status's name.
 int http_status_of(SearchStatus s);
 
+// What a search status means, in words, for the error message.
+std::string search_status_message(const SearchResult& r, const SearchParams& p, double robot_radius);
+
 // The error body: {"error": {"code", "message"}}, invalid UTF-8 replaced.
 std::string error_body(const std::string& code, const std::string& message);
 

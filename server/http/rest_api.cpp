@@ -82,24 +82,6 @@ json parse_body(const std::string& body, const codec::JsonLimits& limits) {
   return j;
 }
 
-std::string search_status_message(const SearchResult& r, const SearchParams& p, double radius) {
-  switch (r.status) {
-    case SearchStatus::StartOutsideMap: return "the start is outside the map";
-    case SearchStatus::GoalOutsideMap: return "the goal is outside the map";
-    case SearchStatus::StartBlocked:
-      return "the start is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
-    case SearchStatus::GoalBlocked:
-      return "the goal is in a wall or nearer one than the robot radius (" + std::to_string(radius) + " m)";
-    case SearchStatus::NoPath: return "no path joins the start and the goal";
-    case SearchStatus::Cancelled: return "the search was cancelled";
-    case SearchStatus::LimitReached:
-      return "the search reached its budget (" + std::to_string(p.max_expansions) + " expansions, " +
-             std::to_string(static_cast<long long>(p.max_time_ms)) + " ms) before the goal";
-    case SearchStatus::Found: break;
-  }
-  return "found";
-}
-
 double query_number(const HttpTarget& t, const char* key, double fallback, double lo, double hi) {
   const auto v = t.param(key);
   if (!v) return fallback;
@@ -350,7 +332,7 @@ void RestApi::plan(const ApiRequest& req, const Reply& reply) {
 
       const int status = app::http_status_of(route.search.status);
       ApiResponse out = status != 200 ? error_response(status, to_string(route.search.status),
-                                                       search_status_message(route.search, pr.options.search, radius))
+                                                       app::search_status_message(route.search, pr.options.search, radius))
                                       : json_response(200, codec::plan_result_text(route, pr.options.search, radius));
       const double encode_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - engine_ms;

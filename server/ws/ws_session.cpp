@@ -38,6 +38,25 @@ json points_json(std::span<const Point2> pts) {
   return out;
 }
 
+json with_ref(json m, const std::string& ref) {
+  if (!ref.empty()) m["ref"] = ref;
+  return m;
+}
+
+json error_message(const std::string& ref, const std::string& code, const std::string& message) {
+  return with_ref({{"type", "error"}, {"error", {{"code", code}, {"message", message}}}}, ref);
+}
+
+// Any failure of a command as its error message, with the code the REST API would give.
+json error_message_from(const std::string& ref, const std::exception& ex) {
+  if (const auto* e = dynamic_cast<const app::ApiError*>(&ex)) return error_message(ref, e->code(), e->what());
+  if (const auto* e = dynamic_cast<const EngineError*>(&ex)) {
+    const app::ApiError a = app::api_error_from(*e);
+    return error_message(ref, a.code(), a.what());
+  }
+  return error_message(ref, "internal", ex.what());
+}
+
 // A simulation a session drives: the worker that steps it holds the mutex.
 struct SimRun {
   std::mutex m;
@@ -117,13 +136,12 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     read();
   }
 
+  // From any thread.
   void send(const json& j) {
     if (queue_.push_text(dump(j))) kick();
   }
   void send_error(const std::string& ref, const std::string& code, const std::string& message) {
-    json e = {{"type", "error"}, {"error", {{"code", code}, {"message", message}}}};
-    if (!ref.empty()) e["ref"] = ref;
-    send(e);
+    send(error_message(ref, code, message));
   }
   void kick() {
     net::post(ws_.get_executor(), [self = shared_from_this()] { self->write_next(); });
@@ -184,11 +202,8 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     }
     try {
       dispatch(c);
-    } catch (const app::ApiError& e) {
-      send_error(c.ref, e.code(), e.what());
-    } catch (const EngineError& e) {
-      const app::ApiError a = app::api_error_from(e);
-      send_error(c.ref, a.code(), a.what());
+    } catch (const std::exception& e) {
+      send(error_message_from(c.ref, e));
     }
   }
 
@@ -251,22 +266,17 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
           auto run = sim_;
           stop_jobs();
           if (!sim_ready_) {
-            push({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"}});
+             send({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"}});
           } else if (run) {
             ctx_.pool.submit_task([self = shared_from_this(), run] {
               std::lock_guard lock(run->m);
-              self->push({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"},
+              self->send({{"type", "done"}, {"job", "simulate"}, {"status", "cancelled"},
                           {"metrics", codec::to_json(run->sim->metrics())}});
             });
           }
         }
         return ack(c);
     }
-  }
-
-  // From any thread.
-  void push(const json& j) {
-    if (queue_.push_text(dump(j))) kick();
   }
 
   // --- plan ---------------------------------------------------------------------------------
@@ -285,13 +295,13 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   class SmoothingStream : public SmoothingObserver {
    public:
     explicit SmoothingStream(WsSession& s) : s_(s) {}
-    void on_raw(std::span<const Point2> raw) override { s_.push({{"type", "smoothing"}, {"phase", "raw"}, {"points", points_json(raw)}}); }
+    void on_raw(std::span<const Point2> raw) override { s_.send({{"type", "smoothing"}, {"phase", "raw"}, {"points", points_json(raw)}}); }
     void on_candidate(std::span<const Point2> curve, int degree, double s, bool within, bool free) override {
-      s_.push({{"type", "smoothing"}, {"phase", "candidate"}, {"degree", degree}, {"s", s},
+      s_.send({{"type", "smoothing"}, {"phase", "candidate"}, {"degree", degree}, {"s", s},
                {"within_deviation", within}, {"collision_free", free}, {"points", points_json(curve)}});
     }
     void on_result(std::span<const Point2> path, bool smoothed) override {
-      s_.push({{"type", "smoothing"}, {"phase", "result"}, {"smoothed", smoothed}, {"points", points_json(path)}});
+      s_.send({{"type", "smoothing"}, {"phase", "result"}, {"smoothed", smoothed}, {"points", points_json(path)}});
     }
 
    private:
@@ -308,10 +318,10 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
       if (!ref.empty()) done["ref"] = ref;
       try {
         const double radius = PlanningMapParams{}.robot_radius;
-        self->push({{"type", "progress"}, {"stage", "loading map"}, {"fraction", 0.0}});
+        self->send({{"type", "progress"}, {"stage", "loading map"}, {"fraction", 0.0}});
         const auto map = self->ctx_.store.planning_map(pr.map, radius);
         const OccupancyGrid& g = map->grid();
-        self->push({{"type", "plan_started"}, {"map", pr.map}, {"width", g.width()}, {"height", g.height()},
+        self->send({{"type", "plan_started"}, {"map", pr.map}, {"width", g.width()}, {"height", g.height()},
                     {"resolution", g.resolution()}, {"origin", {g.origin().x, g.origin().y}}});
         SearchStream search(*self, g.width());
         SmoothingStream smoothing(*self);
@@ -320,27 +330,14 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         done["status"] = to_string(route.search.status);
         done["counters"] = codec::to_json(route.search.counters);
         if (route.search.status == SearchStatus::Found) {
-          json result = {{"type", "plan_result"}, {"result", codec::plan_result_json(route, pr.options.search, radius)}};
-          if (!ref.empty()) result["ref"] = ref;
-          self->push(result);
+          self->send(with_ref({{"type", "plan_result"}, {"result", codec::plan_result_json(route, pr.options.search, radius)}}, ref));
         } else {
-          const int status = app::http_status_of(route.search.status);
-          (void)status;
-          json e = {{"type", "error"}, {"error", {{"code", to_string(route.search.status)}, {"message", "the plan ended: " + std::string(to_string(route.search.status))}}}};
-          if (!ref.empty()) e["ref"] = ref;
-          self->push(e);
+          self->send(error_message(ref, to_string(route.search.status),
+                                   app::search_status_message(route.search, pr.options.search, radius)));
         }
-      } catch (const app::ApiError& e) {
+      } catch (const std::exception& e) {
         done["status"] = "error";
-        json m = {{"type", "error"}, {"error", {{"code", e.code()}, {"message", e.what()}}}};
-        if (!ref.empty()) m["ref"] = ref;
-        self->push(m);
-      } catch (const EngineError& e) {
-        done["status"] = "error";
-        const app::ApiError a = app::api_error_from(e);
-        json m = {{"type", "error"}, {"error", {{"code", a.code()}, {"message", a.what()}}}};
-        if (!ref.empty()) m["ref"] = ref;
-        self->push(m);
+        self->send(error_message_from(ref, e));
       }
       // The session is free again before the client can read "done" and send its next job.
       net::post(self->ws_.get_executor(), [self, cancel, done] {
@@ -364,7 +361,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     const codec::SimulateRequest sr = c.simulate;
     ctx_.pool.submit_job([self = shared_from_this(), run, sr] {
       try {
-        self->push({{"type", "progress"}, {"stage", "planning"}, {"fraction", 0.0}});
+        self->send({{"type", "progress"}, {"stage", "planning"}, {"fraction", 0.0}});
         auto map = self->ctx_.store.planning_map(sr.map, sr.params.robot.radius);
         std::lock_guard lock(run->m);
         run->map = map;
@@ -378,15 +375,10 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
                   {"path", points_json(run->sim->global_path())},
                   {"obstacles", codec::obstacles_json(run->sim->static_obstacles(), run->sim->moving_obstacles())}};
         if (!run->ref.empty()) m["ref"] = run->ref;
-        self->push(m);
+        self->send(m);
         net::post(self->ws_.get_executor(), [self, run] { self->on_sim_ready(run); });
       } catch (const std::exception& ex) {
-        std::string code = "internal", message = ex.what();
-        if (const auto* e = dynamic_cast<const app::ApiError*>(&ex)) code = e->code();
-        if (const auto* e = dynamic_cast<const EngineError*>(&ex)) code = app::api_error_from(*e).code();
-        json m = {{"type", "error"}, {"error", {{"code", code}, {"message", message}}}};
-        if (!run->ref.empty()) m["ref"] = run->ref;
-        self->push(m);
+        self->send(error_message_from(run->ref, ex));
         net::post(self->ws_.get_executor(), [self, run] {
           if (self->sim_ == run) self->stop_jobs();
           self->send({{"type", "done"}, {"job", "simulate"}, {"status", "error"}});
@@ -442,7 +434,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         const Frame f = run->sim->step();
         if (run->sim->path_version() != run->path_version) {
           run->path_version = run->sim->path_version();
-          self->push({{"type", "path"}, {"version", run->path_version}, {"path", points_json(run->sim->global_path())}});
+          self->send({{"type", "path"}, {"version", run->path_version}, {"path", points_json(run->sim->global_path())}});
         }
         json fj = codec::to_json(f, run->candidates);
         fj["type"] = "frame";
@@ -514,12 +506,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         }
         json m = {{"type", "obstacles"}, {"obstacles", codec::obstacles_json(sim.static_obstacles(), sim.moving_obstacles())}};
         if (!c.ref.empty()) m["ref"] = c.ref;
-        self->push(m);
+        self->send(m);
       } catch (const EngineError& e) {
-        const app::ApiError a = app::api_error_from(e);
-        json m = {{"type", "error"}, {"error", {{"code", a.code()}, {"message", a.what()}}}};
-        if (!c.ref.empty()) m["ref"] = c.ref;
-        self->push(m);
+        self->send(error_message_from(c.ref, e));
       }
     });
   }
