@@ -232,12 +232,13 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
     if (method_ != "HEAD") res->body() = std::move(r.body);
     res->prepare_payload();
     if (method_ == "HEAD") res->content_length(bytes);
-    const int status = r.status;
+    // Counted before the write: a client that reads the answer and asks /metrics at once
+    // must find its request there.
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
+    ctx_.metrics.record_request(route_, method_, r.status, ms / 1000.0);
+    log_line(ctx_, method_, path_, r.status, bytes, ms);
     stream_.expires_after(seconds(ctx_.config.body_timeout_s));
-    bhttp::async_write(stream_, *res, [self = shared_from_this(), res, close, status, bytes](beast::error_code ec, std::size_t) {
-      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - self->started_).count();
-      self->ctx_.metrics.record_request(self->route_, self->method_, status, ms / 1000.0);
-      log_line(self->ctx_, self->method_, self->path_, status, bytes, ms);
+    bhttp::async_write(stream_, *res, [self = shared_from_this(), res, close](beast::error_code ec, std::size_t) {
       if (ec || close) return self->close();
       self->buffer_.consume(0);
       self->string_.reset();
