@@ -72,6 +72,13 @@ json response(const char* description, const char* type = "application/json", js
   return {{"description", description}, {"content", {{type, {{"schema", std::move(schema)}}}}}};
 }
 
+// A required JSON request body with its schema (and an example when given).
+json json_body(json schema, json example = nullptr) {
+  json media = {{"schema", std::move(schema)}};
+  if (!example.is_null()) media["example"] = std::move(example);
+  return {{"required", true}, {"content", {{"application/json", std::move(media)}}}};
+}
+
 json error_response_ref(const char* description) {
   return {{"description", description},
           {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
@@ -127,38 +134,30 @@ std::string openapi_document() {
     }
     if (pattern == "/api/v1/maps/{id}" && method == "delete") resp["403"] = error_response_ref("The map is bundled.");
     if (pattern == "/api/v1/plan") {
-      op["requestBody"] = {
-          {"required", true},
-          {"content",
-           {{"application/json",
-             {{"schema",
-               {{"type", "object"},
-                {"required", {"map", "start", "goal"}},
-                {"additionalProperties", false},
-                {"properties",
-                 {{"map", {{"type", "string"}}}, {"start", point_schema()}, {"goal", point_schema()},
-                  {"options", plan_options_schema()}}}}},
-              {"example", {{"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"options", {{"width_term", "g"}}}}}}}}}};
+      op["requestBody"] = json_body(
+          {{"type", "object"},
+           {"required", {"map", "start", "goal"}},
+           {"additionalProperties", false},
+           {"properties",
+            {{"map", {{"type", "string"}}}, {"start", point_schema()}, {"goal", point_schema()},
+             {"options", plan_options_schema()}}}},
+          {{"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"options", {{"width_term", "g"}}}});
       resp["400"] = error_response_ref("Malformed JSON, a bad field, or a start or goal outside the map or in a wall.");
       resp["422"] = error_response_ref("No path, or the search reached its budget.");
       resp["503"] = error_response_ref("Too many jobs at once.");
     }
     if (pattern == "/api/v1/simulate") {
-      op["requestBody"] = {
-          {"required", true},
-          {"content",
-           {{"application/json",
-             {{"schema",
-               {{"type", "object"},
-                {"required", {"map", "start", "goal"}},
-                {"properties",
-                 {{"map", {{"type", "string"}}},
-                  {"start", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 3}}},
-                  {"goal", point_schema()},
-                  {"obstacles", {{"type", "object"}, {"description", "{static: [circle | polygon], moving: [velocity | waypoints]}"}}},
-                  {"options", {{"type", "object"}, {"description", "robot, dwa, mode (classic | improved), predict, max_time"}}},
-                  {"frames", {{"type", "boolean"}}},
-                  {"candidates", {{"type", "boolean"}}}}}}}}}}}};
+      op["requestBody"] = json_body(
+          {{"type", "object"},
+           {"required", {"map", "start", "goal"}},
+           {"properties",
+            {{"map", {{"type", "string"}}},
+             {"start", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 3}}},
+             {"goal", point_schema()},
+             {"obstacles", {{"type", "object"}, {"description", "{static: [circle | polygon], moving: [velocity | waypoints]}"}}},
+             {"options", {{"type", "object"}, {"description", "robot, dwa, mode (classic | improved), predict, max_time"}}},
+             {"frames", {{"type", "boolean"}}},
+             {"candidates", {{"type", "boolean"}}}}}});
       resp["400"] = error_response_ref("Malformed JSON or a bad field.");
       resp["503"] = error_response_ref("Too many jobs at once.");
     }

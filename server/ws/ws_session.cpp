@@ -150,7 +150,6 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   void write_next() {
     if (closed_) return;
     if (queue_.overflowed()) {
-      closed_by_us_ = true;
       stop_jobs();
       queue_.close();
       ws_.async_close(websocket::close_reason(websocket::close_code::policy_error, "client too slow"),
@@ -521,7 +520,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   OutgoingQueue queue_;
   net::steady_timer timer_;
   std::string writing_;
-  bool accepted_ = false, closed_ = false, closed_by_us_ = false, shutting_down_ = false;
+  bool accepted_ = false, closed_ = false, shutting_down_ = false;
   Job job_ = Job::None;
   std::shared_ptr<CancelToken> cancel_;
   std::shared_ptr<SimRun> sim_;
