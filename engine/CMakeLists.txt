@@ -35,6 +35,7 @@ add_library(drift_engine STATIC
   nav/fusion_params.cpp
   nav/simulation.cpp
   nav/scenario_generator.cpp
+  nav/random_pairs.cpp
   cloud/import_params.cpp
   cloud/roadway_cloud.cpp
   cloud/cloud_import.cpp

@@ -1,7 +1,6 @@
 # Engine tests (also built with the sanitizers) and server tests.
 add_library(drift_test_support STATIC
   support/ascii_map.cpp
-  support/random_pairs.cpp
   support/bgl_grid_astar.cpp
   support/geometry_check.cpp
 )

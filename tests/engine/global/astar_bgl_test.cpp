@@ -6,7 +6,7 @@
 #include "engine/global/planning_map.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "tests/support/bgl_grid_astar.hpp"
-#include "tests/support/random_pairs.hpp"
+#include "engine/nav/random_pairs.hpp"
 
 namespace drift {
 namespace {
@@ -15,7 +15,7 @@ class AgainstBgl : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(AgainstBgl, SamePathCostOnRandomPairs) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + GetParam() + ".yaml"), {});
-  const auto pairs = test::random_pairs(map.traversable(), 100, 42);
+  const auto pairs = random_pairs(map.traversable(), 100, 42);
   ASSERT_EQ(pairs.size(), 100u);
 
   AStar ours(map.traversable(), map.penalty());

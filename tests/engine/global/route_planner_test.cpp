@@ -8,7 +8,7 @@
 
 #include "engine/grid/ros_map_io.hpp"
 #include "tests/support/ascii_map.hpp"
-#include "tests/support/random_pairs.hpp"
+#include "engine/nav/random_pairs.hpp"
 
 namespace drift {
 namespace {
@@ -50,7 +50,7 @@ Comparison compare(const std::string& name, SearchParams improved) {
   SearchParams classic;
   classic.corner_rule = false;
   Comparison c;
-  for (const auto& [s, g] : test::random_pairs(map.traversable(), 100, 2024)) {
+  for (const auto& [s, g] : random_pairs(map.traversable(), 100, 2024)) {
     const Route a = planner.plan(s, g, classic);
     const Route b = planner.plan(s, g, improved);
     if (a.search.status != SearchStatus::Found || b.search.status != SearchStatus::Found) {

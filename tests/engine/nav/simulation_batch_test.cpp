@@ -7,7 +7,7 @@
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/nav/scenario_generator.hpp"
 #include "engine/nav/simulation.hpp"
-#include "tests/support/random_pairs.hpp"
+#include "engine/nav/random_pairs.hpp"
 
 namespace drift {
 namespace {
@@ -31,7 +31,7 @@ TEST_P(ControllerComparison, ImprovedDeviatesLessAndPredictionCutsCollisions) {
   int scenarios = 0;
   std::uint64_t seed = 1;
   RoutePlanner planner(map);
-  for (const auto& [a, b] : test::random_pairs(map.traversable(), 400, 99, 40.0, 70.0)) {
+  for (const auto& [a, b] : random_pairs(map.traversable(), 400, 99, 40.0, 70.0)) {
     if (scenarios == 50) break;
     Scenario s;
     s.start = {map.grid().centre_of(a).x, map.grid().centre_of(a).y, 0.0};

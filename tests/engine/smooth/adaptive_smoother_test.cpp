@@ -13,7 +13,7 @@
 #include "engine/smooth/spline_fit.hpp"
 #include "tests/support/ascii_map.hpp"
 #include "tests/support/geometry_check.hpp"
-#include "tests/support/random_pairs.hpp"
+#include "engine/nav/random_pairs.hpp"
 
 namespace drift {
 namespace {
@@ -65,7 +65,7 @@ TEST_P(SmoothedRoutes, CollisionFreeWithinDMaxAndMuchSmoother) {
   RoutePlanner planner(map);
   const double radius = map.params().robot_radius;
   MapTotals t;
-  for (const auto& [s, g] : test::random_pairs(map.traversable(), 100, 77)) {
+  for (const auto& [s, g] : random_pairs(map.traversable(), 100, 77)) {
     const Route route = planner.plan(s, g, RouteOptions{});
     ASSERT_EQ(route.search.status, SearchStatus::Found);
     const SmoothingReport& rep = route.smoothed.report;

@@ -1,14 +1,15 @@
-#include "tests/support/random_pairs.hpp"
+#include "engine/nav/random_pairs.hpp"
 
 #include <cmath>
 #include <queue>
 #include <random>
-#include <stdexcept>
+#include <utility>
 
-namespace drift::test {
+#include "engine/core/engine_error.hpp"
 
-std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int count, std::uint64_t seed,
-                                                double min_distance_m, double max_distance_m) {
+namespace drift {
+
+std::vector<Cell> largest_free_region(const OccupancyGrid& grid) {
   // Label 8-connected regions of free cells (diagonals need both sides free, as in A*).
   const int w = grid.width(), h = grid.height();
   std::vector<int> region(static_cast<std::size_t>(grid.cell_count()), -1);
@@ -37,12 +38,17 @@ std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int c
       }
     }
   }
-  if (cells_of.empty()) throw std::invalid_argument("no free cells");
+  if (cells_of.empty()) throw EngineError(ErrorCode::InvalidArgument, "the map has no free cell");
   std::size_t largest = 0;
   for (std::size_t i = 0; i < cells_of.size(); ++i) {
     if (cells_of[i].size() > cells_of[largest].size()) largest = i;
   }
-  const auto& pool = cells_of[largest];
+  return std::move(cells_of[largest]);
+}
+
+std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int count, std::uint64_t seed,
+                                                double min_distance_m, double max_distance_m) {
+  const std::vector<Cell> pool = largest_free_region(grid);
   std::mt19937_64 rng(seed);
   std::vector<std::pair<Cell, Cell>> out;
   const double min_cells = min_distance_m / grid.resolution();
@@ -56,4 +62,4 @@ std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int c
   return out;
 }
 
-}  // namespace drift::test
+}  // namespace drift
