@@ -25,4 +25,11 @@ struct PathMetrics {
 PathMetrics measure_path(std::span<const Cell> path, const OccupancyGrid& searched,
                          const DistanceField& clearance, const RoadwayWidth& width);
 
+// The clearance and centre-offset measures of a path in metres (a smoothed curve, or a cell
+// path's centres, so the two compare): the polyline is sampled every grid cell of arc
+// length, and each sample takes the values of the cell it falls in. length_m is the
+// polyline's own; inflection points and corner crossings are grid notions and stay 0.
+PathMetrics measure_polyline(std::span<const Point2> path, const OccupancyGrid& grid,
+                             const DistanceField& clearance, const RoadwayWidth& width);
+
 }  // namespace drift

@@ -49,5 +49,32 @@ TEST(PathMetrics, CentreOffsetOfAPathAlongTheWall) {
   EXPECT_DOUBLE_EQ(measure_path(centre, a.grid, d, w).mean_clearance_m, 2.0);
 }
 
+TEST(PathMetrics, PolylineMeasuresMatchTheCellPathOfTheSameRoute) {
+  const auto a = test::parse_ascii_map({
+      "##########",
+      "..........",
+      "..........",
+      "..........",
+      "##########",
+  }, 1.0);
+  const DistanceField d(a.grid);
+  const RoadwayWidth w(a.grid);
+  const std::vector<Cell> cells{{3, 1}, {4, 1}, {5, 1}, {6, 1}};
+  std::vector<Point2> metres;
+  for (const Cell c : cells) metres.push_back(a.grid.centre_of(c));
+  const PathMetrics by_cell = measure_path(cells, a.grid, d, w);
+  const PathMetrics by_point = measure_polyline(metres, a.grid, d, w);
+  EXPECT_DOUBLE_EQ(by_point.length_m, by_cell.length_m);
+  EXPECT_DOUBLE_EQ(by_point.mean_centre_offset_m, by_cell.mean_centre_offset_m);
+  EXPECT_DOUBLE_EQ(by_point.min_clearance_m, by_cell.min_clearance_m);
+  // A curve that leaves the wall for the centre line: the offset falls from 1 to 0.
+  const std::vector<Point2> curve{{3.5, 1.5}, {5.5, 2.5}, {7.5, 2.5}};
+  const PathMetrics c = measure_polyline(curve, a.grid, d, w);
+  EXPECT_GT(c.mean_centre_offset_m, 0.0);
+  EXPECT_LT(c.mean_centre_offset_m, 1.0);
+  EXPECT_DOUBLE_EQ(c.max_centre_offset_m, 1.0);
+  EXPECT_EQ(c.inflection_points, 0);
+}
+
 }  // namespace
 }  // namespace drift
