@@ -41,6 +41,7 @@ find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation sample_consensus)
 
 add_subdirectory(engine)
+add_subdirectory(bench/experiments)
 add_subdirectory(server)
 
 if(DRIFT_BUILD_TESTS)
