@@ -7,6 +7,7 @@ add_library(drift_server STATIC
   cli/simulate_command.cpp
   cli/import_command.cpp
   cli/serve_command.cpp
+  cli/experiments_command.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
   codec/sim_json.cpp
@@ -32,7 +33,7 @@ add_library(drift_server STATIC
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
-target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(drift_server PUBLIC drift_engine drift_experiments nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(drift cli/main.cpp)
 target_link_libraries(drift PRIVATE drift_server)

@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "  generate   write a synthetic underground roadway map, or its point cloud\n"
     "  import     turn a point cloud (PCD/PLY) into a roadway map\n"
     "  simulate   drive the robot along a planned route with the DWA, with obstacles\n"
+    "  experiments  the paper's experiments on the bundled maps, as a report\n"
     "Run 'drift <command> --help' for its options.\n";
 
 }  // namespace
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   if (command == "plan") return drift::cli::run_plan(args, std::cout, std::cerr);
   if (command == "generate") return drift::cli::run_generate(args, std::cout, std::cerr);
   if (command == "import") return drift::cli::run_import(args, std::cout, std::cerr);
+  if (command == "experiments") return drift::cli::run_experiments(args, std::cout, std::cerr);
   if (command == "simulate") return drift::cli::run_simulate(args, std::cout, std::cerr);
   if (command == "--help" || command == "help") {
     std::cout << kUsage;
