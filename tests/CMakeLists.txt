@@ -53,6 +53,7 @@ add_executable(drift_server_tests
   server/cli/cli_args_test.cpp
   server/cli/simulate_command_test.cpp
   server/cli/import_command_test.cpp
+  server/cli/experiments_command_test.cpp
   server/http/rest_api_test.cpp
   server/http/ws_session_test.cpp
   server/http/upload_test.cpp
