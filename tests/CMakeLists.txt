@@ -42,10 +42,13 @@ target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIR
 include(GoogleTest)
 gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
 
-# `drift experiments` checked against direct engine calls (release build only: a run takes a while).
-add_executable(drift_experiments_tests experiments/experiments_test.cpp)
-target_link_libraries(drift_experiments_tests PRIVATE drift_experiments drift_test_support GTest::gtest_main)
-gtest_discover_tests(drift_experiments_tests PROPERTIES LABELS experiments DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+# `drift experiments` checked against direct engine calls (release build only: the
+# sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
+if(NOT DRIFT_SANITIZE)
+  add_executable(drift_experiments_tests experiments/experiments_test.cpp)
+  target_link_libraries(drift_experiments_tests PRIVATE drift_experiments drift_test_support GTest::gtest_main)
+  gtest_discover_tests(drift_experiments_tests PROPERTIES LABELS experiments DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+endif()
 
 add_executable(drift_server_tests
   server/cli/plan_command_test.cpp
