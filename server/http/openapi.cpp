@@ -22,7 +22,8 @@ const std::vector<RouteSpec>& api_routes() {
       {"GET", "/api/v1/maps/{id}/grid",
        "?format=yaml (default): the ROS YAML naming <id>.png; ?format=binary: 'DGRD', u32 version 1, u32 width, "
        "u32 height, f64 resolution, f64 origin x, f64 origin y (little-endian), then a byte a cell from the "
-       "bottom row up: 0 free, 100 occupied, 255 unknown."},
+       "bottom row up: 0 free, 100 occupied, 255 unknown; ?format=width: the same with 'DWID' and a byte a "
+       "cell holding the roadway width in 5 cm steps (0-254), 255 where the cell is not free."},
       {"GET", "/api/v1/jobs/{id}", "An import job: state (queued, running, done, failed, cancelled), stage, progress 0-1, "
                                    "and its result or error."},
       {"DELETE", "/api/v1/jobs/{id}", "Cancel a job; nothing of its map is kept."},
@@ -102,7 +103,7 @@ std::string openapi_document() {
     if (pattern == "/api/v1/maps/{id}/image") {
       resp["200"] = response("The map image.", "image/png", {{"type", "string"}, {"format", "binary"}});
     } else if (pattern == "/api/v1/maps/{id}/grid") {
-      op["parameters"].push_back({{"name", "format"}, {"in", "query"}, {"schema", {{"type", "string"}, {"enum", {"yaml", "binary"}}}}});
+      op["parameters"].push_back({{"name", "format"}, {"in", "query"}, {"schema", {{"type", "string"}, {"enum", {"yaml", "binary", "width"}}}}});
       resp["200"] = {{"description", "The grid."},
                      {"content", {{"application/yaml", {{"schema", {{"type", "string"}}}}},
                                   {"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};

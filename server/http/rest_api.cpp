@@ -220,21 +220,28 @@ ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) {
     r.body = y.str();
     return r;
   }
-  if (format != "binary") throw ApiError(400, "invalid_argument", "format must be yaml or binary");
-  // "DGRD", u32 version 1, u32 width, u32 height, f64 resolution, f64 origin x, f64 origin y,
-  // then one byte a cell, row 0 = the bottom (y = origin y): 0 free, 100 occupied, 255 unknown.
+  if (format != "binary" && format != "width")
+    throw ApiError(400, "invalid_argument", "format must be yaml, binary or width");
+  // "DGRD" (the cells) or "DWID" (the roadway width), u32 version 1, u32 width, u32 height,
+  // f64 resolution, f64 origin x, f64 origin y, then one byte a cell, row 0 = the bottom
+  // (y = origin y). DGRD: 0 free, 100 occupied, 255 unknown. DWID: the roadway width W(n)
+  // in 5 cm steps (0-254, capped), 255 where the cell is not free.
+  const bool width = format == "width";
   r.content_type = "application/octet-stream";
-  const std::uint32_t head[4] = {0x44524744u, 1u, static_cast<std::uint32_t>(g.width()),
-                                 static_cast<std::uint32_t>(g.height())};
+  const std::uint32_t head[3] = {1u, static_cast<std::uint32_t>(g.width()), static_cast<std::uint32_t>(g.height())};
   const double geo[3] = {g.resolution(), g.origin().x, g.origin().y};
-  r.body.resize(sizeof head + sizeof geo + static_cast<std::size_t>(g.cell_count()));
-  std::memcpy(r.body.data(), "DGRD", 4);
-  std::memcpy(r.body.data() + 4, head + 1, 12);
+  r.body.resize(4 + sizeof head + sizeof geo + static_cast<std::size_t>(g.cell_count()));
+  std::memcpy(r.body.data(), width ? "DWID" : "DGRD", 4);
+  std::memcpy(r.body.data() + 4, head, sizeof head);
   std::memcpy(r.body.data() + 16, geo, sizeof geo);
   char* cells = r.body.data() + 16 + sizeof geo;
+  const std::vector<float>& widths = map->roadway_width().widths();
   for (std::size_t i = 0; i < g.cells().size(); ++i) {
     const CellState s = g.cells()[i];
-    cells[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
+    if (width)
+      cells[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(widths[i] / 0.05f)) : 255);
+    else
+      cells[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
   }
   return r;
 }

@@ -65,6 +65,18 @@ TEST(RestApi, ImageAndGrid) {
   for (std::size_t i = 40; i < bin.body.size(); ++i) free_cells += bin.body[i] == 0;
   EXPECT_EQ(free_cells, http_get(s.port(), "/api/v1/maps/demo").json()["cells"]["free"].get<std::size_t>());
   EXPECT_EQ(http_get(s.port(), "/api/v1/maps/demo/grid?format=jpeg").status, 400);
+  // The roadway width layer: a byte a free cell, the bundled roadways being 3-6 m wide.
+  const HttpReply wid = http_get(s.port(), "/api/v1/maps/demo/grid?format=width");
+  ASSERT_EQ(wid.status, 200);
+  ASSERT_EQ(wid.body.size(), bin.body.size());
+  EXPECT_EQ(wid.body.substr(0, 4), "DWID");
+  std::size_t wide_cells = 0;
+  for (std::size_t i = 40; i < wid.body.size(); ++i) {
+    const auto w = static_cast<unsigned char>(wid.body[i]);
+    EXPECT_EQ(w == 255, bin.body[i] != 0) << i;
+    wide_cells += w != 255 && w * 0.05 > 2.5 && w * 0.05 < 7.0;
+  }
+  EXPECT_GT(wide_cells, free_cells * 9 / 10);
 }
 
 TEST(RestApi, PlanMatchesTheCli) {
