@@ -1,0 +1,252 @@
+// The operator's page in a real browser (Debian's chromium, headless, via playwright-core)
+// against a live `drift serve`: the page's answers are checked against the REST API's.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+import { startServer, chromiumPath, drift, artifacts } from './server.mjs';
+
+let server, browser, page;
+const problems = [];  // console errors and uncaught exceptions of the page
+const shot = (name) => page.screenshot({ path: path.join(artifacts, `${name}.png`) });
+const state = () => page.evaluate(() => window.drift.ui.state);
+
+async function clickWorld(x, y, button) {
+  const [cx, cy] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), [x, y]);
+  await page.mouse.click(cx, cy, button ? { button } : undefined);
+}
+async function dragWorld(a, b) {
+  const [ax, ay] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), a);
+  const [bx, by] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), b);
+  await page.mouse.move(ax, ay);
+  await page.mouse.down();
+  await page.mouse.move((ax + bx) / 2, (ay + by) / 2);
+  await page.mouse.move(bx, by);
+  await page.mouse.up();
+}
+async function rest(pathname, body) {
+  const res = await fetch(server.url + pathname.slice(1), body ? { method: 'POST', body: JSON.stringify(body) } : undefined);
+  return res.json();
+}
+async function openMap(id) {
+  await page.selectOption('#map-select', id);
+  await page.waitForFunction((id) => window.drift.app.map?.id === id && window.drift.ui.state === 'editing', id);
+}
+const metric = async (key) => (await page.textContent(`#metrics tr[data-key="${key}"] td:last-child`)).trim();
+
+before(async () => {
+  mkdirSync(artifacts, { recursive: true });
+  server = await startServer();
+  browser = await chromium.launch({ executablePath: chromiumPath(), args: ['--no-sandbox'] });
+  page = await browser.newPage({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`exception: ${e.message}`));
+});
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('the page loads, lists the bundled maps and connects', async () => {
+  await page.goto(server.url);
+  await page.waitForFunction(() => window.drift?.app.map && window.drift.socket.up);
+  const options = await page.$$eval('#map-select option', (os) => os.map((o) => o.value));
+  for (const id of ['demo', 'mine_a', 'mine_b']) assert.ok(options.includes(id), `map ${id} listed`);
+  assert.match(await page.textContent('#conn-status'), /connected/);
+  assert.equal(await page.isDisabled('#btn-plan'), true, 'no plan without start and goal');
+  await openMap('mine_a');
+  await openMap('demo');
+  await shot('01-loaded');
+  assert.deepEqual(problems, []);
+});
+
+test('click start and goal, the expansion animates, the path and metrics match a REST plan', async () => {
+  await page.fill('#anim-speed', '10');  // 1024 cells a frame: about 80 frames on this route
+  await page.dispatchEvent('#anim-speed', 'input');
+  await clickWorld(4, 11.5);
+  await clickWorld(76, 31.5);
+  assert.equal(await page.isDisabled('#btn-plan'), false);
+  await page.click('#btn-plan');
+  // The count grows over several frames, not all at once.
+  const seen = new Set();
+  for (let i = 0; i < 40 && seen.size < 4; ++i) {
+    seen.add(await page.textContent('#search-count'));
+    await page.waitForTimeout(50);
+  }
+  assert.ok(seen.size >= 4, `the search animated: ${[...seen].join(' | ')}`);
+  await shot('02-search-animating');
+  await page.waitForFunction(() => window.drift.view.scene.smoothed && document.querySelector('#metrics tr'), null, { timeout: 30000 });
+  await shot('03-planned');
+  const r = await rest('/api/v1/plan', { map: 'demo', start: [4, 11.5], goal: [76, 31.5] });
+  assert.equal(await metric('opened'), String(r.counters.opened));
+  assert.equal(await metric('closed'), String(r.counters.closed));
+  assert.equal(await metric('length_m'), `${r.smoothed_shape.length_m.toFixed(2)} m`);
+  assert.equal(await metric('corner_crossings'), '0');
+  assert.match(await page.textContent('#search-count'), new RegExp(`opened ${r.counters.opened} · closed ${r.counters.closed}`));
+  const drawn = await page.evaluate(() => window.drift.view.scene.smoothed);
+  assert.deepEqual(drawn, r.smoothed_path);
+});
+
+test('the comparison table shows classic and improved A* side by side', async () => {
+  await page.click('#btn-compare');
+  await page.waitForSelector('#comparison tbody tr');
+  const rows = await page.$$eval('#comparison tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+  const row = (label) => rows.find((r) => r[0].startsWith(label));
+  const classic = await rest('/api/v1/plan', { map: 'demo', start: [4, 11.5], goal: [76, 31.5],
+    options: { heuristic: 'octile', corner_rule: false, width_term: 'off', lambda: 0, smoothing: 'off' } });
+  assert.equal(row('search nodes')[1], String(classic.counters.opened));
+  assert.equal(row('corner crossings')[1], String(classic.metrics.corner_crossings));
+  assert.ok(classic.metrics.corner_crossings > 0, 'classic A* cuts corners on this route');
+  assert.equal(row('corner crossings')[2], '0');
+  assert.ok(Number(row('mean centre offset')[2]) < Number(row('mean centre offset')[1]), 'improved nearer the centre');
+  await shot('04-comparison');
+});
+
+test('the simulation runs to done', async () => {
+  await page.fill('#sim-speed', '50');
+  await page.click('#btn-sim');
+  await page.waitForFunction(() => window.drift.ui.state === 'simulating');
+  await page.waitForTimeout(300);
+  await shot('05-simulating');
+  await page.waitForFunction(() => window.drift.ui.state === 'planned' && document.querySelector('#run-metrics tr'), null, { timeout: 60000 });
+  assert.equal((await page.textContent('#run-metrics tr[data-key="status"] td:last-child')).trim(), 'reached');
+  const frames = await page.evaluate(() => window.drift.app.frames.length);
+  assert.ok(frames > 500, `${frames} frames`);
+  await shot('06-run-done');
+});
+
+test('a moving obstacle added during a run is avoided', async () => {
+  await page.fill('#sim-speed', '3');
+  await page.click('#btn-sim');
+  await page.waitForFunction(() => window.drift.app.frames.length > 20);
+  // A miner walking head-on along the route, 20 m ahead of the robot, keeping 0.8 m to their right.
+  const [p, q] = await page.evaluate(() => {
+    const route = window.drift.view.scene.smoothed, pose = window.drift.view.scene.robot;
+    let best = 0;
+    route.forEach((pt, i) => { if (Math.hypot(pt[0] - pose.x, pt[1] - pose.y) < Math.hypot(route[best][0] - pose.x, route[best][1] - pose.y)) best = i; });
+    let s = 0, i = best;
+    while (i + 1 < route.length && s < 20) { s += Math.hypot(route[i + 1][0] - route[i][0], route[i + 1][1] - route[i][1]); ++i; }
+    const a = route[i], b = route[Math.max(0, i - 12)], d = Math.hypot(b[0] - a[0], b[1] - a[1]);
+    const tx = (b[0] - a[0]) / d, ty = (b[1] - a[1]) / d;  // towards the robot
+    const p = [a[0] - ty * 0.8, a[1] + tx * 0.8];          // the miner's right
+    return [p, [p[0] + tx, p[1] + ty]];
+  });
+  await page.check('input[name=tool][value=moving]');
+  const towards = [p[0] + (q[0] - p[0]) * 1.2, p[1] + (q[1] - p[1]) * 1.2];
+  await dragWorld(p, towards);  // a 1.2 m arrow is 0.6 m/s towards the robot
+  await page.waitForFunction(() => window.drift.app.frames.at(-1).moving?.length === 1, null, { timeout: 10000 });
+  await page.waitForTimeout(1500);
+  await shot('07-moving-obstacle');
+  await page.fill('#sim-speed', '50');
+  await page.dispatchEvent('#sim-speed', 'change');
+  await page.waitForFunction(() => window.drift.ui.state === 'planned', null, { timeout: 60000 });
+  assert.equal((await page.textContent('#run-metrics tr[data-key="status"] td:last-child')).trim(), 'reached');
+  // From the frames: the robot's circle never touched the obstacle's, which did come its way.
+  const { least, gapMin } = await page.evaluate(() => {
+    let least = Infinity, gapMin = Infinity;
+    for (const f of window.drift.app.frames) {
+      gapMin = Math.min(gapMin, f.min_gap);
+      for (const m of f.moving || []) least = Math.min(least, Math.hypot(m.position[0] - f.pose.x, m.position[1] - f.pose.y) - m.radius - 0.6);
+    }
+    return { least, gapMin };
+  });
+  assert.ok(least > 0 && least < 3, `closest approach to the miner ${least} m`);
+  assert.ok(gapMin > 0, `least gap ${gapMin} m`);
+  await page.check('input[name=tool][value=route]');
+  await shot('08-avoided');
+});
+
+test('a generated cloud uploads, its import reaches 100 % and the new map opens', async () => {
+  const cloud = path.join(server.dataDir, 'scan_small.pcd');
+  execFileSync(drift, ['generate', '--cloud', cloud, '--size', '30x20', '--seed', '3']);
+  const progress = [];
+  await page.exposeFunction('recordProgress', (v) => progress.push(v));
+  await page.evaluate(() => new MutationObserver(() => window.recordProgress(document.querySelector('#upload-text').textContent))
+    .observe(document.querySelector('#upload-text'), { childList: true, characterData: true, subtree: true }));
+  await page.setInputFiles('#upload-input', cloud);
+  await page.waitForFunction(() => window.drift.app.map?.id === 'scan_small', null, { timeout: 60000 });
+  assert.equal(await page.textContent('#upload-text'), 'done 100 %');
+  assert.equal(await page.$eval('#upload-progress', (e) => e.value), 1);
+  assert.ok(progress.some((t) => t.startsWith('sending')), progress.join(' | '));
+  assert.ok(progress.some((t) => t.startsWith('import')), progress.join(' | '));
+  const maps = await rest('/api/v1/maps');
+  assert.ok(maps.maps.some((m) => m.id === 'scan_small'));
+  await shot('09-uploaded-map');
+});
+
+test('a corrupt file is rejected with the server\'s message', async () => {
+  const bad = path.join(server.dataDir, 'broken.pcd');
+  writeFileSync(bad, '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\nthis is not a point cloud\n');
+  await page.setInputFiles('#upload-input', bad);
+  await page.waitForFunction(() => /Upload rejected/.test(document.querySelector('#message').textContent) && !document.querySelector('#message').hidden,
+    null, { timeout: 30000 });
+  assert.match(await page.textContent('#message'), /Upload rejected: .+/);
+  await shot('10-rejected');
+  const maps = await rest('/api/v1/maps');
+  assert.ok(!maps.maps.some((m) => m.id === 'broken'), 'nothing of the corrupt file is listed');
+  assert.deepEqual(await page.evaluate(() => window.drift.ui.state), 'editing');
+});
+
+test('the page says so when the socket drops, and reconnects', async () => {
+  await page.evaluate(() => window.drift.socket.drop());
+  await page.waitForFunction(() => /lost|unreachable/.test(document.querySelector('#conn-status').textContent));
+  await page.waitForFunction(() => document.querySelector('#conn-status').textContent === 'connected', null, { timeout: 15000 });
+  assert.deepEqual(problems, []);
+});
+
+test('frame rate while a large search animates and while a simulation shows candidates', async () => {
+  await page.check('input[name=tool][value=route]');
+  await openMap('mine_b');
+  await page.fill('#anim-speed', '11');
+  await page.dispatchEvent('#anim-speed', 'input');
+  const measure = (ms) => page.evaluate((ms) => new Promise((resolve) => {
+    const t = [];
+    const tick = (now) => { t.push(now); if (now - t[0] < ms) requestAnimationFrame(tick); else resolve(t); };
+    requestAnimationFrame(tick);
+  }), ms);
+  await clickWorld(4.05, 12.55);
+  await clickWorld(195.95, 82.05);
+  await page.click('#btn-plan');
+  await page.waitForFunction(() => window.drift.player.shown.opened > 0);
+  const search = await measure(3000);
+  const searchAnimated = await page.evaluate(() => !window.drift.player.complete);
+  await shot('11-mine-b-search');
+  await page.click('#btn-anim-skip');
+  await page.waitForFunction(() => window.drift.ui.state === 'planned');
+  await page.fill('#sim-speed', '2');
+  await page.click('#btn-sim');
+  await page.waitForFunction(() => window.drift.app.frames.length > 5 && window.drift.view.scene.candidates);
+  const sim = await measure(4000);
+  await shot('12-mine-b-simulation');
+  await page.click('#btn-stop');
+  await page.waitForFunction(() => window.drift.ui.state === 'planned');
+  const fps = (t) => {
+    const rates = t.slice(1).map((x, i) => 1000 / (x - t[i])).sort((a, b) => a - b);
+    return { frames: rates.length, median: rates[Math.floor(rates.length / 2)], p5: rates[Math.floor(rates.length * 0.05)] };
+  };
+  const result = { search: fps(search), search_still_animating_after: searchAnimated, simulation: fps(sim) };
+  writeFileSync(path.join(artifacts, 'fps.json'), JSON.stringify(result, null, 1));
+  console.log(`frame rate: search animation median ${result.search.median.toFixed(1)} / p5 ${result.search.p5.toFixed(1)} fps; ` +
+    `simulation with candidates median ${result.simulation.median.toFixed(1)} / p5 ${result.simulation.p5.toFixed(1)} fps`);
+  assert.ok(result.search.frames > 10 && result.simulation.frames > 10, 'the page kept drawing');
+  assert.deepEqual(problems, []);
+});
+
+test('the page asks for the API token when the server answers 401', async () => {
+  const guarded = await startServer(['--token', 'open-sesame']);
+  const p = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  try {
+    p.on('dialog', (d) => d.dismiss());
+    await p.goto(guarded.url);
+    await p.waitForSelector('#token-dialog[open]');
+    await p.fill('#token-input', 'open-sesame');
+    await p.click('#token-dialog button');
+    await p.waitForFunction(() => window.drift?.app.map?.id === 'demo', null, { timeout: 15000 });
+    await p.waitForFunction(() => document.querySelector('#conn-status').textContent === 'connected', null, { timeout: 15000 });
+  } finally {
+    await p.close();
+    await guarded.stop();
+  }
+});
