@@ -6,6 +6,7 @@ packages=(
   g++ cmake make pkg-config ccache
   libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  chromium  # the browser tests drive it headless (playwright-core)
 )
 
 missing=()
@@ -14,6 +15,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# Node.js runs the browser tests: Debian's nodejs and npm unless a node is already there
+# (a NodeSource node brings its own npm and conflicts with Debian's).
+if ! command -v node >/dev/null; then missing+=(nodejs npm)
+elif ! command -v npm >/dev/null; then missing+=(npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all packages present"
   exit 0

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The newcomer's second command, and what CI runs: install what is missing, build, and run
-# every test: the release build's suites, then the engine suite again under ASan + UBSan.
+# every test: the release build's suites, the browser tests of the page, then the engine
+# and server suites again under ASan + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -10,6 +11,10 @@ echo "== release build"
 scripts/build.sh release
 echo "== release tests"
 ctest --test-dir build/release --output-on-failure -j 2
+
+echo "== browser tests (playwright-core, headless chromium)"
+npm ci --no-audit --no-fund
+npm run -s test:web
 
 echo "== sanitizer build (ASan + UBSan)"
 scripts/build.sh asan drift_engine_tests drift_server_tests
