@@ -172,6 +172,8 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
     beast::error_code ec;
     file_->get().body().open(upload_.c_str(), beast::file_mode::write, ec);
     if (ec) return respond(error_response(500, "io_error", "cannot store the upload: " + ec.message()), true);
+    // An empty upload has no body to read: the API answers it (as a bad file) at once.
+    if (file_->is_done()) return finish_upload();
     read_upload_chunk();
   }
 
@@ -191,17 +193,21 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
         return self->close();
       }
       if (!self->file_->is_done()) return self->read_upload_chunk();
-      beast::error_code close_ec;
-      self->file_->get().body().file().close(close_ec);
-      ApiRequest r;
-      r.method = self->method_;
-      r.target = self->target_;
-      r.upload = self->upload_;
-      std::error_code fec;
-      r.upload_bytes = fs::file_size(self->upload_, fec);
-      self->upload_.clear();  // the API owns the file now
-      self->dispatch(std::move(r));
+      self->finish_upload();
     });
+  }
+
+  void finish_upload() {
+    beast::error_code close_ec;
+    file_->get().body().file().close(close_ec);
+    ApiRequest r;
+    r.method = method_;
+    r.target = target_;
+    r.upload = upload_;
+    std::error_code fec;
+    r.upload_bytes = fs::file_size(upload_, fec);
+    upload_.clear();  // the API owns the file now
+    dispatch(std::move(r));
   }
 
   void drop_upload() {
