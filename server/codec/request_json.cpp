@@ -32,8 +32,9 @@ SmoothingParams smoothing_from(const JsonReader& o) {
       const JsonReader manual = o.child("smoothing");
       manual.only({"k", "s"});
       p.mode = SmoothingMode::Manual;
-      p.manual_degree = static_cast<int>(manual.integer_or("k", 3, 1, 5));
-      p.manual_s = manual.number_or("s", 0.0, 0.0, 1e9);
+      // Both are required: an empty object is a mistake, not a request for some default curve.
+      p.manual_degree = static_cast<int>(manual.integer("k", 1, 5));
+      p.manual_s = manual.number("s", 0.0, 1e9);
     } else {
       invalid("options.smoothing: must be \"auto\", \"off\" or {\"k\": K, \"s\": S}");
     }
