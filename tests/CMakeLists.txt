@@ -61,6 +61,7 @@ add_executable(drift_server_tests
   server/http/ws_session_test.cpp
   server/http/upload_test.cpp
   server/http/codec_test.cpp
+  server/http/bad_input_test.cpp
   support/test_client.cpp
 )
 add_dependencies(drift_server_tests drift)
