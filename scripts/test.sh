@@ -16,6 +16,9 @@ echo "== browser tests (playwright-core, headless chromium)"
 npm ci --no-audit --no-fund
 npm run -s test:web
 
+echo "== soak (20 s: planners, simulations and uploads at once)"
+bench/soak.sh 20
+
 echo "== sanitizer build (ASan + UBSan)"
 scripts/build.sh asan drift_engine_tests drift_server_tests
 echo "== sanitizer tests"
