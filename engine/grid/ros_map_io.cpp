@@ -215,7 +215,8 @@ OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells)
   if (w <= 0 || h <= 0) {
     throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' has no pixels");
   }
-  if (w * h > max_cells) {
+  // Each side first: a header may claim 4 G x 4 G, whose product overflows (found by fuzzing).
+  if (w > max_cells || h > max_cells || w * h > max_cells) {
     throw EngineError(ErrorCode::TooLarge, "map image of " + std::to_string(w) + " x " +
                                                std::to_string(h) + " exceeds the limit of " +
                                                std::to_string(max_cells) + " cells");

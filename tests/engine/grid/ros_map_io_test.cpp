@@ -167,6 +167,9 @@ TEST(RosMapIo, BadImagesGiveClearErrors) {
   dir.write("huge.pgm", "P5\n100000 100000\n255\n" + std::string(10, '\0'));
   dir.write("empty.yaml", "image: empty.pgm\n" + yaml);
   dir.write("empty.pgm", "");
+  // Found by fuzzing: sides whose product overflows a 64-bit integer.
+  dir.write("overflow.yaml", "image: overflow.pgm\n" + yaml);
+  dir.write("overflow.pgm", "P5\n4042322160 4042322160\n255\n" + std::string(10, '\0'));
   auto code_of = [&](const std::string& name) {
     try {
       read_ros_map(dir.file(name));
@@ -180,6 +183,7 @@ TEST(RosMapIo, BadImagesGiveClearErrors) {
   EXPECT_EQ(code_of("trunc.yaml"), ErrorCode::InvalidFormat);
   EXPECT_EQ(code_of("huge.yaml"), ErrorCode::TooLarge);
   EXPECT_EQ(code_of("empty.yaml"), ErrorCode::InvalidFormat);
+  EXPECT_EQ(code_of("overflow.yaml"), ErrorCode::TooLarge);
   EXPECT_EQ(code_of("nope.yaml"), ErrorCode::NotFound);
 }
 
