@@ -13,6 +13,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(DRIFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRIFT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DRIFT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The libFuzzer targets (fuzz/, clang only): everything is built with ASan + UBSan and
+# libFuzzer's coverage instrumentation, so one sanitizer build serves the tests and the fuzzers.
+option(DRIFT_FUZZ "Add the libFuzzer targets (needs clang; implies DRIFT_SANITIZE)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -20,12 +23,21 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(DRIFT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRIFT_FUZZ needs clang (CXX=clang++)")
+  endif()
+  set(DRIFT_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   # GCC 12 reports false -Wmaybe-uninitialized inside Boost.Beast's parser once the
   # sanitizers change its inlining (boost::optional in basic_parser::content_length).
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   # Under ASan Eigen switches to its own aligned allocator, while the (uninstrumented) PCL
   # libraries use plain malloc: a cloud allocated inside PCL and freed here would not match.
   # glibc's malloc is 16-byte aligned on x86-64, which is what both need.
@@ -41,6 +53,9 @@ find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation sample_consensus)
 
 add_subdirectory(engine)
+if(DRIFT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 add_subdirectory(bench/experiments)
 add_subdirectory(server)
 

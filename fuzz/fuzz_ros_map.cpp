@@ -1,0 +1,23 @@
+// The ROS map reader: the YAML and the image it names. The input is the YAML text, a NUL
+// byte, then the image file's bytes (PNG or PGM; the YAML names map.png or map.pgm).
+#include <cstring>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/grid/ros_map_io.hpp"
+#include "fuzz/fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view in = drift::fuzz::text_of(data, size);
+  const std::size_t cut = in.find('\0');
+  const std::string_view yaml = in.substr(0, cut);
+  const std::string_view image = cut == std::string_view::npos ? std::string_view{} : in.substr(cut + 1);
+  drift::fuzz::scratch_file("map.png", image);
+  drift::fuzz::scratch_file("map.pgm", image);
+  const std::string path = drift::fuzz::scratch_file("map.yaml", yaml);
+  try {
+    (void)drift::parse_ros_map_yaml(std::string(yaml));
+    (void)drift::read_ros_map(path, 4'000'000);
+  } catch (const drift::EngineError&) {
+  }
+  return 0;
+}

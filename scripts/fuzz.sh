@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) and runs each for a bounded time.
+#   scripts/fuzz.sh [SECONDS per target, default 30] [target ...]
+# Targets: ros_map movingai cloud_import rest_json ws_command http_target (default: all).
+# The committed seeds (fuzz/corpus/<target>/) are read, never written: what a run finds
+# goes to build/fuzz/corpus/<target>/, and a crash to build/fuzz/crashes/<target>/ with
+# the exit code non-zero. The longer documented run: scripts/fuzz.sh 600.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-30}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(ros_map movingai cloud_import rest_json ws_command http_target)
+jobs=${DRIFT_JOBS:-2}
+
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_FUZZ=ON \
+  -DDRIFT_BUILD_TESTS=OFF -DDRIFT_BUILD_BENCH=OFF >/dev/null
+cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}"
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
+printf '%-14s %12s %10s %8s %s\n' target executions exec/s corpus result
+for t in "${targets[@]}"; do
+  work=build/fuzz/corpus/$t crashes=build/fuzz/crashes/$t
+  mkdir -p "$work" "$crashes"
+  log=build/fuzz/$t.log
+  if build/fuzz/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3000 -max_len=65536 \
+       -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "fuzz/corpus/$t" >"$log" 2>&1; then
+    result=clean
+  else
+    result="FAILED (see $log and $crashes/)"
+    status=1
+  fi
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  corpus=$(find "$work" -type f | wc -l)
+  printf '%-14s %12s %10s %8s %s\n' "$t" "$runs" "$rate" "$corpus" "$result"
+done
+exit $status
