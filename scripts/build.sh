@@ -8,8 +8,10 @@ shift || true
 jobs=${DRIFT_JOBS:-2}
 case "$flavour" in
   release) cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null ;;
-  # The sanitizer build needs the test suites only, not the benchmarks.
-  asan) cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
+  # The sanitizer build (ASan + UBSan, clang) serves the test suites and the libFuzzer
+  # targets alike; it needs no benchmarks.
+  asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON \
+          -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
   *) echo "usage: scripts/build.sh [release|asan] [targets...]" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then

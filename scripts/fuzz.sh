@@ -11,20 +11,18 @@ seconds=${1:-30}
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(ros_map movingai cloud_import rest_json ws_command http_target)
-jobs=${DRIFT_JOBS:-2}
 
-CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_FUZZ=ON \
-  -DDRIFT_BUILD_TESTS=OFF -DDRIFT_BUILD_BENCH=OFF >/dev/null
-cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}"
+scripts/build.sh asan "${targets[@]/#/fuzz_}"  # the sanitizer build holds the fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+mkdir -p build/fuzz
 status=0
 printf '%-14s %12s %10s %8s %s\n' target executions exec/s corpus result
 for t in "${targets[@]}"; do
   work=build/fuzz/corpus/$t crashes=build/fuzz/crashes/$t
   mkdir -p "$work" "$crashes"
   log=build/fuzz/$t.log
-  if build/fuzz/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3000 -max_len=65536 \
+  if build/asan/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3000 -max_len=65536 \
        -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "fuzz/corpus/$t" >"$log" 2>&1; then
     result=clean
   else

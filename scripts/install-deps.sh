@@ -6,6 +6,7 @@ packages=(
   g++ cmake make pkg-config ccache
   libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev  # the sanitizer build and libFuzzer
   chromium  # the browser tests drive it headless (playwright-core)
 )
 

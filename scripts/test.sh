@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The newcomer's second command, and what CI runs: install what is missing, build, and run
-# every test: the release build's suites, the browser tests of the page, then the engine
-# and server suites again under ASan + UBSan.
+# every test: the release build's suites, the browser tests of the page, a short soak, the
+# engine and server suites again under ASan + UBSan, and each fuzz target for a short time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -19,8 +19,12 @@ npm run -s test:web
 echo "== soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
 
-echo "== sanitizer build (ASan + UBSan)"
-scripts/build.sh asan drift_engine_tests drift_server_tests
+echo "== sanitizer build (clang, ASan + UBSan, with the fuzz targets)"
+scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai fuzz_cloud_import \
+  fuzz_rest_json fuzz_ws_command fuzz_http_target
 echo "== sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j 2
+
+echo "== fuzzing (${DRIFT_FUZZ_SECONDS:-15} s a target)"
+scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-15}"
