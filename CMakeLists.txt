@@ -16,6 +16,7 @@ option(DRIFT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # The libFuzzer targets (fuzz/, clang only): everything is built with ASan + UBSan and
 # libFuzzer's coverage instrumentation, so one sanitizer build serves the tests and the fuzzers.
 option(DRIFT_FUZZ "Add the libFuzzer targets (needs clang; implies DRIFT_SANITIZE)" OFF)
+option(DRIFT_TSAN "Build with ThreadSanitizer (scripts/build.sh tsan)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -29,6 +30,10 @@ if(DRIFT_FUZZ)
   endif()
   set(DRIFT_SANITIZE ON)
   add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(DRIFT_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Configures and builds one flavour of Drift: release (default) or asan.
-#   scripts/build.sh [release|asan] [extra cmake targets...]
+# Configures and builds one flavour of Drift: release (default), asan (clang, ASan + UBSan,
+# with the fuzz targets) or tsan (ThreadSanitizer).
+#   scripts/build.sh [release|asan|tsan] [extra cmake targets...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
@@ -12,7 +13,10 @@ case "$flavour" in
   # targets alike; it needs no benchmarks.
   asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON \
           -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
-  *) echo "usage: scripts/build.sh [release|asan] [targets...]" >&2; exit 2 ;;
+  # ThreadSanitizer, for the engine and server suites: not part of the test command (run it
+  # with: scripts/build.sh tsan drift_engine_tests drift_server_tests && ctest --test-dir build/tsan).
+  tsan) cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_TSAN=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
+  *) echo "usage: scripts/build.sh [release|asan|tsan] [targets...]" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then
   cmake --build "build/$flavour" -j "$jobs" --target "$@"

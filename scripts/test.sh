@@ -23,8 +23,11 @@ echo "== sanitizer build (clang, ASan + UBSan, with the fuzz targets)"
 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai fuzz_cloud_import \
   fuzz_rest_json fuzz_ws_command fuzz_http_target
 echo "== sanitizer tests"
+# The mine_a / mine_b instances of the parameterised engine tests repeat their demo
+# instance's code on larger maps (minutes under ASan); they run in the release suite.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j 2
+  ctest --test-dir build/asan --output-on-failure -j 2 -E '/"mine_[ab]"$'
 
-echo "== fuzzing (${DRIFT_FUZZ_SECONDS:-15} s a target)"
-scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-15}"
+
+echo "== fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
+scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"

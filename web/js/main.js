@@ -275,12 +275,11 @@ async function compare() {
 function simulate() {
   if (!ui.enabled('btn-sim', { route: app.start && app.goal, socket: socket.up })) return;
   const speed = Math.min(50, Math.max(0.01, Number($('sim-speed').value) || 1));
-  const strip = ({ id, ...o }) => ({ id, ...o });
   app.frames = []; plots.clear(); view.clearSearch();
   Object.assign(view.scene, { trail: [], chosen: null, candidates: null, robot: null, compare: null });
   const mode = $('sim-mode').value;
   app.job = send({ type: 'simulate', map: app.map.id, start: app.start, goal: app.goal, speed, candidates: view.layers.candidates,
-    obstacles: { static: app.statics.map(strip), moving: app.moving.map(strip) },
+    obstacles: { static: app.statics, moving: app.moving },
     options: { mode, predict: mode === 'improved' } });
   if (app.job) { app.run = { statics: app.statics.slice(), moving: app.moving.slice() }; ui.go(States.Simulating); }
 }
@@ -321,7 +320,7 @@ function onMessage(msg) {
       break;
     case 'plan_result': app.plan = msg.result; break;
     case 'simulation':
-      view.scene.smoothed = msg.path; view.scene.raw = null; view.robotRadius = msg.robot_radius; view.scene.robotRadius = msg.robot_radius;
+      view.scene.smoothed = msg.path; view.scene.raw = null; view.scene.robotRadius = msg.robot_radius;
       if (msg.obstacles && app.run) { app.run.statics = msg.obstacles.static; app.run.moving = msg.obstacles.moving; }
       scene();
       break;

@@ -15,6 +15,16 @@
 #include "tests/server/http/test_server.hpp"
 #include "tests/support/test_client.hpp"
 
+// Under AddressSanitizer freed memory sits in its quarantine (up to 256 MB), so resident
+// memory says nothing there; LeakSanitizer checks for leaks at exit instead.
+#if defined(__SANITIZE_ADDRESS__)
+#define DRIFT_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DRIFT_UNDER_ASAN 1
+#endif
+#endif
+
 namespace drift::test {
 namespace {
 
@@ -331,7 +341,10 @@ TEST(BadInput, EveryRouteAndCommandRefusesEveryBadInputAndTheServerKeepsItsMemor
     EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);
     return n;
   };
-  const int cases = matrix();  // also the warm-up: caches, pools and buffers reach their size
+  // Two rounds of warm-up: caches, pools and buffers reach their size (under ASan also its
+  // quarantine of freed memory); then further rounds must not grow the process.
+  const int cases = matrix();
+  matrix();
   const std::size_t baseline = resident_bytes();
   const int rounds = std::getenv("DRIFT_BAD_INPUT_ROUNDS") ? std::atoi(std::getenv("DRIFT_BAD_INPUT_ROUNDS")) : 3;
   for (int round = 0; round < rounds; ++round) {
@@ -339,9 +352,11 @@ TEST(BadInput, EveryRouteAndCommandRefusesEveryBadInputAndTheServerKeepsItsMemor
     std::cout << "round " << round + 1 << ": resident memory " << resident_bytes() / (1 << 20) << " MB\n";
   }
   const std::size_t after = resident_bytes();
-  std::cout << "bad inputs tried: " << cases << " a round, " << rounds + 1 << " rounds; resident memory " << baseline / (1 << 20) << " MB -> "
+  std::cout << "bad inputs tried: " << cases << " a round, " << rounds + 2 << " rounds; resident memory after two " << baseline / (1 << 20) << " MB -> "
             << after / (1 << 20) << " MB\n";
+#ifndef DRIFT_UNDER_ASAN
   EXPECT_LT(after, baseline + (24u << 20)) << "memory grew over the rounds of the matrix";
+#endif
   // Nothing of a refused upload is listed, and a good request still works.
   const json maps = http_get(s.port(), "/api/v1/maps").json()["maps"];
   for (const json& m : maps) EXPECT_TRUE(m["read_only"].get<bool>()) << m.dump();
