@@ -117,6 +117,18 @@ std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) 
       continue;
     } else if (key == "DATA") {
       f >> data;
+      // PCL's header reader does not stop at DATA: it goes on while lines begin with a
+      // header keyword (or are comments), and fields redefined there made it copy past its
+      // buffers (found by fuzz_cloud_import). Such a file is refused here.
+      for (int k = 0; k < 64 && std::getline(in, line); ++k) {
+        if (line.empty() || line[0] == '#' || line == "\r") continue;
+        for (const char* kw : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                               "POINTS", "DATA"})
+          if (line.rfind(kw, 0) == 0) bad("header fields after the DATA line");
+        break;
+      }
+      in.clear();
+      in.seekg(static_cast<std::streamoff>(offset));
       break;
     } else {
       bad("unknown header field '" + printable(key.substr(0, 24)) + "'");

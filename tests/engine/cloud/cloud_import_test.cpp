@@ -171,6 +171,10 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
   std::ofstream(file("text.pcd")) << "this is not a point cloud\n";
   EXPECT_NE(code_of(file("text.pcd")).find("invalid_format"), std::string::npos);
   EXPECT_NE(code_of(file("missing.pcd")).find("not_found"), std::string::npos);
+  // Found by fuzzing: header fields again after DATA, which PCL's reader goes on parsing
+  // (it crashed copying past its buffers); refused before PCL sees the file.
+  const std::string after_data = std::string(DRIFT_MAPS_DIR) + "/../fuzz/corpus/cloud_import/regression-header-after-data.pcd";
+  EXPECT_NE(code_of(after_data).find("after the DATA line"), std::string::npos) << code_of(after_data);
   // Truncated: the first half of a binary file.
   {
     std::ifstream in(file("roadway.pcd"), std::ios::binary);
