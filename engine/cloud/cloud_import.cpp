@@ -172,6 +172,60 @@ std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) 
   return points;
 }
 
+// The PLY header, checked before PCL's reader allocates for it: element counts must be
+// numbers >= 0 within the point limit and the file long enough to hold them (a count of -6
+// made PCL allocate 32 GB, found by fuzz_cloud_import).
+void check_ply_header(const std::string& path, std::int64_t max_points) {
+  auto bad = [&](const std::string& why) { bad_file(path, "not a valid PLY file: " + why); };
+  std::ifstream in(path, std::ios::binary);
+  std::string line, format;
+  std::uint64_t offset = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> elements;  // count, fixed bytes an item (-1: has a list)
+  bool ended = false;
+  for (int n = 0; n < 256 && std::getline(in, line); ++n) {
+    offset += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream f(line);
+    std::string key, word;
+    f >> key;
+    if (key == "format") {
+      f >> format;
+    } else if (key == "element") {
+      f >> word >> word;
+      if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
+        bad("an element count must be a number >= 0");
+      const std::int64_t count = std::stoll(word);
+      if (count > max_points) {
+        throw EngineError(ErrorCode::TooLarge, "'" + path + "' holds " + std::to_string(count) +
+                                                   " elements, over the limit of " + std::to_string(max_points));
+      }
+      elements.push_back({count, 0});
+    } else if (key == "property") {
+      if (elements.empty()) bad("a property before any element");
+      f >> word;
+      std::int64_t bytes = 0;
+      if (word == "list") bytes = -1;
+      else if (word == "char" || word == "uchar" || word == "int8" || word == "uint8") bytes = 1;
+      else if (word == "short" || word == "ushort" || word == "int16" || word == "uint16") bytes = 2;
+      else if (word == "int" || word == "uint" || word == "float" || word == "int32" || word == "uint32" || word == "float32") bytes = 4;
+      else if (word == "double" || word == "float64") bytes = 8;
+      else bad("unknown property type '" + printable(word.substr(0, 16)) + "'");
+      auto& item = elements.back().second;
+      item = (bytes < 0 || item < 0) ? -1 : item + bytes;
+    } else if (key == "end_header") {
+      ended = true;
+      break;
+    }
+  }
+  if (!ended) bad("no end_header line");
+  const bool binary = format.rfind("binary", 0) == 0;
+  std::int64_t need = 0;  // the least the body can hold: fixed sizes, or a byte (binary) or two (ascii) an item
+  for (const auto& [count, bytes] : elements) need += count * (binary ? std::max<std::int64_t>(1, bytes) : 2);
+  std::error_code ec;
+  const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (file_size < offset || file_size - offset < static_cast<std::uint64_t>(need)) bad("it holds fewer elements than its header says");
+}
+
 // PCL's readers print and return a negative code on failure; some also throw. Reads into
 // `blob` in place: the raw scan is the largest thing an import holds.
 void load(const std::string& path, std::int64_t max_points, pcl::PCLPointCloud2& blob) {
@@ -189,6 +243,7 @@ void load(const std::string& path, std::int64_t max_points, pcl::PCLPointCloud2&
   int rc = -1;
   try {
     if (magic.rfind("ply", 0) == 0) {
+      check_ply_header(path, max_points);
       pcl::PLYReader reader;
       rc = reader.read(path, blob);
     } else {

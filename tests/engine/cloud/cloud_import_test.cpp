@@ -175,6 +175,9 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
   // (it crashed copying past its buffers); refused before PCL sees the file.
   const std::string after_data = std::string(DRIFT_MAPS_DIR) + "/../fuzz/corpus/cloud_import/regression-header-after-data.pcd";
   EXPECT_NE(code_of(after_data).find("after the DATA line"), std::string::npos) << code_of(after_data);
+  // And a PLY whose vertex count is -6, for which PCL allocated 32 GB.
+  const std::string negative = std::string(DRIFT_MAPS_DIR) + "/../fuzz/corpus/cloud_import/regression-ply-negative-count.ply";
+  EXPECT_NE(code_of(negative).find("element count"), std::string::npos) << code_of(negative);
   // Truncated: the first half of a binary file.
   {
     std::ifstream in(file("roadway.pcd"), std::ios::binary);
