@@ -143,7 +143,9 @@ int expect_rejected(std::uint16_t port, const std::string& method, const std::st
     try {
       r = http_request(port, method, target, c.body, {{"Content-Type", "application/json"}});
     } catch (const std::exception& e) {
-      ADD_FAILURE() << target << " " << c.label << ": no answer (" << e.what() << ")";
+      // Past the body limit the server answers 413 and closes; a client still sending may
+      // see the close (a broken pipe) before the answer. Anything else must be answered.
+      if (c.body.size() <= (1u << 20)) ADD_FAILURE() << target << " " << c.label << ": no answer (" << e.what() << ")";
       continue;
     }
     EXPECT_TRUE(r.status >= 400 && r.status < 500) << target << " " << c.label << " -> " << r.status << " " << r.body.substr(0, 200);
@@ -219,8 +221,8 @@ int expect_targets_rejected(std::uint16_t port) {
     try {
       r = http_request(port, c.method, c.target, c.body, {{"Content-Type", "application/octet-stream"}});
     } catch (const std::exception& e) {
-      ADD_FAILURE() << c.method << " " << c.target.substr(0, 80) << ": no answer (" << e.what() << ")";
-      continue;
+      if (c.body.size() <= (1u << 20)) ADD_FAILURE() << c.method << " " << c.target.substr(0, 80) << ": no answer (" << e.what() << ")";
+      continue;  // an oversize body: see expect_rejected
     }
     EXPECT_TRUE(r.status >= 400 && r.status < 500) << c.method << " " << c.target.substr(0, 80) << " -> " << r.status;
     EXPECT_EQ(r.body.find("outside web/"), std::string::npos) << c.target;
@@ -291,8 +293,15 @@ int expect_ws_rejected(std::uint16_t port) {
   {  // A message over the 1 MiB limit ends that session (1009), and only that one.
     WsClient big(port);
     big.read();
-    big.send_raw("{\"type\":\"plan\",\"map\":\"" + std::string(2 << 20, 'a') + "\"}");
-    EXPECT_THROW(big.read(10s), std::runtime_error);
+    // The server may close while the client is still sending (a broken pipe) or after.
+    bool closed = false;
+    try {
+      big.send_raw("{\"type\":\"plan\",\"map\":\"" + std::string(2 << 20, 'a') + "\"}");
+      big.read(10s);
+    } catch (const std::exception&) {
+      closed = true;
+    }
+    EXPECT_TRUE(closed);
     ++n;
   }
   ws.send({{"type", "cancel"}});
