@@ -16,8 +16,10 @@ target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::b
 add_executable(drift_load load_client.cpp)
 target_link_libraries(drift_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(drift_load SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_include_directories(drift_load PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The soak client: planners, simulators and uploaders at once for a set time (bench/soak.sh).
 add_executable(drift_soak soak_client.cpp)
 target_link_libraries(drift_soak PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(drift_soak SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_include_directories(drift_soak PRIVATE ${PROJECT_SOURCE_DIR})

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/load_stats.hpp"
+
 namespace beast = boost::beast;
 namespace bhttp = boost::beast::http;
 namespace websocket = boost::beast::websocket;
@@ -39,20 +41,8 @@ std::map<std::string, std::string> parse_args(int argc, char** argv) {
   return a;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
-std::size_t rss_of(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
-  }
-  return 0;
-}
+using drift::bench::percentile;
+using drift::bench::rss_of;
 
 int run_rest(const std::map<std::string, std::string>& a) {
   const int port = std::stoi(a.at("port"));

@@ -22,6 +22,8 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/load_stats.hpp"
+
 namespace beast = boost::beast;
 namespace bhttp = boost::beast::http;
 namespace websocket = boost::beast::websocket;
@@ -44,19 +46,8 @@ struct Stats {
   }
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
-std::size_t rss_of(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
-  return 0;
-}
+using drift::bench::percentile;
+using drift::bench::rss_of;
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
