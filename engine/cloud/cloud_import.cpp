@@ -83,6 +83,10 @@ std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) 
   std::uint64_t offset = 0;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
     offset += line.size() + 1;
+    // A header line of only a carriage return made PCL's reader dereference null (found by
+    // fuzz_cloud_import); blank lines holding whitespace are refused before it sees them.
+    if (!line.empty() && line.find_first_not_of(" \t\r\v\f") == std::string::npos)
+      bad("a blank header line holding whitespace");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     std::istringstream f(line);

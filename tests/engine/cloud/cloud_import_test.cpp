@@ -178,6 +178,10 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
   // And a PLY whose vertex count is -6, for which PCL allocated 32 GB.
   const std::string negative = std::string(DRIFT_MAPS_DIR) + "/../fuzz/corpus/cloud_import/regression-ply-negative-count.ply";
   EXPECT_NE(code_of(negative).find("element count"), std::string::npos) << code_of(negative);
+  // And a header line of only a carriage return, on which PCL's reader dereferenced null.
+  const std::string cr_line =
+      std::string(DRIFT_MAPS_DIR) + "/../fuzz/corpus/cloud_import/regression-pcd-carriage-return-line.pcd";
+  EXPECT_NE(code_of(cr_line).find("blank header line"), std::string::npos) << code_of(cr_line);
   // Truncated: the first half of a binary file.
   {
     std::ifstream in(file("roadway.pcd"), std::ios::binary);
