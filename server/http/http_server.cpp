@@ -1,17 +1,22 @@
 #include "server/http/http_server.hpp"
 
+#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/strand.hpp>
 #include <chrono>
 #include <condition_variable>
+#include <future>
+#include <optional>
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "engine/core/engine_error.hpp"
+#include "server/app/utc_time.hpp"
+#include "server/codec/json_text.hpp"
 #include "server/http/http_session.hpp"
 
 namespace drift::http {
@@ -22,15 +27,10 @@ using tcp = net::ip::tcp;
 void log_line(const ServerContext& ctx, const std::string& method, const std::string& path, int status,
               std::size_t bytes, double ms, const char* extra) {
   if (!ctx.config.log_requests) return;
-  char ts[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  std::strftime(ts, sizeof ts, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  nlohmann::json j = {{"ts", ts}, {"method", method}, {"path", path}, {"status", status}, {"bytes", bytes},
+  nlohmann::json j = {{"ts", app::iso_utc(std::time(nullptr))}, {"method", method}, {"path", path}, {"status", status}, {"bytes", bytes},
                       {"ms", std::round(ms * 1000.0) / 1000.0}};
   if (extra) j["note"] = extra;
-  const std::string line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const std::string line = codec::json_text(j) + "\n";
   std::cerr << line << std::flush;
 }
 
@@ -69,6 +69,7 @@ struct HttpServer::Impl {
   RestApi api;
   ServerContext ctx;
   net::io_context ioc;
+  std::optional<net::executor_work_guard<net::io_context::executor_type>> work;
   tcp::acceptor acceptor;
   net::signal_set signals;
   std::vector<std::thread> threads;
@@ -101,6 +102,11 @@ void HttpServer::start() {
   }
   s.port = s.acceptor.local_endpoint().port();
   s.accept();
+  // A request whose answer a worker is still computing has no operation pending on the loop;
+  // without this guard the loop could run out of work during a shutdown and return before
+  // that answer is written (found by the ThreadSanitizer run, whose slowness made the plan
+  // outlast the last WebSocket close: the client waited for ever).
+  s.work.emplace(s.ioc.get_executor());
   for (std::size_t i = 0; i < s.config.io_threads; ++i) s.threads.emplace_back([&s] { s.ioc.run(); });
   s.started = true;
 }
@@ -136,12 +142,17 @@ void HttpServer::shutdown() {
       return;
     }
   }
-  // No new connections; every live one finishes what it does and closes.
-  net::post(s.acceptor.get_executor(), [&s] {
+  // No new connections; every live one finishes what it does and closes. The close runs on
+  // the acceptor's strand, after any accept already completing there has registered its
+  // connection: wait for it, or a connection accepted just then would miss the list below.
+  std::promise<void> closed;
+  net::post(s.acceptor.get_executor(), [&s, &closed] {
     boost::system::error_code ec;
     s.acceptor.close(ec);
     s.signals.cancel(ec);
+    closed.set_value();
   });
+  closed.get_future().wait();
   s.jobs.cancel_all();
   for (const auto& c : s.connections.live()) c->shutdown();
   // Requests in flight get a grace period, then the loop is stopped.
@@ -150,6 +161,7 @@ void HttpServer::shutdown() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   s.pool.join();
+  s.work.reset();
   s.ioc.stop();
   for (auto& t : s.threads) {
     if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();

@@ -297,5 +297,21 @@ TEST(GracefulShutdown, StopsWithSessionsOpenAndARequestInFlight) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 15s);  // bounded, not hanging
 }
 
+TEST(GracefulShutdown, AnswersAPlanStillComputingWhenNothingElseIsPending) {
+  // The only thing in flight is a plan on a worker (mine_b end to end, its planning map
+  // built on the way): the event loop has no operation pending meanwhile, and once lost
+  // it for good, so the client waited for ever.
+  auto s = std::make_unique<TestServer>();
+  int status = 0;
+  std::thread plan([port = s->port(), &status] {
+    status = http_post_json(port, "/api/v1/plan", {{"map", "mine_b"}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}})
+                 .status;
+  });
+  std::this_thread::sleep_for(100ms);
+  s->stop();
+  plan.join();
+  EXPECT_EQ(status, 200);
+}
+
 }  // namespace
 }  // namespace drift::test
