@@ -34,6 +34,9 @@ endif()
 if(DRIFT_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  # TSan does not model atomic_thread_fence, which Asio's handler blocks use (GCC warns);
+  # the scheduler's mutex already orders a handler after its post, and TSan sees that.
+  add_compile_definitions(BOOST_ASIO_DISABLE_FENCED_BLOCK)
 endif()
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -56,6 +59,12 @@ find_package(nlohmann_json 3 REQUIRED)
 # PCL's config pulls in VTK, whose VTK::mpi target needs MPI found first (DESIGN.md).
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation sample_consensus)
+
+if(DRIFT_TSAN)
+  # What TSan sets aside outside the project (see the file); linked into each TSan executable.
+  add_library(drift_tsan_defaults OBJECT tests/support/tsan_defaults.cpp)
+  target_link_libraries(drift_tsan_defaults PUBLIC opencv_core)
+endif()
 
 add_subdirectory(engine)
 if(DRIFT_FUZZ)

@@ -8,11 +8,13 @@ add_library(drift_server STATIC
   cli/import_command.cpp
   cli/serve_command.cpp
   cli/experiments_command.cpp
+  codec/json_text.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
   codec/sim_json.cpp
   codec/bounded_json.cpp
   codec/request_json.cpp
+  app/utc_time.cpp
   app/api_error.cpp
   app/serve_config.cpp
   app/map_store.cpp
@@ -37,3 +39,6 @@ target_link_libraries(drift_server PUBLIC drift_engine drift_experiments nlohman
 
 add_executable(drift cli/main.cpp)
 target_link_libraries(drift PRIVATE drift_server)
+if(DRIFT_TSAN)
+  target_link_libraries(drift PRIVATE drift_tsan_defaults)
+endif()

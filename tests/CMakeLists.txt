@@ -69,3 +69,8 @@ target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FIL
 target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
 gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)
 
+if(DRIFT_TSAN)
+  target_link_libraries(drift_engine_tests PRIVATE drift_tsan_defaults)
+  target_link_libraries(drift_server_tests PRIVATE drift_tsan_defaults)
+endif()
+

@@ -15,15 +15,7 @@
 #include "tests/server/http/test_server.hpp"
 #include "tests/support/test_client.hpp"
 
-// Under AddressSanitizer freed memory sits in its quarantine (up to 256 MB), so resident
-// memory says nothing there; LeakSanitizer checks for leaks at exit instead.
-#if defined(__SANITIZE_ADDRESS__)
-#define DRIFT_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DRIFT_UNDER_ASAN 1
-#endif
-#endif
+#include "tests/support/sanitizer_build.hpp"
 
 namespace drift::test {
 namespace {

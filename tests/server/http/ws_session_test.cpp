@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "tests/server/http/test_server.hpp"
+#include "tests/support/sanitizer_build.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -222,7 +223,12 @@ TEST(WsSession, AStalledReaderCostsBoundedMemoryAndOthersKeepTheirFrames) {
   }
   EXPECT_TRUE(coalesced);
   // Memory: the mine_b planning map (about 60 MB) plus bounded queues, not a backlog.
-  EXPECT_LT(peak - std::min(peak, before), std::size_t{200} << 20) << "before " << before << " peak " << peak;
+#ifdef DRIFT_UNDER_TSAN
+  const std::size_t shadow = 5;  // TSan's shadow beside each byte (its lower figure)
+#else
+  const std::size_t shadow = 1;
+#endif
+  EXPECT_LT(peak - std::min(peak, before), shadow * (std::size_t{200} << 20)) << "before " << before << " peak " << peak;
 }
 
 }  // namespace
