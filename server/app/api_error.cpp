@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/codec/json_text.hpp"
+
 namespace drift::app {
 
 ApiError api_error_from(const EngineError& e) {
@@ -60,8 +62,7 @@ std::string search_status_message(const SearchResult& r, const SearchParams& p, 
 }
 
 std::string error_body(const std::string& code, const std::string& message) {
-  return nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump(-1, ' ', false,
-                                                                                nlohmann::json::error_handler_t::replace);
+  return codec::json_text({{"error", {{"code", code}, {"message", message}}}});
 }
 
 }  // namespace drift::app

@@ -9,6 +9,7 @@
 #include "engine/core/file_io.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "server/app/api_error.hpp"
+#include "server/app/utc_time.hpp"
 
 namespace drift::app {
 
@@ -16,14 +17,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string iso_utc(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string iso_of(const fs::file_time_type& ft) {
   const auto sys = std::chrono::time_point_cast<std::chrono::system_clock::duration>(

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "server/codec/json_text.hpp"
+
 namespace drift::codec {
 
 using nlohmann::json;
@@ -23,9 +25,7 @@ json micro_list(const std::vector<double>& values) {
 }  // namespace
 
 std::string error_json(const EngineError& e) {
-  // A message may quote a file's bytes: invalid UTF-8 is replaced, never thrown on.
-  return json{{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}}.dump(-1, ' ', false,
-                                                                                     json::error_handler_t::replace);
+  return json_text({{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}});
 }
 
 json to_json(const PathMetrics& m) {
@@ -164,8 +164,6 @@ void append_values(std::string& out, const std::vector<double>& values) {
   out += ']';
 }
 
-std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
-
 }  // namespace
 
 json to_json(const Route& r) {
@@ -181,7 +179,7 @@ json to_json(const Route& r) {
 std::string route_text(const Route& r, const json& extra) {
   json head = route_head(r);
   for (const auto& [k, v] : extra.items()) head[k] = v;
-  std::string out = dump(head);
+  std::string out = json_text(head);
   out.pop_back();  // the closing brace: the long lists follow
   out.reserve(out.size() + 24 * (r.path_m.size() + r.smoothed.points.size()) + 12 * r.smoothed.report.curvature.size());
   out += ",\"path\":";
@@ -191,7 +189,7 @@ std::string route_text(const Route& r, const json& extra) {
     append_points(out, r.smoothed.points);
     json report = to_json(r.smoothed.report);
     report.erase("curvature");
-    std::string rep = dump(report);
+    std::string rep = json_text(report);
     rep.pop_back();
     out += ",\"smoothing\":";
     out += rep;

@@ -1,9 +1,11 @@
 #include "server/http/rest_api.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
@@ -13,6 +15,7 @@
 #include "server/app/map_json.hpp"
 #include "server/app/planner_cache.hpp"
 #include "server/codec/bounded_json.hpp"
+#include "server/codec/json_text.hpp"
 #include "server/codec/request_json.hpp"
 #include "server/codec/sim_json.hpp"
 #include "server/http/static_files.hpp"
@@ -36,27 +39,31 @@ ApiResponse error_response(int status, const std::string& code, const std::strin
 
 namespace {
 
-std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+using codec::json_text;
 
 bool is_api(const HttpTarget& t) { return t.segments.size() >= 2 && t.segments[0] == "api" && t.segments[1] == "v1"; }
 
 // Matches "/api/v1/maps/{id}" against the segments; fills the {id}.
-bool matches(const char* pattern, const HttpTarget& t, std::string* id) {
-  std::vector<std::string> parts;
-  std::stringstream in(pattern);
-  std::string part;
-  while (std::getline(in, part, '/')) {
-    if (!part.empty()) parts.push_back(part);
-  }
-  if (parts.size() != t.segments.size()) return false;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].front() == '{') {
+// Walks the pattern's segments in place: no allocation per route per request.
+bool matches(std::string_view pattern, const HttpTarget& t, std::string* id) {
+  std::size_t i = 0;
+  while (!pattern.empty()) {
+    if (pattern.front() == '/') {
+      pattern.remove_prefix(1);
+      continue;
+    }
+    const std::size_t end = std::min(pattern.find('/'), pattern.size());
+    const std::string_view part = pattern.substr(0, end);
+    pattern.remove_prefix(end);
+    if (i == t.segments.size()) return false;
+    if (part.front() == '{') {
       if (id) *id = t.segments[i];
-    } else if (parts[i] != t.segments[i]) {
+    } else if (part != t.segments[i]) {
       return false;
     }
+    ++i;
   }
-  return true;
+  return i == t.segments.size();
 }
 
 // The handler's outcome as one reply; every error a handler throws becomes its JSON body.
@@ -123,7 +130,7 @@ RestApi::RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobR
 
 ApiResponse RestApi::health() const {
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  return json_response(200, dump({{"status", "ok"},
+  return json_response(200, json_text({{"status", "ok"},
                                   {"uptime_s", uptime},
                                   {"maps", store_.list().size()},
                                   {"jobs_waiting", pool_.jobs_waiting()},
@@ -178,13 +185,13 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     if (p == "/api/v1/maps" && m == "GET") {
       json maps = json::array();
       for (const app::MapInfo& info : store_.list()) maps.push_back(app::to_json(info));
-      return reply(json_response(200, dump({{"maps", maps}})));
+      return reply(json_response(200, json_text({{"maps", maps}})));
     }
     if (p == "/api/v1/maps" && m == "POST") return reply(upload_map(req));
-    if (p == "/api/v1/maps/{id}" && m == "GET") return reply(json_response(200, dump(app::to_json(store_.info(id)))));
+    if (p == "/api/v1/maps/{id}" && m == "GET") return reply(json_response(200, json_text(app::to_json(store_.info(id)))));
     if (p == "/api/v1/maps/{id}" && m == "DELETE") {
       store_.remove(id);
-      return reply(json_response(200, dump({{"deleted", id}})));
+      return reply(json_response(200, json_text({{"deleted", id}})));
     }
     if (p == "/api/v1/maps/{id}/image") {
       ApiResponse r;
@@ -197,7 +204,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
       if (m == "DELETE" && !jobs_.cancel(id)) throw ApiError(404, "not_found", "no job '" + id.substr(0, 64) + "'");
       const auto view = jobs_.view(id);
       if (!view) throw ApiError(404, "not_found", "no job '" + id.substr(0, 64) + "'");
-      return reply(json_response(200, dump(*view)));
+      return reply(json_response(200, json_text(*view)));
     }
     if (p == "/api/v1/plan") return plan(req, reply);
     if (p == "/api/v1/simulate") return simulate(req, reply);
@@ -276,7 +283,7 @@ ApiResponse RestApi::upload_map(const ApiRequest& req) {
       fs::rename(req.upload, cloud);
       cleanup.path.clear();
       const std::string job = jobs_.start_import(*name, cloud, params);
-      ApiResponse r = json_response(202, dump({{"job", *jobs_.view(job)}}));
+      ApiResponse r = json_response(202, json_text({{"job", *jobs_.view(job)}}));
       r.headers.emplace_back("Location", "/api/v1/jobs/" + job);
       return r;
     }
@@ -314,7 +321,7 @@ ApiResponse RestApi::upload_map(const ApiRequest& req) {
     } remove_yaml{yaml};
     const OccupancyGrid grid = read_ros_map(yaml.string());
     const app::MapInfo stored = store_.commit(*name, grid, "upload");
-    ApiResponse r = json_response(201, dump({{"map", app::to_json(stored)}}));
+    ApiResponse r = json_response(201, json_text({{"map", app::to_json(stored)}}));
     r.headers.emplace_back("Location", "/api/v1/maps/" + *name);
     return r;
   } catch (...) {
@@ -369,7 +376,7 @@ void RestApi::simulate(const ApiRequest& req, const Reply& reply) {
                   {"path_version", sim.path_version()}};
       for (const Point2& q : sim.global_path()) out["path"].push_back({q.x, q.y});
       if (sr.frames) out["frames"] = std::move(frames);
-      reply(json_response(200, dump(out)));
+      reply(json_response(200, json_text(out)));
     });
   });
 }
