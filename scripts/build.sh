@@ -14,7 +14,7 @@ case "$flavour" in
   asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON \
           -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
   # ThreadSanitizer, for the engine and server suites: not part of the test command (run it
-  # with: scripts/build.sh tsan drift_engine_tests drift_server_tests && ctest --test-dir build/tsan).
+  # with: scripts/build.sh tsan drift_engine_tests drift_server_tests && ctest --test-dir build/tsan -j2 -L 'engine|server').
   tsan) cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_TSAN=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
   *) echo "usage: scripts/build.sh [release|asan|tsan] [targets...]" >&2; exit 2 ;;
 esac
