@@ -6,9 +6,11 @@ add_library(drift_fuzz_support STATIC
   ../server/codec/json_reader.cpp
   ../server/codec/request_json.cpp
   ../server/codec/sim_json.cpp
+  ../server/codec/json_text.cpp
   ../server/codec/engine_json.cpp
   ../server/ws/ws_command.cpp
   ../server/http/http_target.cpp
+  ../server/app/utc_time.cpp
   ../server/app/api_error.cpp
   ../server/app/map_store.cpp
   ../server/app/map_json.cpp
