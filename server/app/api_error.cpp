@@ -1,9 +1,5 @@
 #include "server/app/api_error.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include "server/codec/json_text.hpp"
-
 namespace drift::app {
 
 ApiError api_error_from(const EngineError& e) {
@@ -59,10 +55,6 @@ std::string search_status_message(const SearchResult& r, const SearchParams& p, 
     case SearchStatus::Found: break;
   }
   return "found";
-}
-
-std::string error_body(const std::string& code, const std::string& message) {
-  return codec::json_text({{"error", {{"code", code}, {"message", message}}}});
 }
 
 }  // namespace drift::app

@@ -31,7 +31,4 @@ int http_status_of(SearchStatus s);
 // What a search status means, in words, for the error message.
 std::string search_status_message(const SearchResult& r, const SearchParams& p, double robot_radius);
 
-// The error body: {"error": {"code", "message"}}, invalid UTF-8 replaced.
-std::string error_body(const std::string& code, const std::string& message);
-
 }  // namespace drift::app

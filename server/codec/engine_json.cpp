@@ -24,9 +24,11 @@ json micro_list(const std::vector<double>& values) {
 
 }  // namespace
 
-std::string error_json(const EngineError& e) {
-  return json_text({{"error", {{"code", to_string(e.code())}, {"message", e.what()}}}});
+std::string error_json(const std::string& code, const std::string& message) {
+  return json_text({{"error", {{"code", code}, {"message", message}}}});
 }
+
+std::string error_json(const EngineError& e) { return error_json(to_string(e.code()), e.what()); }
 
 json to_json(const PathMetrics& m) {
   return {{"length_m", m.length_m},

@@ -15,6 +15,7 @@
 #include "server/app/map_json.hpp"
 #include "server/app/planner_cache.hpp"
 #include "server/codec/bounded_json.hpp"
+#include "server/codec/engine_json.hpp"
 #include "server/codec/json_text.hpp"
 #include "server/codec/request_json.hpp"
 #include "server/codec/sim_json.hpp"
@@ -34,7 +35,7 @@ ApiResponse json_response(int status, const std::string& body) {
 }
 
 ApiResponse error_response(int status, const std::string& code, const std::string& message) {
-  return json_response(status, app::error_body(code, message));
+  return json_response(status, codec::error_json(code, message));
 }
 
 namespace {
