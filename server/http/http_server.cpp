@@ -7,11 +7,11 @@
 #include <boost/asio/strand.hpp>
 #include <chrono>
 #include <condition_variable>
-#include <future>
-#include <optional>
 #include <ctime>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "engine/core/engine_error.hpp"
@@ -27,8 +27,8 @@ using tcp = net::ip::tcp;
 void log_line(const ServerContext& ctx, const std::string& method, const std::string& path, int status,
               std::size_t bytes, double ms, const char* extra) {
   if (!ctx.config.log_requests) return;
-  nlohmann::json j = {{"ts", app::iso_utc(std::time(nullptr))}, {"method", method}, {"path", path}, {"status", status}, {"bytes", bytes},
-                      {"ms", std::round(ms * 1000.0) / 1000.0}};
+  nlohmann::json j = {{"ts", app::iso_utc(std::time(nullptr))}, {"method", method}, {"path", path}, {"status", status},
+                      {"bytes", bytes}, {"ms", std::round(ms * 1000.0) / 1000.0}};
   if (extra) j["note"] = extra;
   const std::string line = codec::json_text(j) + "\n";
   std::cerr << line << std::flush;

@@ -132,11 +132,11 @@ RestApi::RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobR
 ApiResponse RestApi::health() const {
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return json_response(200, json_text({{"status", "ok"},
-                                  {"uptime_s", uptime},
-                                  {"maps", store_.list().size()},
-                                  {"jobs_waiting", pool_.jobs_waiting()},
-                                  {"jobs_limit", pool_.max_jobs()},
-                                  {"sessions", sessions_()}}));
+                                      {"uptime_s", uptime},
+                                      {"maps", store_.list().size()},
+                                      {"jobs_waiting", pool_.jobs_waiting()},
+                                      {"jobs_limit", pool_.max_jobs()},
+                                      {"sessions", sessions_()}}));
 }
 
 void RestApi::handle(ApiRequest req, const Reply& reply) {

@@ -11,7 +11,8 @@ extern "C" const char* __tsan_default_suppressions() {
   return "called_from_lib:libOpenNI2.so.0\n"
          "called_from_lib:libgdal.so.32\n";
 }
-extern "C" const char* __tsan_default_options() { return "halt_on_error=0:exitcode=66:second_deadlock_stack=1"; }
+// Both stacks of a lock-order report, not only the first.
+extern "C" const char* __tsan_default_options() { return "second_deadlock_stack=1"; }
 
 namespace {
 const bool opencv_serial = [] {
