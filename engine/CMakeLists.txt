@@ -33,11 +33,18 @@ add_library(drift_engine STATIC
   robot/heading_masks.cpp
   robot/footprint_gap.cpp
   local/obstacles.cpp
+  local/prediction.cpp
+  local/safety_layer.cpp
   local/dwa_params.cpp
   local/local_path_field.cpp
   local/rollout.cpp
   local/dwa_planner.cpp
+  agents/agent.cpp
+  agents/agent_router.cpp
+  agents/agent_set.cpp
   nav/fusion_params.cpp
+  nav/route_follower.cpp
+  nav/movers.cpp
   nav/simulation.cpp
   nav/scenario_generator.cpp
   nav/random_pairs.cpp

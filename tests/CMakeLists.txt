@@ -37,8 +37,11 @@ add_executable(drift_engine_tests
   engine/smooth/adaptive_smoother_test.cpp
   engine/local/obstacles_test.cpp
   engine/local/dwa_planner_test.cpp
+  engine/local/safety_layer_test.cpp
+  engine/agents/agent_set_test.cpp
   engine/nav/simulation_test.cpp
   engine/nav/chassis_scenarios_test.cpp
+  engine/nav/agent_scenarios_test.cpp
   engine/nav/simulation_batch_test.cpp
   engine/cloud/cloud_import_test.cpp
 )

@@ -15,7 +15,7 @@ struct DwaParams {
   double obstacle_weight = 0.3;    // c: 1 / smallest gap to an obstacle
   double deviation_weight = 0.8;   // m: mean distance to the global path / D_max; 0 = classic
   double max_deviation = 1.0;      // D_max [m]
-  double sensing_range = 8.0;      // moving obstacles farther than this are not seen [m]
+  double sensing_range = 10.0;     // movers farther than this are not seen [m]
   bool predict_moving = true;      // false: moving obstacles are frozen where they are seen
   double wait_check = 3.0;         // the trajectory's end must stay clear of predicted moving
                                    // obstacles this much longer, so stopping there is safe [s]

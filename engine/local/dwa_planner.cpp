@@ -21,6 +21,8 @@ struct Scored {
   bool admissible;
   int hit_step;       // first step that touches a moving obstacle, or steps when none
   bool hits_static;   // breaks the clearance rule against the world within the horizon
+  bool evadable;      // a moving obstacle stops it, but the world does not: clear of it over the
+                      // whole horizon and able to brake before it (Va), so it may be driven to evade
 };
 
 // The sampled targets: every dv, dw over what the robot reaches within the target window,
@@ -66,53 +68,66 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
   const int steps = std::max(1, static_cast<int>(std::lround(p.horizon / r.dt)));
   const Pose2 here = in.state.pose;
 
-  // Where each sensed moving obstacle is at each step (predicted) or stays (frozen). Per
-  // step only those that may come within the gap cap of some trajectory are kept (the robot
-  // is at most v_reach k dt from here at step k).
-  const std::size_t nobs = in.sensed.size();
+  // Per step, the predicted discs that may come within the gap cap of some trajectory (the
+  // robot is at most v_reach k dt from here at step k).
+  const std::size_t nobs = in.movers.size();
+  // A mover the robot is already closer to than its margin is checked at its present size:
+  // the growth of the uncertainty would otherwise outrun any move away from it (a robot
+  // starting from rest gains millimetres in the first periods), and leave nothing admissible.
+  // Such a mover only rules out the points that come closer to it than the robot is now:
+  // the way out stays open.
+  // (Gaps are 0 once shapes meet, so "closer" is measured between centres.)
+  std::vector<char> grown(nobs, 1);
+  std::vector<double> floor(nobs, -1.0);
+  for (std::size_t o = 0; o < nobs; ++o) {
+    const PredictedDisc& d = in.movers[o];
+    grown[o] = gap_to_disc(fp, here, d.now, d.radius_now, r.margin) >= r.margin;
+    if (!grown[o]) floor[o] = std::hypot(d.now.x - here.x, d.now.y - here.y) - 1e-6;
+  }
+  auto disc_at = [&](std::size_t o, int k) {
+    const PredictedDisc& d = in.movers[o];
+    const std::size_t i = std::min(static_cast<std::size_t>(k), d.at.size() - 1);
+    return std::make_pair(d.at[i], grown[o] ? d.radius[i] : d.radius_now);
+  };
   struct Near {
     Point2 at;
     double radius;
+    double floor;  // a gap below the margin hits only when the centres are closer than this too
   };
   std::vector<std::vector<Near>> near(static_cast<std::size_t>(steps));
   const double v_reach = std::max({std::abs(in.state.v), r.v_max, -r.v_min});
   for (std::size_t o = 0; o < nobs; ++o) {
-    const Point2 now = in.sensed[o]->position_at(in.time);
+    if (in.movers[o].at.empty()) continue;
     for (int k = 0; k < steps; ++k) {
-      const Point2 at = p.predict_moving ? in.sensed[o]->position_at(in.time + (k + 1) * r.dt) : now;
-      const double far = std::hypot(at.x - here.x, at.y - here.y) - v_reach * (k + 1) * r.dt - in.sensed[o]->radius - outer;
-      if (far < kGapCap) near[k].push_back({at, in.sensed[o]->radius});
+      const auto [at, radius] = disc_at(o, k);
+      const double far = std::hypot(at.x - here.x, at.y - here.y) - v_reach * (k + 1) * r.dt - radius - outer;
+      if (far < kGapCap) near[k].push_back({at, radius, floor[o]});
     }
   }
+  // After the horizon, for the wait check at each trajectory's end: each disc's positions
+  // lie in a circle, and an end outside it (by the disc, the body and the margin) needs no
+  // closer look.
   const int wait_steps = p.predict_moving ? static_cast<int>(std::lround(p.wait_check / r.dt)) : 0;
-  std::vector<Point2> obs_after(nobs * static_cast<std::size_t>(wait_steps));
-  // Each obstacle's positions after the horizon lie in a circle: an end outside it (by the
-  // obstacle's radius, the body's and the margin) needs no closer look.
   struct Circle {
     Point2 centre;
     double radius = 0.0;
   };
   std::vector<Circle> after_bound(nobs);
-  for (std::size_t o = 0; o < nobs; ++o) {
-    for (int j = 0; j < wait_steps; ++j) {
-      obs_after[o * wait_steps + j] = in.sensed[o]->position_at(in.time + (steps + j + 1) * r.dt);
-    }
-    if (wait_steps == 0) continue;
-    const Point2 a = obs_after[o * wait_steps], b = obs_after[o * wait_steps + wait_steps - 1];
+  for (std::size_t o = 0; o < nobs && wait_steps > 0; ++o) {
+    if (in.movers[o].at.empty()) continue;
+    const Point2 a = disc_at(o, steps).first, b = disc_at(o, steps + wait_steps - 1).first;
     Circle& c = after_bound[o];
     c.centre = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
     for (int j = 0; j < wait_steps; ++j) {
-      const Point2 q = obs_after[o * wait_steps + j];
-      c.radius = std::max(c.radius, std::hypot(q.x - c.centre.x, q.y - c.centre.y));
+      const auto [q, radius] = disc_at(o, steps + j);
+      c.radius = std::max(c.radius, std::hypot(q.x - c.centre.x, q.y - c.centre.y) + radius);
     }
   }
 
-  // The margin every point keeps: the robot's, or the gap it has now if that is less.
+  // The margin every point keeps from the world: the robot's, or the gap it has now if that is less.
   double margin = world.gap(here, r.margin + 1e-9);
-  for (std::size_t o = 0; o < nobs; ++o) {
-    margin = std::min(margin, gap_to_disc(fp, here, in.sensed[o]->position_at(in.time), in.sensed[o]->radius, r.margin));
-  }
   margin = std::max(0.0, std::min(margin, r.margin) - 1e-6);
+  const double mover_margin = std::max(0.0, r.margin - 1e-6);
 
   const auto window = targets(r, p, in.state);
   std::vector<Scored> scored;
@@ -144,21 +159,24 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
       const std::vector<Near>& here_near = near[k];
       int close = 0;
       for (const Near& n : here_near) {
-        const double reach = n.radius + outer + gap;
+        const double reach = n.radius + outer + std::max(gap, mover_margin);
         const double dx = n.at.x - q.x, dy = n.at.y - q.y;
         close |= dx * dx + dy * dy < reach * reach;
       }
+      bool mover_hit = false;
       for (std::size_t o = 0; close && o < here_near.size(); ++o) {
         // The circumscribed circle bounds the gap from below; only a bound within the margin
         // needs the exact footprint.
         const Near& n = here_near[o];
-        const double reach = n.radius + outer + gap;
+        const double reach = n.radius + outer + std::max(gap, mover_margin);
         const double d2 = (n.at.x - q.x) * (n.at.x - q.x) + (n.at.y - q.y) * (n.at.y - q.y);
         if (d2 >= reach * reach) continue;
         const double lower = std::sqrt(d2) - n.radius - outer;
-        gap = std::min(gap, lower > margin ? lower : gap_to_disc(fp, pose, q.c, q.s, n.at, n.radius, margin + 1e-9));
+        const double g = lower > mover_margin ? lower : gap_to_disc(fp, pose, q.c, q.s, n.at, n.radius, mover_margin + 1e-9);
+        mover_hit = mover_hit || (g <= mover_margin && std::sqrt(d2) < (n.floor < 0.0 ? kInf : n.floor));
+        gap = std::min(gap, std::max(g, 0.0));
       }
-      if (gap <= margin) {
+      if (sgap <= margin || mover_hit) {
         hit = true;
         hit_static = sgap <= margin;
         ++k;
@@ -169,21 +187,42 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
       min_static_gap = std::min(min_static_gap, sgap);
       if (in.path_field) dev_sum += in.path_field->distance({q.x, q.y});
     }
+    // A trajectory stopped by a mover may still be the way out of its path: the rest of it is
+    // checked against the world alone, with Va, so evading never drives into a wall.
+    bool evadable = false;
+    if (hit && !hit_static) {
+      double t_travelled = travelled, t_static_gap = min_static_gap;
+      bool clear = true;
+      for (int j = k - 1; j < steps && clear; ++j) {
+        const RolloutPoint q = j == k - 1 ? end : roll.next();
+        const Pose2 pose{q.x, q.y, q.theta};
+        double sgap = world.gap_lower_bound(pose);
+        if (sgap <= margin) sgap = world.fits(pose, margin, q.c, q.s) ? margin + 1e-9 : 0.0;
+        clear = sgap > margin;
+        t_travelled += std::abs(q.v) * r.dt;
+        t_static_gap = std::min(t_static_gap, sgap);
+      }
+      const double d = t_travelled + (std::isfinite(t_static_gap) ? t_static_gap : 0.0);
+      evadable = clear && std::abs(vt) <= std::sqrt(2.0 * d * r.a_v) + 1e-12 && std::abs(wt) <= std::sqrt(2.0 * d * r.a_w) + 1e-12;
+    }
     // Stopping at the end must be safe too: no predicted moving obstacle runs over it.
     if (!hit && wait_steps > 0) {
       const Pose2 last{end.x, end.y, end.theta};
       for (std::size_t o = 0; o < nobs && !hit; ++o) {
-        const double reach = in.sensed[o]->radius + outer + margin;
+        if (in.movers[o].at.empty()) continue;
         const Circle& bound = after_bound[o];
-        const double far = bound.radius + reach;
+        const double far = bound.radius + outer + mover_margin;
         if ((end.x - bound.centre.x) * (end.x - bound.centre.x) + (end.y - bound.centre.y) * (end.y - bound.centre.y) >
             far * far) {
           continue;
         }
         for (int j = 0; j < wait_steps; ++j) {
-          const Point2 op = obs_after[o * wait_steps + j];
+          const auto [op, radius] = disc_at(o, steps + j);
+          const double reach = radius + outer + mover_margin;
           if ((op.x - end.x) * (op.x - end.x) + (op.y - end.y) * (op.y - end.y) >= reach * reach) continue;
-          if (gap_to_disc(fp, last, end.c, end.s, op, in.sensed[o]->radius, margin + 1e-9) <= margin) {
+          const double g = gap_to_disc(fp, last, end.c, end.s, op, radius, mover_margin + 1e-9);
+          const double apart = std::hypot(op.x - end.x, op.y - end.y);
+          if (g <= mover_margin && apart < (floor[o] < 0.0 ? kInf : floor[o])) {
             hit = true;
             k = steps;
             break;
@@ -200,7 +239,7 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
     scored.push_back({vt, wt, std::hypot(end.x - in.sub_goal.x, end.y - in.sub_goal.y),
                       r.v_max - vt, 1.0 / std::max(min_gap, 1e-3),
                       in.path_field ? dev_sum / steps / p.max_deviation : 0.0, ok, hit && !hit_static ? k - 1 : steps,
-                      hit_static});
+                      hit_static, evadable});
     if (reported) {
       Trajectory t{vt, wt, {}, 0.0, ok};
       for (int j = 0; j < k; ++j) t.points.push_back({pts[j].x, pts[j].y});
@@ -251,11 +290,12 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
     }
   }
   // With nothing admissible but a moving obstacle closing in, standing still only waits for
-  // it: take the trajectory clear of the world that meets it latest (widest gap on ties).
+  // it: take the trajectory clear of the world (and able to brake before it) that meets it
+  // latest (widest gap on ties).
   const Scored* evade = nullptr;
   if (best == nullptr) {
     for (const Scored& t : scored) {
-      if (t.hits_static || t.hit_step >= steps) continue;
+      if (!t.evadable || t.hit_step >= steps) continue;
       if (!evade || t.hit_step > evade->hit_step || (t.hit_step == evade->hit_step && t.obs < evade->obs)) evade = &t;
     }
   }

@@ -6,9 +6,9 @@
 // standstill; rolls each out over the horizon with the kinematics of paper 3.1, the speeds
 // accelerating towards the target at the limits (as Nav2 DWB's StandardTrajectoryGenerator
 // does); discards a trajectory where the footprint, facing its heading at each point, breaks
-// the one clearance rule against the known world or meets a sensed moving obstacle at the
-// time of that point (predicted forward, or frozen), or whose end a predicted obstacle
-// reaches within wait_check seconds after the horizon; keeps it only if it can brake before
+// the one clearance rule against the known world or meets a mover's predicted disc at the
+// time of that point (the caller predicts them, or freezes them), or whose end a predicted
+// disc reaches within wait_check seconds after the horizon; keeps it only if it can brake before
 // the nearest static obstacle along it (Va: |v| <= sqrt(2 d a_v), |w| <= sqrt(2 d a_w)); then
 // picks the lowest
 //   G = a goal + b vel + c obs + m dev,
@@ -25,7 +25,7 @@
 #include "engine/core/geometry.hpp"
 #include "engine/local/dwa_params.hpp"
 #include "engine/local/local_path_field.hpp"
-#include "engine/local/obstacles.hpp"
+#include "engine/local/prediction.hpp"
 #include "engine/robot/footprint_checker.hpp"
 #include "engine/robot/robot_params.hpp"
 
@@ -49,8 +49,9 @@ struct DwaInput {
   Point2 sub_goal;
   const FootprintChecker* world = nullptr;    // the world as the robot knows it
   const LocalPathField* path_field = nullptr; // null: no deviation term
-  std::vector<const MovingObstacle*> sensed;  // moving obstacles within range
-  double time = 0.0;                          // now [s], for obstacle prediction
+  // The movers the robot knows of, as discs predicted (or frozen) over the horizon and the
+  // wait check: at least (horizon + wait_check) / dt steps each (the last one holds after).
+  std::vector<PredictedDisc> movers;
   double deviation_scale = 1.0;               // multiplies m; 0 while the path ahead is blocked
 };
 

@@ -3,6 +3,7 @@
 // acceleration limits each period (held to the tracks' limit), and the pose follows the
 // kinematics of paper 3.1 (x += v dt cos th, y += v dt sin th, th += w dt).
 #include <algorithm>
+#include <cmath>
 
 #include "engine/core/geometry.hpp"
 #include "engine/robot/robot_params.hpp"
@@ -18,6 +19,15 @@ struct RolloutPoint {
 // The speed one period after `current`, towards `target`, at most `step` away.
 inline double ramp_towards(double current, double target, double step) {
   return current + std::clamp(target - current, -step, step);
+}
+
+// The speeds one period into braking along the arc being driven: v towards 0 at `dv`, and w
+// with it so the curvature holds (the path already checked is the path braked on), within
+// `dw`; on the spot, w towards 0.
+inline void brake_along_arc(double v, double w, double dv, double dw, double& v_out, double& w_out) {
+  v_out = ramp_towards(v, 0.0, dv);
+  const double keep = std::abs(v) > 1e-6 ? w * v_out / v : 0.0;
+  w_out = ramp_towards(w, keep, dw);
 }
 
 // One rollout, a step at a time, so that a caller can stop at the first collision.

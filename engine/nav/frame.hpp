@@ -3,8 +3,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/agents/agent.hpp"
 #include "engine/core/geometry.hpp"
 #include "engine/local/dwa_planner.hpp"
+#include "engine/local/safety_layer.hpp"
 
 namespace drift {
 
@@ -25,14 +27,27 @@ struct Frame {
   double v = 0.0, w = 0.0;            // the command applied this step
   Trajectory chosen;
   std::vector<Trajectory> candidates; // bounded sample
-  std::vector<ObstacleState> moving;
+  std::vector<ObstacleState> moving;  // scripted moving obstacles
+  std::vector<AgentState> agents;     // miners and vehicles
   int sub_goal_index = 0;
   Point2 sub_goal;
   bool admissible = true;             // false: no velocity passed, braking
   bool path_blocked = false;          // the global path ahead is obstructed
   int path_version = 0;               // increments when the global path is replanned
-  double min_gap = 0.0;               // robot circle to the nearest obstacle now [m]
+  double min_gap = 0.0;               // the footprint to the nearest obstacle now [m]
+  SafetyAction safety = SafetyAction::None;  // what the safety layer did to the DWA's command
+  double ttc = 0.0;                   // the time to collision of the command passed on [s]
   RunStatus status = RunStatus::Running;
+};
+
+// A contact between the robot and a mover: the robot's fault when it moved in the last
+// 0.5 s before it (|v| > 0.05 m/s or |w| > 0.1 rad/s).
+struct Contact {
+  double t = 0.0;            // [s]
+  int id = 0;                // the mover's
+  double robot_v = 0.0, robot_w = 0.0;  // [m/s, rad/s]
+  double mover_speed = 0.0;  // [m/s]
+  bool at_fault = false;
 };
 
 struct RunMetrics {
@@ -49,6 +64,10 @@ struct RunMetrics {
   double mean_speed = 0.0;            // [m/s]
   int replans = 0;
   int steps = 0;
+  int collisions_at_fault = 0;        // contacts with movers while the robot moved
+  int collisions_not_at_fault = 0;    // movers walking into a robot standing still
+  std::vector<Contact> contacts;
+  double waited_s = 0.0;              // time spent standing for movers that blocked the way
 };
 
 }  // namespace drift

@@ -11,11 +11,12 @@ void FusionParams::validate() const {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw EngineError(ErrorCode::InvalidArgument, "fusion: " + what);
   };
-  const double all[] = {sub_goal_spacing, switch_radius, goal_tolerance, blocked_lookahead, blocked_deviation_scale,
-                        stuck_time, progress_window, progress_min};
+  const double all[] = {lookahead,  goal_tolerance, blocked_lookahead, blocked_deviation_scale, stuck_time,
+                        progress_window, progress_min, max_wait, replan_retry};
   for (double v : all) require(std::isfinite(v), "every parameter must be a finite number");
-  require(sub_goal_spacing > 0.1 && sub_goal_spacing <= 100.0, "sub_goal_spacing must be in (0.1, 100] m");
-  require(switch_radius > 0.0 && switch_radius <= 100.0, "switch_radius must be in (0, 100] m");
+  require(lookahead > 0.1 && lookahead <= 100.0, "lookahead must be in (0.1, 100] m");
+  require(max_wait >= 0.0 && max_wait <= 3600.0, "max_wait must be in [0, 3600] s");
+  require(replan_retry > 0.0 && replan_retry <= 600.0, "replan_retry must be in (0, 600] s");
   require(goal_tolerance > 0.0 && goal_tolerance <= 10.0, "goal_tolerance must be in (0, 10] m");
   require(blocked_lookahead >= 0.0 && blocked_lookahead <= 100.0, "blocked_lookahead must be in [0, 100] m");
   require(blocked_deviation_scale >= 0.0 && blocked_deviation_scale <= 1.0, "blocked_deviation_scale must be in [0, 1]");
@@ -25,6 +26,8 @@ void FusionParams::validate() const {
 
 void SimulationParams::validate() const {
   dwa.validate(robot);
+  sensing.validate();
+  safety.validate();
   fusion.validate();
   search.validate();
   smoothing.validate();

@@ -5,14 +5,16 @@
 
 #include "engine/global/search_params.hpp"
 #include "engine/local/dwa_params.hpp"
+#include "engine/local/prediction.hpp"
+#include "engine/local/safety_layer.hpp"
 #include "engine/robot/robot_params.hpp"
 #include "engine/smooth/smoothing_params.hpp"
 
 namespace drift {
 
 struct FusionParams {
-  double sub_goal_spacing = 3.0;   // sub-goals along the smoothed path every [m]
-  double switch_radius = 2.0;      // move to the next sub-goal within this distance [m]
+  double lookahead = 4.0;          // the carrot slides this far ahead along the route [m]: more
+                                   // than a horizon's drive at v_max, so cruising stays best
   double goal_tolerance = 0.3;     // the run ends reached within this distance [m]
   double blocked_lookahead = 6.0;  // path length ahead checked for obstacles [m]
   double blocked_deviation_scale = 0.0;  // m is multiplied by this while the path ahead is blocked
@@ -20,13 +22,24 @@ struct FusionParams {
   double progress_window = 15.0;   // and less than progress_min closer to the goal in [s]
   double progress_min = 0.5;       // [m]
   int max_replans = 5;             // then the run ends blocked
+  double max_wait = 60.0;          // standing for movers that block the way at most this [s]
+  double replan_retry = 5.0;       // a replan that failed for movers is tried again after [s]
   void validate() const;
+};
+
+// Where the robot's picture of the movers comes from.
+enum class PredictionSource {
+  Sensing,  // its own sightings within range and line of sight, extrapolated (the default)
+  Oracle,   // the movers' true futures (for comparison)
 };
 
 struct SimulationParams {
   RobotParams robot;
   DwaParams dwa;
   FusionParams fusion;
+  PredictionSource prediction = PredictionSource::Sensing;
+  PredictionParams sensing;
+  SafetyParams safety;
   SearchParams search = improved_search_params();
   SmoothingParams smoothing;
   double max_time = 600.0;         // the run ends timed out after this [s]

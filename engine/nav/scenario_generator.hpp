@@ -29,7 +29,29 @@ MovingObstacle vehicle_crossing(std::span<const Point2> route, double arc, doubl
 double widest_point(const PlanningMap& map, std::span<const Point2> route, double from, double to);
 
 // A seeded mix on a route: one ore heap, one walker and one crossing vehicle at random
-// places along it.
+// places along it (scripted movers, which go through anything).
 Scenario random_obstacle_scenario(const PlanningMap& map, std::span<const Point2> route, std::uint64_t seed);
+
+// Agents placed on a route (they route themselves along the roadways):
+// a miner at `arc` walking back along the route towards the robot, keeping to their right,
+// to a point at least 3 m from the robot's start;
+AgentSpec miner_head_on(const PlanningMap& map, std::span<const Point2> route, double arc, double speed, int id,
+                        AgentBehaviour behaviour = AgentBehaviour::NonReactive);
+// a 4 m x 2 m vehicle coming out of the side roadway at the junction nearest `arc` and
+// crossing the route, timed to be there when a robot at robot_speed [m/s] arrives (when the
+// route has no side roadway there, it comes down the route towards the robot instead).
+AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> route, double arc, double robot_speed,
+                              int id, AgentBehaviour behaviour = AgentBehaviour::NonReactive);
+// A seeded mix of agents on a route: one ore heap, one miner head-on and one vehicle at a
+// junction, all with the given behaviour.
+Scenario random_agent_scenario(const PlanningMap& map, std::span<const Point2> route, std::uint64_t seed,
+                               AgentBehaviour behaviour);
+
+// The trainers' demonstrations on a route: fallen ore half across the roadway 40 % along; a
+// miner walking the roadway towards the robot from 60 % along; a vehicle coming out of the
+// side roadway at the route's widest point (a junction) between 30 % and 80 %, timed to meet
+// it; a roadway blocked wall to wall halfway.
+enum class Demonstration { Ore, Miner, Vehicle, Blocked };
+Scenario demonstration_scenario(const PlanningMap& map, std::span<const Point2> route, Demonstration kind);
 
 }  // namespace drift

@@ -6,26 +6,22 @@
 #include "engine/core/engine_error.hpp"
 #include "engine/local/diff_drive.hpp"
 #include "engine/local/rollout.hpp"
-#include "engine/nav/route_planner.hpp"
 #include "engine/robot/footprint_gap.hpp"
 
 namespace drift {
 
 namespace {
 
-constexpr double kGapCap = 5.0;        // gaps beyond this do not matter to the metrics [m]
+constexpr double kGapCap = 5.0;  // gaps beyond this do not matter to the metrics [m]
 // Static obstacles update the clearance field this far around them [m]; nothing the robot
 // does depends on clearances beyond it.
 constexpr double kFieldReach = 10.0;
-constexpr std::size_t kProgressWindow = 80;  // path points searched ahead for the robot's projection
+constexpr double kFaultWindow = 0.5;   // a contact is the robot's fault if it moved this recently [s]
+constexpr double kMovedSpeed = 0.05;   // ... faster than this [m/s]
+constexpr double kMovedTurn = 0.1;     // ... or turned faster than this [rad/s]
+constexpr double kStandingSpeed = 0.05;  // a robot slower than this is standing [m/s]
 
 double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
-
-// The heading [rad] of the path at point i.
-double path_heading(const std::vector<Point2>& path, std::size_t i) {
-  const Point2 a = path[i > 0 ? i - 1 : i], b = path[i + 1 < path.size() ? i + 1 : i];
-  return std::atan2(b.y - a.y, b.x - a.x);
-}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw EngineError(ErrorCode::InvalidArgument, what);
@@ -46,7 +42,7 @@ void require_on_map(const OccupancyGrid& grid, const MovingObstacle& o) {
 std::vector<Point2> plan_route(RoutePlanner& planner, const PlanningMap& map, Point2 from, Point2 to,
                                const SimulationParams& p) {
   RouteOptions options{p.search, p.smoothing};
-  // A robot stopped close to an obstacle may stand on a cell the inflated grid closes:
+  // A robot stopped close to an obstacle may stand on a cell the footprint does not fit:
   // start from the nearest open cell within a metre.
   const OccupancyGrid& t = map.traversable();
   Cell start = t.cell_at(from);
@@ -112,9 +108,9 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
     : map_(&map),
       params_(params),
       dwa_(params.robot, params.dwa),
+      safety_(params.robot, params.safety),
       goal_(scenario.goal),
       statics_(scenario.statics),
-      moving_(scenario.moving),
       world_(map.grid()),
       world_clearance_(map.clearance()),
       world_checker_(world_, world_clearance_, params.robot.footprint) {
@@ -127,20 +123,25 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
           "start pose must be finite numbers");
   require(grid.contains_point({s.x, s.y}), "start is outside the map");
   require(grid.contains_point(goal_), "goal is outside the map");
-  check_limits(0);
+  const std::size_t count = statics_.size() + scenario.moving.size() + scenario.agents.size();
+  if (count > static_cast<std::size_t>(params_.max_obstacles)) {
+    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(params_.max_obstacles) + " obstacles and agents");
+  }
+  std::vector<int> ids;
   for (const StaticObstacle& o : statics_) {
     validate(o);
     require_on_map(grid, o);
+    ids.push_back(o.id);
   }
-  for (const MovingObstacle& o : moving_) {
+  for (const MovingObstacle& o : scenario.moving) {
     validate(o);
     require_on_map(grid, o);
+    ids.push_back(o.id);
   }
-  for (std::size_t i = 0; i < statics_.size() + moving_.size(); ++i) {
-    const int id = i < statics_.size() ? statics_[i].id : moving_[i - statics_.size()].id;
-    for (std::size_t j = i + 1; j < statics_.size() + moving_.size(); ++j) {
-      const int other = j < statics_.size() ? statics_[j].id : moving_[j - statics_.size()].id;
-      require(id != other, "obstacle ids must be unique, " + std::to_string(id) + " repeats");
+  for (const AgentSpec& a : scenario.agents) ids.push_back(a.id);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (std::size_t j = i + 1; j < ids.size(); ++j) {
+      require(ids[i] != ids[j], "obstacle and agent ids must be unique, " + std::to_string(ids[i]) + " repeats");
     }
   }
   const double margin = params_.robot.margin;
@@ -150,6 +151,7 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
           "goal: the robot's footprint does not fit there at any heading, keeping its margin of " +
               std::to_string(margin) + " m");
   rebuild_world();
+  movers_ = Movers(scenario.moving, scenario.agents, router());
   state_.pose = s;
   last_.pose = s;
   std::vector<Point2> path = std::move(global_route);
@@ -157,20 +159,24 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
     status_ = RunStatus::Blocked;
     path = {{s.x, s.y}};
   }
-  set_path(std::move(path));
+  route_.set(std::move(path));
   last_.status = status_;
-  best_remaining_ = arc_.back();
+  best_remaining_ = route_.length();
   statics_version_ = statics_.empty() ? 0 : 1;
-  recovery_.start(world_checker_, params_.robot, state_, path_);
+  recovery_.start(world_checker_, params_.robot, state_, route_.path());
 }
 
 Simulation::~Simulation() = default;
 
-void Simulation::check_limits(int added) const {
-  const std::size_t count = statics_.size() + moving_.size() + static_cast<std::size_t>(added);
+AgentRouter Simulation::router() const { return AgentRouter(world_, world_clearance_, map_->penalty()); }
+
+void Simulation::check_new_id(int id, int added) const {
+  const std::size_t count = statics_.size() + movers_.size() + static_cast<std::size_t>(added);
   if (count > static_cast<std::size_t>(params_.max_obstacles)) {
-    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(params_.max_obstacles) + " obstacles");
+    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(params_.max_obstacles) + " obstacles and agents");
   }
+  for (const auto& s : statics_) require(s.id != id, "obstacle id " + std::to_string(id) + " is taken");
+  require(!movers_.has(id), "obstacle id " + std::to_string(id) + " is taken");
 }
 
 void Simulation::rebuild_world() {
@@ -179,71 +185,85 @@ void Simulation::rebuild_world() {
   for (const StaticObstacle& o : statics_) world_clearance_.add_blocked_cells(burn_into(world_, o), kFieldReach);
 }
 
-void Simulation::set_path(std::vector<Point2> path) {
-  path_ = std::move(path);
-  arc_.assign(path_.size(), 0.0);
-  for (std::size_t i = 1; i < path_.size(); ++i) arc_[i] = arc_[i - 1] + dist(path_[i - 1], path_[i]);
-  sub_goals_.clear();
-  double next = params_.fusion.sub_goal_spacing;
-  for (std::size_t i = 1; i < path_.size(); ++i) {
-    if (arc_[i] >= next) {
-      sub_goals_.push_back(i);
-      next = arc_[i] + params_.fusion.sub_goal_spacing;
-    }
-  }
-  if (sub_goals_.empty() || sub_goals_.back() != path_.size() - 1) sub_goals_.push_back(path_.size() - 1);
-  sub_goal_ = 0;
-  progress_ = 0;
-  path_field_ = LocalPathField();
-  ++path_version_;
-}
-
-Simulation::Blockage Simulation::path_ahead_blocked(const std::vector<const MovingObstacle*>& sensed) const {
+Simulation::Blockage Simulation::path_ahead_blocked(const std::vector<PredictedDisc>& movers) const {
   const double margin = params_.robot.margin;
   const Footprint& fp = params_.robot.footprint;
+  const std::vector<Point2>& path = route_.path();
   Blockage b;
-  for (std::size_t i = progress_; i < path_.size() && arc_[i] <= arc_[progress_] + params_.fusion.blocked_lookahead; ++i) {
-    const Pose2 pose{path_[i].x, path_[i].y, path_heading(path_, i)};
+  const double from = route_.arc(route_.progress());
+  for (std::size_t i = route_.progress(); i < path.size() && route_.arc(i) <= from + params_.fusion.blocked_lookahead; ++i) {
+    const Pose2 pose{path[i].x, path[i].y, route_.heading(i)};
     b.by_static = b.by_static || !world_checker_.fits(pose, margin);
-    for (const MovingObstacle* o : sensed) {
-      b.by_moving = b.by_moving || gap_to_disc(fp, pose, o->position_at(t_), o->radius, margin) <= 0.0;
+    for (const PredictedDisc& d : movers) {
+      b.by_moving = b.by_moving || gap_to_disc(fp, pose, d.now, d.radius_now, margin) <= 0.0;
     }
     if (b.by_static && b.by_moving) break;
   }
   return b;
 }
 
-bool Simulation::replan() {
+std::vector<PredictedDisc> Simulation::predict(const std::vector<Sighting>& sensed) const {
+  const double dt = params_.robot.dt;
+  const double ahead = std::max(params_.dwa.horizon + params_.dwa.wait_check, params_.safety.horizon);
+  const int steps = static_cast<int>(std::lround(ahead / dt));
+  std::vector<PredictedDisc> out;
+  if (!params_.dwa.predict_moving) out = movers_.oracle(sensed, t_, steps, dt, true);  // frozen where seen
+  else if (params_.prediction == PredictionSource::Oracle) out = movers_.oracle(sensed, t_, steps, dt, false);
+  else out = tracker_.predict(t_, steps, dt, params_.sensing, &world_);
+  inflate(out, params_.sensing.room);
+  return out;
+}
+
+bool Simulation::replan(bool with_movers) {
   ++replans_;
-  // Plan around what the robot knows now: the static obstacles and the moving ones in range.
+  // Plan around what the robot knows now: the static obstacles, and the movers in range.
   OccupancyGrid known = world_;
-  for (const MovingObstacle& o : moving_) {
-    const Point2 at = o.position_at(t_);
-    if (dist(at, {state_.pose.x, state_.pose.y}) > params_.dwa.sensing_range) continue;
-    StaticObstacle disc;
-    disc.centre = at;
-    disc.radius = o.radius + 0.1;
-    burn_into(known, disc);
+  if (with_movers) {
+    for (const Sighting& s : movers_.sensed(t_, state_.pose, params_.dwa.sensing_range, world_)) {
+      for (const auto& [centre, radius] : covering_discs(s, s.pose)) {
+        StaticObstacle disc;
+        disc.centre = centre;
+        disc.radius = radius + 0.1;
+        burn_into(known, disc);
+      }
+    }
   }
-  PlanningMapParams mp = map_->params();
-  const PlanningMap planning(std::move(known), mp);
+  const PlanningMap planning(std::move(known), map_->params());
   RoutePlanner planner(planning);
   std::vector<Point2> path = plan_route(planner, planning, {state_.pose.x, state_.pose.y}, goal_, params_);
   if (path.empty()) return false;
-  set_path(std::move(path));
-  best_remaining_ = arc_.back();
+  route_.set(std::move(path));
+  best_remaining_ = route_.length();
   best_remaining_time_ = t_;
   no_admissible_since_ = -1.0;
-  recovery_.start(world_checker_, params_.robot, state_, path_);
+  recovery_.start(world_checker_, params_.robot, state_, route_.path());
   return true;
 }
 
-double Simulation::deviation_now() const {
-  double best = 1e18;
-  const std::size_t lo = progress_ > kProgressWindow ? progress_ - kProgressWindow : 0;
-  const std::size_t hi = std::min(path_.size(), progress_ + kProgressWindow);
-  for (std::size_t i = lo; i < hi; ++i) best = std::min(best, dist(path_[i], {state_.pose.x, state_.pose.y}));
-  return best;
+void Simulation::record_contacts() {
+  const RobotParams& rp = params_.robot;
+  std::vector<int> now;
+  for (const Movers::Gap& g : movers_.gaps(rp.footprint, state_.pose, t_, kGapCap)) {
+    min_gap_ = std::min(min_gap_, g.gap);
+    last_.min_gap = std::min(last_.min_gap, g.gap);
+    if (g.gap > 0.0) continue;
+    now.push_back(g.id);
+    if (std::find(touching_.begin(), touching_.end(), g.id) != touching_.end()) continue;  // the same contact
+    Contact c;
+    c.t = t_;
+    c.id = g.id;
+    c.robot_v = state_.v;
+    c.robot_w = state_.w;
+    c.mover_speed = g.speed;
+    for (const auto& [v, w] : recent_) c.at_fault = c.at_fault || std::abs(v) > kMovedSpeed || std::abs(w) > kMovedTurn;
+    contacts_.push_back(c);
+    // The robot's fault ends the run; a mover walking into a standing robot does not.
+    if (c.at_fault && status_ != RunStatus::Collided) {
+      status_ = RunStatus::Collided;
+      collided_with_ = "moving";
+    }
+  }
+  touching_ = std::move(now);
 }
 
 Frame Simulation::step() {
@@ -252,41 +272,25 @@ Frame Simulation::step() {
   const RobotParams& rp = params_.robot;
   const Point2 here{state_.pose.x, state_.pose.y};
 
-  // Sense.
-  std::vector<const MovingObstacle*> sensed;
-  for (const MovingObstacle& o : moving_) {
-    if (dist(o.position_at(t_), here) <= params_.dwa.sensing_range + o.radius) sensed.push_back(&o);
-  }
-  // The robot's progress along the path, then the sub-goal ahead of it.
-  {
-    std::size_t best = progress_;
-    double best_d = dist(path_[progress_], here);
-    for (std::size_t i = progress_ + 1; i < std::min(path_.size(), progress_ + kProgressWindow); ++i) {
-      const double d = dist(path_[i], here);
-      if (d < best_d) {
-        best_d = d;
-        best = i;
-      }
-    }
-    progress_ = best;
-    // A sub-goal the robot cannot stand on (an obstacle lies there) is passed over too.
-    auto blocked_at = [&](std::size_t i) {
-      return !world_checker_.fits({path_[i].x, path_[i].y, path_heading(path_, i)}, rp.margin);
-    };
-    while (sub_goal_ + 1 < sub_goals_.size() &&
-           (sub_goals_[sub_goal_] <= progress_ || dist(path_[sub_goals_[sub_goal_]], here) < f.switch_radius ||
-            blocked_at(sub_goals_[sub_goal_]))) {
-      ++sub_goal_;
-    }
-  }
-  const Point2 sub_goal = path_[sub_goals_[sub_goal_]];
-  const Blockage blockage = path_ahead_blocked(sensed);
+  // 1. Sense and predict.
+  const std::vector<Sighting> seen = movers_.sensed(t_, state_.pose, params_.dwa.sensing_range, world_);
+  for (const Sighting& s : seen) tracker_.observe(s);
+  const std::vector<PredictedDisc> predicted = predict(seen);
+
+  // 2. Progress along the route, and the carrot ahead of it.
+  route_.update(here);
+  const std::vector<Point2>& path = route_.path();
+  const std::size_t carrot = route_.carrot(f.lookahead, f.blocked_lookahead, [&](std::size_t i) {
+    return !world_checker_.fits({path[i].x, path[i].y, route_.heading(i)}, rp.margin);
+  });
+  const Point2 sub_goal = path[carrot];
+  const Blockage blockage = path_ahead_blocked(predicted);
   const bool blocked = blockage.by_static || blockage.by_moving;
   // A static obstacle the route runs into is seen: plan round it now, once for each change
   // of the static obstacles, rather than drive up to it and get stuck.
   if (blockage.by_static && statics_seen_ != statics_version_ && !stopping_ && replans_ < f.max_replans) {
     statics_seen_ = statics_version_;
-    replan();
+    replan(false);
   }
 
   Frame frame;
@@ -296,111 +300,149 @@ Frame Simulation::step() {
     time_to_goal_ = t_;
     state_.v = state_.w = 0.0;
   } else {
-    // A local window of the path for the deviation term, rebuilt as the robot moves.
+    // 3. One DWA cycle, then the safety layer (or a brake, or a manoeuvre first).
     const double reach = rp.v_max * params_.dwa.horizon + params_.dwa.max_deviation + 1.0;
-    if (path_field_.empty() || dist(path_field_.centre(), here) > 0.5) {
-      path_field_.build(path_, here, reach + 0.5, map_->grid().resolution(), 3.0 * params_.dwa.max_deviation);
-    }
     DwaInput in;
     in.state = state_;
     in.sub_goal = sub_goal;
     in.world = &world_checker_;
-    in.path_field = &path_field_;
-    in.sensed = sensed;
-    in.time = t_;
+    in.path_field = &route_.field(here, reach + 0.5, map_->grid().resolution(), 3.0 * params_.dwa.max_deviation);
+    in.movers = predicted;
     in.deviation_scale = blocked ? f.blocked_deviation_scale : 1.0;
     DwaChoice choice = dwa_.choose(in);
     RecoveryCommand recovery;
+    SafetyResult safe;
+    safe.ttc = params_.safety.horizon;
+    auto override_with = [&](double v, double w) {
+      choice.v = v;
+      choice.w = w;
+      choice.best.v = v;
+      choice.best.w = w;
+      choice.best.points.clear();
+    };
     if (stopping_) {
       // Stuck: brake as hard as allowed, whatever the DWA would do.
       recovery_.stop();
-      choice.v = ramp_towards(state_.v, 0.0, rp.a_v * rp.dt);
-      choice.w = ramp_towards(state_.w, 0.0, rp.a_w * rp.dt);
-      choice.best.v = choice.v;
-      choice.best.w = choice.w;
-      choice.best.points.clear();
-    } else if (recovery_.command(world_checker_, rp, state_, path_, recovery)) {
-      // The route starts behind the robot: turn on the spot or back up first.
-      choice.v = recovery.v;
-      choice.w = recovery.w;
-      choice.best.v = choice.v;
-      choice.best.w = choice.w;
-      choice.best.points.clear();
-      choice.admissible = true;
+      double v = 0.0, w = 0.0;
+      brake_along_arc(state_.v, state_.w, rp.a_v * rp.dt, rp.a_w * rp.dt, v, w);
+      override_with(v, w);
+    } else {
+      // The route starts behind the robot: turn on the spot or back up first; then the DWA.
+      // Either way the safety layer has the last word.
+      if (recovery_.command(world_checker_, rp, state_, route_.path(), recovery)) {
+        override_with(recovery.v, recovery.w);
+        choice.admissible = true;
+      }
+      safe = safety_.filter(state_, choice.best.v, choice.best.w, world_checker_, predicted);
+      choice.v = safe.v;
+      choice.w = safe.w;
     }
+    frame.safety = safe.action;
+    frame.ttc = safe.ttc;
     frame.chosen = std::move(choice.best);
     frame.candidates = std::move(choice.candidates);
     frame.admissible = choice.admissible;
-    // Apply through the tracks on the plant's ground, then the world moves on by one period.
+
+    // 4. Apply through the tracks on the plant's ground; the movers move on meanwhile.
     const Pose2 before = state_.pose;
+    movers_.step(t_, rp.dt, before);
     rp.plant_rates(choice.v, choice.w, state_.v, state_.w);
     state_.pose = advance(state_.pose, state_.v, state_.w, rp.dt);
     t_ += rp.dt;
     ++step_;
+    recent_.emplace_back(state_.v, state_.w);
+    while (static_cast<double>(recent_.size()) * rp.dt > kFaultWindow + 1e-9) recent_.pop_front();
     distance_ += dist({before.x, before.y}, {state_.pose.x, state_.pose.y});
     w_sum_ += state_.w;
     w_sq_ += state_.w * state_.w;
     if (step_ > 1) w_var_ += std::abs(state_.w - last_w_);
     last_w_ = state_.w;
-    const double dev = deviation_now();
+    const double dev = route_.deviation({state_.pose.x, state_.pose.y});
     dev_sum_ += dev;
     dev_max_ = std::max(dev_max_, dev);
 
-    // Stuck: no admissible velocity for a while, or no progress towards the goal.
+    // 5. Stuck: no admissible velocity for a while, or no progress towards the goal; but
+    // standing for movers that block the way is waiting, for up to max_wait.
     if (choice.admissible) {
       no_admissible_since_ = -1.0;
     } else if (no_admissible_since_ < 0.0) {
       no_admissible_since_ = t_;
     }
-    const double remaining = arc_.back() - arc_[progress_] + dist(path_[progress_], here);
+    const double remaining = route_.remaining({state_.pose.x, state_.pose.y});
     if (remaining < best_remaining_ - f.progress_min) {
       best_remaining_ = remaining;
       best_remaining_time_ = t_;
+    }
+    const bool for_movers = blockage.by_moving && !blockage.by_static && std::abs(state_.v) < kStandingSpeed;
+    if (for_movers && !stopping_) {
+      if (waiting_since_ < 0.0) waiting_since_ = t_;
+      waited_ += rp.dt;
+    } else {
+      waiting_since_ = -1.0;
+    }
+    const bool waiting = waiting_since_ >= 0.0 && t_ - waiting_since_ < f.max_wait;
+    if (waiting || (retry_at_ >= 0.0 && t_ < retry_at_)) {
+      best_remaining_time_ = t_;
+      no_admissible_since_ = -1.0;
     }
     const bool stuck = (no_admissible_since_ >= 0.0 && t_ - no_admissible_since_ >= f.stuck_time) ||
                        t_ - best_remaining_time_ >= f.progress_window;
     if (stuck) stopping_ = true;
     if (stopping_ && std::abs(state_.v) < 1e-9 && std::abs(state_.w) < 1e-9) {
       stopping_ = false;
-      if (replans_ >= f.max_replans || !replan()) status_ = RunStatus::Blocked;
+      waiting_since_ = -1.0;
+      if (replans_ >= f.max_replans) {
+        status_ = RunStatus::Blocked;
+      } else if (!replan(true)) {
+        // No way round the movers as they stand: keep the route round the static world
+        // and try again after a while; only a static closure ends the run blocked.
+        if (replan(false)) retry_at_ = t_ + f.replan_retry;
+        else status_ = RunStatus::Blocked;
+      }
     }
     if (t_ >= params_.max_time && status_ == RunStatus::Running) status_ = RunStatus::Timeout;
   }
 
   // Ground truth: the footprint against everything, at the new time, by the clearance rule
   // with no margin (a contact is a gap of 0).
-  const Point2 now{state_.pose.x, state_.pose.y};
-  double gap = world_checker_.gap(state_.pose, kGapCap);
-  if (gap <= 0.0 && status_ != RunStatus::Collided) {
+  last_.min_gap = world_checker_.gap(state_.pose, kGapCap);
+  if (last_.min_gap <= 0.0 && status_ != RunStatus::Collided) {
     status_ = RunStatus::Collided;
     collided_with_ = map_->checker().fits(state_.pose, 0.0) ? "static" : "map";
   }
-  for (const MovingObstacle& o : moving_) {
-    const double d = gap_to_disc(rp.footprint, state_.pose, o.position_at(t_), o.radius, kGapCap);
-    if (d <= 0.0 && status_ != RunStatus::Collided) {
-      status_ = RunStatus::Collided;
-      collided_with_ = "moving";
-    }
-    gap = std::min(gap, d);
-  }
-  min_gap_ = std::min(min_gap_, gap);
+  min_gap_ = std::min(min_gap_, last_.min_gap);
+  record_contacts();
 
   frame.t = t_;
   frame.pose = state_.pose;
   frame.v = state_.v;
   frame.w = state_.w;
-  for (const MovingObstacle& o : moving_) {
-    const Point2 at = o.position_at(t_);
-    frame.moving.push_back({o.id, at, o.radius, dist(at, now) <= params_.dwa.sensing_range + o.radius});
-  }
-  frame.sub_goal_index = static_cast<int>(sub_goal_);
+  const std::vector<Sighting> sensed_now = movers_.sensed(t_, state_.pose, params_.dwa.sensing_range, world_);
+  auto seen_now = [&](int id) {
+    return std::any_of(sensed_now.begin(), sensed_now.end(), [&](const Sighting& s) { return s.id == id; });
+  };
+  for (const MovingObstacle& o : movers_.scripted()) frame.moving.push_back({o.id, o.position_at(t_), o.radius, seen_now(o.id)});
+  for (std::size_t i = 0; i < movers_.agents().size(); ++i) frame.agents.push_back(movers_.agents().state(i));
+  frame.sub_goal_index = static_cast<int>(carrot);
   frame.sub_goal = sub_goal;
   frame.path_blocked = blocked;
-  frame.path_version = path_version_;
-  frame.min_gap = gap;
+  frame.path_version = route_.version();
+  frame.min_gap = last_.min_gap;
   frame.status = status_;
   last_ = frame;
   return frame;
+}
+
+double Simulation::survivability() const {
+  Movers movers = movers_;
+  const double dt = params_.robot.dt;
+  for (double t = t_; t < params_.max_time; t += dt) {
+    for (const Movers::Gap& g : movers.gaps(params_.robot.footprint, state_.pose, t, kGapCap)) {
+      if (g.gap <= 0.0) return t - t_;
+    }
+    movers.step(t, dt, state_.pose);
+  }
+  return params_.max_time - t_;
 }
 
 RunMetrics Simulation::metrics() const {
@@ -421,43 +463,59 @@ RunMetrics Simulation::metrics() const {
     m.mean_speed = t_ > 0.0 ? distance_ / t_ : 0.0;
   }
   m.replans = replans_;
+  m.contacts = contacts_;
+  for (const Contact& c : contacts_) (c.at_fault ? m.collisions_at_fault : m.collisions_not_at_fault) += 1;
+  m.waited_s = waited_;
   return m;
 }
 
 void Simulation::add_static_obstacle(const StaticObstacle& o) {
   validate(o);
   require_on_map(map_->grid(), o);
-  check_limits(1);
-  for (const auto& s : statics_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
-  for (const auto& s : moving_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
+  check_new_id(o.id, 1);
   statics_.push_back(o);
   world_clearance_.add_blocked_cells(burn_into(world_, o), kFieldReach);
   ++statics_version_;
+  movers_.agents().reroute(router(), t_);
 }
 
 void Simulation::add_moving_obstacle(MovingObstacle o) {
   validate(o);
   require_on_map(map_->grid(), o);
-  check_limits(1);
-  for (const auto& s : statics_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
-  for (const auto& s : moving_) require(s.id != o.id, "obstacle id " + std::to_string(o.id) + " is taken");
+  check_new_id(o.id, 1);
   // It starts from where it is given, now.
   o.start_time = std::max(o.start_time, t_);
-  moving_.push_back(std::move(o));
+  movers_.add_scripted(std::move(o));
+}
+
+void Simulation::add_agent(AgentSpec a) {
+  check_new_id(a.id, 1);
+  movers_.agents().add(a, router(), t_);
 }
 
 void Simulation::move_obstacle(int id, Point2 position) {
   require(std::isfinite(position.x) && std::isfinite(position.y) && std::abs(position.x) <= 1e6 && std::abs(position.y) <= 1e6,
           "an obstacle's position must be finite");
-  for (auto& m : moving_) {
-    if (m.id == id) {
-      // Keep its motion, from the new place and time.
-      const Point2 from = m.position_at(t_);
-      m.start = position;
-      for (Point2& wp : m.waypoints) wp = {wp.x + position.x - from.x, wp.y + position.y - from.y};
-      if (m.waypoints.empty()) m.start = {position.x - m.velocity.x * std::max(0.0, t_ - m.start_time),
-                                          position.y - m.velocity.y * std::max(0.0, t_ - m.start_time)};
-      else m.start_time = t_;
+  for (const MovingObstacle& c : movers_.scripted()) {
+    if (c.id != id) continue;
+    // Keep its motion, from the new place and time.
+    MovingObstacle m = c;
+    const Point2 from = m.position_at(t_);
+    m.start = position;
+    for (Point2& wp : m.waypoints) wp = {wp.x + position.x - from.x, wp.y + position.y - from.y};
+    if (m.waypoints.empty()) {
+      m.start = {position.x - m.velocity.x * std::max(0.0, t_ - m.start_time),
+                 position.y - m.velocity.y * std::max(0.0, t_ - m.start_time)};
+    } else {
+      m.start_time = t_;
+    }
+    movers_.remove(id);
+    movers_.add_scripted(std::move(m));
+    return;
+  }
+  for (std::size_t i = 0; i < movers_.agents().size(); ++i) {
+    if (movers_.agents().spec(i).id == id) {
+      movers_.agents().move(id, position, router(), t_);
       return;
     }
   }
@@ -471,6 +529,7 @@ void Simulation::move_obstacle(int id, Point2 position) {
       }
       rebuild_world();
       ++statics_version_;
+      movers_.agents().reroute(router(), t_);
       return;
     }
   }
@@ -478,16 +537,13 @@ void Simulation::move_obstacle(int id, Point2 position) {
 }
 
 void Simulation::remove_obstacle(int id) {
-  const auto m = std::find_if(moving_.begin(), moving_.end(), [&](const MovingObstacle& o) { return o.id == id; });
-  if (m != moving_.end()) {
-    moving_.erase(m);
-    return;
-  }
+  if (movers_.remove(id)) return;
   const auto s = std::find_if(statics_.begin(), statics_.end(), [&](const StaticObstacle& o) { return o.id == id; });
   if (s != statics_.end()) {
     statics_.erase(s);
     rebuild_world();
     ++statics_version_;
+    movers_.agents().reroute(router(), t_);
     return;
   }
   throw EngineError(ErrorCode::NotFound, "no obstacle with id " + std::to_string(id));

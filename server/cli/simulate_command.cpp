@@ -24,7 +24,7 @@ using nlohmann::json;
 constexpr const char* kUsage =
     "usage: drift simulate --map FILE --start X,Y[,THETA] --goal X,Y [--obstacles FILE.json]\n"
     "                      [--dwa classic|improved] [--predict on|off] [--frames OUT.jsonl]\n"
-    "                      [--candidates] [--max-time S]\n"
+    "                      [--candidates] [--max-time S] [--prediction sensing|oracle]\n"
     "                      [--footprint rect:LxW|circle:R|poly:x1,y1;x2,y2;...] [--radius R] [--margin M]\n";
 constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
 
@@ -33,7 +33,7 @@ constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
 int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("simulate", kUsage, err, [&]() -> int {
     const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "max-time", "radius", "footprint",
-                     "margin"},
+                     "margin", "prediction"},
                     {"candidates", "help"});
     if (a.has("help")) {
       out << kUsage;
@@ -59,6 +59,10 @@ int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::o
       params.dwa.predict_moving = *p == "on";
     }
     params.max_time = a.number("max-time", params.max_time);
+    if (const auto p = a.get("prediction")) {
+      if (*p != "sensing" && *p != "oracle") throw UsageError("--prediction must be sensing or oracle");
+      params.prediction = *p == "oracle" ? PredictionSource::Oracle : PredictionSource::Sensing;
+    }
     apply_robot_args(a, params.robot);
     params.validate();
     if (const auto file = a.get("obstacles")) {
@@ -90,6 +94,7 @@ int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::o
     }
     j["dwa"] = mode;
     j["predict"] = params.dwa.predict_moving;
+    j["prediction"] = params.prediction == PredictionSource::Oracle ? "oracle" : "sensing";
     j["footprint"] = codec::to_json(params.robot.footprint);
     out << j.dump() << "\n";
     return sim.metrics().status == RunStatus::Reached ? 0 : 3;

@@ -118,6 +118,22 @@ FitsRequest fits_request_from(const JsonReader& body) {
   return r;
 }
 
+DemonstrationRequest demonstration_request_from(const JsonReader& body) {
+  body.only({"map", "start", "goal", "kind", "robot"});
+  DemonstrationRequest r;
+  r.map = map_id_from(body);
+  r.scenario.start = pose_from(body, "start");
+  r.scenario.goal = body.point("goal");
+  const std::string kind = body.string("kind", 16);
+  if (kind == "ore") r.kind = Demonstration::Ore;
+  else if (kind == "miner") r.kind = Demonstration::Miner;
+  else if (kind == "vehicle") r.kind = Demonstration::Vehicle;
+  else if (kind == "blocked") r.kind = Demonstration::Blocked;
+  else invalid("kind: must be ore, miner, vehicle or blocked, got '" + kind.substr(0, 32) + "'");
+  if (body.has("robot")) robot_from(body.child("robot"), r.robot);
+  return r;
+}
+
 SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget& budget) {
   body.only({"map", "start", "goal", "obstacles", "options", "frames", "candidates"});
   SimulateRequest r;

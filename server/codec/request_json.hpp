@@ -16,6 +16,7 @@
 #include "engine/nav/route_planner.hpp"
 #include "engine/nav/fusion_params.hpp"
 #include "engine/nav/scenario.hpp"
+#include "engine/nav/scenario_generator.hpp"
 #include "server/codec/json_reader.hpp"
 
 namespace drift::codec {
@@ -54,12 +55,22 @@ struct FitsRequest {
   RobotParams robot;
 };
 
+// Demonstration: {"map": id, "start": [x, y, theta], "goal": [x, y], "kind": "ore" | "miner" |
+//            "vehicle" | "blocked", "robot": {...}}: the trainers' scenes placed on the route.
+struct DemonstrationRequest {
+  std::string map;
+  Scenario scenario;  // start and goal
+  Demonstration kind = Demonstration::Miner;
+  RobotParams robot;
+};
+
 // A map id as a request gives it: a string, checked later by the map store.
 std::string map_id_from(const JsonReader& r);
 RouteOptions route_options_from(const JsonReader& options, const EngineBudget& budget);
 PlanRequest plan_request_from(const JsonReader& body, const EngineBudget& budget);
 SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget& budget);
 FitsRequest fits_request_from(const JsonReader& body);
+DemonstrationRequest demonstration_request_from(const JsonReader& body);
 Pose2 pose_from(const JsonReader& r, const char* key);  // [x, y] or [x, y, theta]
 bool pose_has_heading(const JsonReader& r, const char* key);
 

@@ -15,6 +15,15 @@ constexpr std::size_t kMaxVertices = 64;
 
 json point_json(Point2 p) { return json::array({p.x, p.y}); }
 
+json contacts_json(const std::vector<Contact>& contacts) {
+  json out = json::array();
+  for (const Contact& c : contacts) {
+    out.push_back({{"t", c.t}, {"id", c.id}, {"robot_v", c.robot_v}, {"robot_w", c.robot_w},
+                   {"mover_speed", c.mover_speed}, {"at_fault", c.at_fault}});
+  }
+  return out;
+}
+
 json trajectory_json(const Trajectory& t) {
   json pts = json::array();
   for (const Point2& p : t.points) pts.push_back(point_json(p));
@@ -58,8 +67,34 @@ MovingObstacle moving_obstacle_from(const JsonReader& r, int default_id) {
   return o;
 }
 
+AgentSpec agent_from(const JsonReader& r, int default_id) {
+  r.only({"id", "kind", "route", "speed", "behaviour", "side", "start_time", "radius", "length", "width"});
+  AgentSpec a;
+  a.id = static_cast<int>(r.integer_or("id", default_id, 1, 1'000'000'000));
+  const std::string kind = r.string("kind", 16);
+  if (kind == "miner") a.kind = AgentKind::Miner;
+  else if (kind == "vehicle") a.kind = AgentKind::Vehicle;
+  else throw EngineError(ErrorCode::InvalidArgument, r.path() + ".kind: must be miner or vehicle, got '" + kind.substr(0, 32) + "'");
+  a.route = r.points("route", 64);
+  a.speed = r.number("speed", 1e-9, 1e6);
+  const std::string behaviour = r.string_or("behaviour", "non_reactive", 16);
+  if (behaviour == "non_reactive") a.behaviour = AgentBehaviour::NonReactive;
+  else if (behaviour == "yielding") a.behaviour = AgentBehaviour::Yielding;
+  else throw EngineError(ErrorCode::InvalidArgument, r.path() + ".behaviour: must be non_reactive or yielding, got '" + behaviour.substr(0, 32) + "'");
+  const std::string side = r.string_or("side", "right", 16);
+  if (side == "right") a.side = AgentSide::Right;
+  else if (side == "left") a.side = AgentSide::Left;
+  else if (side == "centre") a.side = AgentSide::Centre;
+  else throw EngineError(ErrorCode::InvalidArgument, r.path() + ".side: must be right, left or centre, got '" + side.substr(0, 32) + "'");
+  a.start_time = r.number_or("start_time", 0.0, 0.0, 1e6);
+  a.radius = r.number_or("radius", a.radius, 0.1, 1.0);
+  a.length = r.number_or("length", a.length, 0.5, 20.0);
+  a.width = r.number_or("width", a.width, 0.5, 6.0);
+  return a;
+}
+
 void obstacles_from(const JsonReader& r, Scenario& scenario, std::size_t max_obstacles) {
-  r.only({"static", "moving"});
+  r.only({"static", "moving", "agents"});
   int next_id = 1;
   if (r.has("static")) {
     const JsonReader list = r.child("static");
@@ -71,13 +106,22 @@ void obstacles_from(const JsonReader& r, Scenario& scenario, std::size_t max_obs
     const std::size_t n = list.array_size(max_obstacles);
     for (std::size_t i = 0; i < n; ++i) scenario.moving.push_back(moving_obstacle_from(list.item(i), next_id++));
   }
-  if (scenario.statics.size() + scenario.moving.size() > max_obstacles) {
-    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(max_obstacles) + " obstacles");
+  if (r.has("agents")) {
+    const JsonReader list = r.child("agents");
+    const std::size_t n = list.array_size(max_obstacles);
+    for (std::size_t i = 0; i < n; ++i) {
+      AgentSpec a = agent_from(list.item(i), next_id++);
+      validate(a, static_cast<int>(i));
+      scenario.agents.push_back(std::move(a));
+    }
+  }
+  if (scenario.statics.size() + scenario.moving.size() + scenario.agents.size() > max_obstacles) {
+    throw EngineError(ErrorCode::TooLarge, "more than " + std::to_string(max_obstacles) + " obstacles and agents");
   }
 }
 
 void simulation_options_from(const JsonReader& r, SimulationParams& p) {
-  r.only({"robot", "dwa", "mode", "predict", "max_time"});
+  r.only({"robot", "dwa", "mode", "predict", "prediction", "safety", "max_time"});
   const std::string mode = r.string_or("mode", "improved", 16);
   if (mode == "classic") {
     p.dwa = DwaParams::classic();
@@ -85,6 +129,20 @@ void simulation_options_from(const JsonReader& r, SimulationParams& p) {
     throw EngineError(ErrorCode::InvalidArgument, "mode must be 'classic' or 'improved', got '" + mode.substr(0, 32) + "'");
   }
   if (r.has("predict")) p.dwa.predict_moving = r.boolean_or("predict", true);
+  const std::string prediction = r.string_or("prediction", "sensing", 16);
+  if (prediction == "oracle") p.prediction = PredictionSource::Oracle;
+  else if (prediction != "sensing")
+    throw EngineError(ErrorCode::InvalidArgument, "options.prediction: must be sensing or oracle, got '" + prediction.substr(0, 32) + "'");
+  if (r.has("safety")) {
+    const JsonReader safety = r.child("safety");
+    safety.only({"enabled", "stop_margin", "slow_ttc", "approach_distance", "approach_speed"});
+    SafetyParams& sp = p.safety;
+    sp.enabled = safety.boolean_or("enabled", sp.enabled);
+    sp.stop_margin = safety.number_or("stop_margin", sp.stop_margin, 0.0, 30.0);
+    sp.slow_ttc = safety.number_or("slow_ttc", sp.slow_ttc, 0.0, 30.0);
+    sp.approach_distance = safety.number_or("approach_distance", sp.approach_distance, 0.0, 20.0);
+    sp.approach_speed = safety.number_or("approach_speed", sp.approach_speed, 0.01, 20.0);
+  }
   p.max_time = r.number_or("max_time", p.max_time, 1.0, 86400.0);
   if (r.has("robot")) robot_from(r.child("robot"), p.robot);
   if (r.has("dwa")) {
@@ -111,6 +169,11 @@ json to_json(const Frame& f, bool with_candidates) {
   for (const ObstacleState& o : f.moving) {
     moving.push_back({{"id", o.id}, {"position", point_json(o.position)}, {"radius", o.radius}, {"sensed", o.sensed}});
   }
+  json agents = json::array();
+  for (const AgentState& a : f.agents) {
+    agents.push_back({{"id", a.id}, {"kind", to_string(a.kind)}, {"x", a.pose.x}, {"y", a.pose.y}, {"theta", a.pose.theta},
+                      {"speed", a.speed}});
+  }
   json j = {{"step", f.step},
             {"t", f.t},
             {"pose", {{"x", f.pose.x}, {"y", f.pose.y}, {"theta", f.pose.theta}}},
@@ -124,6 +187,8 @@ json to_json(const Frame& f, bool with_candidates) {
             {"path_version", f.path_version},
             {"min_gap", f.min_gap},
             {"moving", std::move(moving)},
+            {"agents", std::move(agents)},
+            {"safety", {{"action", to_string(f.safety)}, {"ttc", f.ttc}}},
             {"chosen", trajectory_json(f.chosen)}};
   if (with_candidates) {
     json c = json::array();
@@ -146,11 +211,29 @@ json to_json(const RunMetrics& m) {
           {"w_variation", m.w_variation},
           {"mean_speed", m.mean_speed},
           {"replans", m.replans},
-          {"steps", m.steps}};
+          {"steps", m.steps},
+          {"collisions", {{"at_fault", m.collisions_at_fault}, {"not_at_fault", m.collisions_not_at_fault}}},
+          {"contacts", contacts_json(m.contacts)},
+          {"waited_s", m.waited_s}};
 }
 
-json obstacles_json(const std::vector<StaticObstacle>& statics, const std::vector<MovingObstacle>& moving) {
-  json s = json::array(), m = json::array();
+json obstacles_json(const std::vector<StaticObstacle>& statics, const std::vector<MovingObstacle>& moving,
+                    const std::vector<AgentSpec>& agents) {
+  json s = json::array(), m = json::array(), a = json::array();
+  for (const AgentSpec& spec : agents) {
+    json j = {{"id", spec.id},           {"kind", to_string(spec.kind)},       {"speed", spec.speed},
+              {"behaviour", to_string(spec.behaviour)}, {"side", to_string(spec.side)}, {"start_time", spec.start_time}};
+    json route = json::array();
+    for (const Point2& p : spec.route) route.push_back(point_json(p));
+    j["route"] = std::move(route);
+    if (spec.kind == AgentKind::Miner) {
+      j["radius"] = spec.radius;
+    } else {
+      j["length"] = spec.length;
+      j["width"] = spec.width;
+    }
+    a.push_back(std::move(j));
+  }
   for (const StaticObstacle& o : statics) {
     if (o.is_polygon) {
       json poly = json::array();
@@ -173,7 +256,7 @@ json obstacles_json(const std::vector<StaticObstacle>& statics, const std::vecto
     }
     m.push_back(std::move(j));
   }
-  return {{"static", std::move(s)}, {"moving", std::move(m)}};
+  return {{"static", std::move(s)}, {"moving", std::move(m)}, {"agents", std::move(a)}};
 }
 
 }  // namespace drift::codec

@@ -32,6 +32,10 @@ const std::vector<RouteSpec>& api_routes() {
       {"POST", "/api/v1/fits",
        "The clearance rule: may the robot's footprint stand at a pose, keeping its margin (at the heading given, or "
        "at which of 16 headings)."},
+      {"POST", "/api/v1/demonstration",
+       "The trainers' demonstrations placed on the route from start to goal: ore (half across the roadway), miner "
+       "(walking the roadway towards the robot), vehicle (out of a side roadway at a junction, timed to meet it), "
+       "blocked (wall to wall): the obstacles and agents to simulate with."},
       {"GET", "/api/v1/ws", "WebSocket upgrade: live planning and simulation (docs/ws_protocol.md)."},
       {"GET", "/metrics", "Prometheus text format: requests by route and status, latency histograms, jobs, sessions."},
   };
@@ -206,15 +210,50 @@ std::string openapi_document() {
             {{"map", {{"type", "string"}}},
              {"start", pose_schema()},
              {"goal", point_schema()},
-             {"obstacles", {{"type", "object"}, {"description", "{static: [circle | polygon], moving: [velocity | waypoints]}"}}},
+             {"obstacles",
+              {{"type", "object"},
+               {"description", "{static: [circle | polygon], moving: [velocity | waypoints], agents: [agent]}"},
+               {"properties",
+                {{"agents",
+                  {{"type", "array"},
+                   {"items",
+                    {{"type", "object"},
+                     {"required", {"kind", "route", "speed"}},
+                     {"additionalProperties", false},
+                     {"properties",
+                      {{"id", {{"type", "integer"}, {"minimum", 1}}},
+                       {"kind", {{"type", "string"}, {"enum", {"miner", "vehicle"}}}},
+                       {"route", {{"type", "array"}, {"minItems", 2}, {"maxItems", 64}, {"items", point_schema()}}},
+                       {"speed", {{"type", "number"}, {"exclusiveMinimum", 0}, {"maximum", 10}}},
+                       {"behaviour", {{"type", "string"}, {"enum", {"non_reactive", "yielding"}}}},
+                       {"side", {{"type", "string"}, {"enum", {"right", "left", "centre"}}}},
+                       {"start_time", {{"type", "number"}, {"minimum", 0}}},
+                       {"radius", {{"type", "number"}}},
+                       {"length", {{"type", "number"}}},
+                       {"width", {{"type", "number"}}}}}}}}}}}}},
              {"options",
               {{"type", "object"},
-               {"description", "robot, dwa, mode (classic | improved), predict, max_time"},
+               {"description", "robot, dwa, mode (classic | improved), predict, prediction (sensing | oracle), "
+                               "safety {enabled, stop_margin, slow_ttc, approach_distance, approach_speed}, max_time"},
                {"properties", {{"robot", robot_schema()}}}}},
              {"frames", {{"type", "boolean"}}},
              {"candidates", {{"type", "boolean"}}}}}});
       resp["400"] = error_response_ref("Malformed JSON or a bad field.");
       resp["503"] = error_response_ref("Too many jobs at once.");
+    }
+    if (pattern == "/api/v1/demonstration") {
+      op["requestBody"] = json_body({{"type", "object"},
+                                     {"required", {"map", "start", "goal", "kind"}},
+                                     {"additionalProperties", false},
+                                     {"properties",
+                                      {{"map", {{"type", "string"}}},
+                                       {"start", pose_schema()},
+                                       {"goal", point_schema()},
+                                       {"kind", {{"type", "string"}, {"enum", {"ore", "miner", "vehicle", "blocked"}}}},
+                                       {"robot", robot_schema()}}}},
+                                    {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}, {"kind", "miner"}});
+      resp["400"] = error_response_ref("Malformed JSON or a bad field.");
+      resp["422"] = error_response_ref("No route from the start to the goal.");
     }
     if (pattern == "/api/v1/fits") {
       op["requestBody"] = json_body({{"type", "object"},

@@ -211,6 +211,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     if (p == "/api/v1/plan") return plan(req, reply);
     if (p == "/api/v1/simulate") return simulate(req, reply);
     if (p == "/api/v1/fits") return fits(req, reply);
+    if (p == "/api/v1/demonstration") return demonstration(req, reply);
     if (p == "/api/v1/ws") throw ApiError(426, "upgrade_required", "/api/v1/ws is a WebSocket: send an Upgrade request");
     throw ApiError(404, "not_found", "no route " + t.path.substr(0, 200));
   });
@@ -390,6 +391,30 @@ void RestApi::simulate(const ApiRequest& req, const Reply& reply) {
                   {"path_version", sim.path_version()}};
       for (const Point2& q : sim.global_path()) out["path"].push_back({q.x, q.y});
       if (sr.frames) out["frames"] = std::move(frames);
+      reply(json_response(200, json_text(out)));
+    });
+  });
+}
+
+void RestApi::demonstration(const ApiRequest& req, const Reply& reply) {
+  const json body = parse_body(req.body, config_.json);
+  const codec::DemonstrationRequest dr = codec::demonstration_request_from(codec::JsonReader(body, ""));
+  store_.info(dr.map);
+  pool_.submit_job([this, dr, reply] {
+    guarded(reply, [&] {
+      const auto map = store_.planning_map(dr.map, PlanningMapParams::for_robot(dr.robot));
+      SimulationParams params;
+      params.robot = dr.robot;
+      params.search.max_expansions = config_.budget.max_expansions;
+      params.search.max_time_ms = config_.budget.max_time_ms;
+      if (!map->checker().fits(dr.scenario.start, dr.robot.margin)) {
+        throw ApiError(400, "invalid_argument", "start: the robot's footprint does not fit there, keeping its margin");
+      }
+      const std::vector<Point2> route = Simulation::plan_global_route(*map, dr.scenario, params);
+      if (route.empty()) throw ApiError(422, "no_path", "no route from the start to the goal to place the demonstration on");
+      const Scenario placed = demonstration_scenario(*map, route, dr.kind);
+      json out = {{"route", json::array()}, {"obstacles", codec::obstacles_json(placed.statics, placed.moving, placed.agents)}};
+      for (const Point2& q : route) out["route"].push_back({q.x, q.y});
       reply(json_response(200, json_text(out)));
     });
   });

@@ -70,6 +70,7 @@ class RestApi {
   void plan(const ApiRequest& r, const Reply& reply);
   void simulate(const ApiRequest& r, const Reply& reply);
   void fits(const ApiRequest& r, const Reply& reply);
+  void demonstration(const ApiRequest& r, const Reply& reply);
   ApiResponse static_file(const ApiRequest& r) const;
 
   const app::ServeConfig& config_;

@@ -69,14 +69,17 @@ WsCommand decode_ws_command(std::string_view text, const codec::JsonLimits& limi
       c.speed = body.number("speed", 0.01, kMaxSpeed);
       break;
     case CommandType::AddObstacle:
-      body.only({"static", "moving"});
-      if (body.has("static") == body.has("moving")) {
-        throw EngineError(ErrorCode::InvalidArgument, "add_obstacle takes one of 'static' or 'moving'");
+      body.only({"static", "moving", "agent"});
+      if (static_cast<int>(body.has("static")) + body.has("moving") + body.has("agent") != 1) {
+        throw EngineError(ErrorCode::InvalidArgument, "add_obstacle takes one of 'static', 'moving' or 'agent'");
       }
       if (body.has("static")) {
         c.static_obstacle = codec::static_obstacle_from(body.child("static"), 0);
-      } else {
+      } else if (body.has("moving")) {
         c.moving_obstacle = codec::moving_obstacle_from(body.child("moving"), 0);
+      } else {
+        c.agent = codec::agent_from(body.child("agent"), 0);
+        validate(*c.agent, 0);
       }
       break;
     case CommandType::MoveObstacle:

@@ -23,6 +23,7 @@ struct WsCommand {
   double speed = 1.0;                    // Simulate, SetSpeed: simulated seconds per second
   std::optional<StaticObstacle> static_obstacle;  // AddObstacle: one of these two
   std::optional<MovingObstacle> moving_obstacle;
+  std::optional<AgentSpec> agent;
   int id = 0;                            // MoveObstacle, RemoveObstacle
   Point2 position;                       // MoveObstacle
 };

@@ -372,7 +372,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
                   {"dt", sr.params.robot.dt},
                   {"robot", codec::to_json(sr.params.robot)},
                   {"path", points_json(run->sim->global_path())},
-                  {"obstacles", codec::obstacles_json(run->sim->static_obstacles(), run->sim->moving_obstacles())}};
+                  {"obstacles", codec::obstacles_json(run->sim->static_obstacles(), run->sim->moving_obstacles(), run->sim->agents().specs())}};
         if (!run->ref.empty()) m["ref"] = run->ref;
         self->send(m);
         net::post(self->ws_.get_executor(), [self, run] { self->on_sim_ready(run); });
@@ -488,6 +488,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
           int id = 0;
           for (const auto& o : sim.static_obstacles()) id = std::max(id, o.id);
           for (const auto& o : sim.moving_obstacles()) id = std::max(id, o.id);
+          for (std::size_t i = 0; i < sim.agents().size(); ++i) id = std::max(id, sim.agents().spec(i).id);
           return id + 1;
         };
         if (c.static_obstacle) {
@@ -498,12 +499,16 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
           MovingObstacle o = *c.moving_obstacle;
           if (o.id == 0) o.id = next_id();
           sim.add_moving_obstacle(o);
+        } else if (c.agent) {
+          AgentSpec a = *c.agent;
+          if (a.id == 0) a.id = next_id();
+          sim.add_agent(a);
         } else if (c.type == CommandType::MoveObstacle) {
           sim.move_obstacle(c.id, c.position);
         } else {
           sim.remove_obstacle(c.id);
         }
-        json m = {{"type", "obstacles"}, {"obstacles", codec::obstacles_json(sim.static_obstacles(), sim.moving_obstacles())}};
+        json m = {{"type", "obstacles"}, {"obstacles", codec::obstacles_json(sim.static_obstacles(), sim.moving_obstacles(), sim.agents().specs())}};
         if (!c.ref.empty()) m["ref"] = c.ref;
         self->send(m);
       } catch (const EngineError& e) {

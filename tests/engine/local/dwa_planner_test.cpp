@@ -118,12 +118,15 @@ TEST(DwaPlanner, NoAdmissibleTrajectoryMeetsAPredictedMovingObstacle) {
   DwaParams frozen_p = p;
   frozen_p.predict_moving = false;
   const DwaPlanner frozen(r, frozen_p);
-  MovingObstacle person;
-  person.start = {12, 5};
-  person.radius = 0.35;
-  person.velocity = {-0.8, 0};  // walking head-on
+  // A person at (12, 5) walking head-on at 0.8 m/s, predicted over the horizon and the
+  // wait check; or frozen where they are seen.
+  const int steps = static_cast<int>(std::lround((p.horizon + p.wait_check) / r.dt));
+  const auto person_at = [](double t) { return Point2{12.0 - 0.8 * t, 5.0}; };
+  const double radius = 0.35;
+  PredictedDisc walking = frozen_disc(1, person_at(0), radius, steps);
+  for (int k = 0; k < steps; ++k) walking.at[k] = person_at((k + 1) * r.dt);
   DwaInput in = input_for(w, {{5, 5, 0}, 0.8, 0.0}, {15, 5});
-  in.sensed = {&person};
+  in.movers = {walking};
   const DwaChoice c = predicted.choose(in);
   ASSERT_TRUE(c.admissible);
   int admissible = 0;
@@ -135,7 +138,7 @@ TEST(DwaPlanner, NoAdmissibleTrajectoryMeetsAPredictedMovingObstacle) {
     for (std::size_t k = 0; k < t.points.size(); ++k) {
       const double heading = std::atan2(t.points[k].y - prev.y, t.points[k].x - prev.x);
       const Pose2 pose{t.points[k].x, t.points[k].y, heading};
-      EXPECT_GT(test::footprint_disc_gap(r.footprint, pose, person.position_at((k + 1) * 0.1), person.radius), 0.0);
+      EXPECT_GT(test::footprint_disc_gap(r.footprint, pose, person_at((k + 1) * r.dt), radius), 0.0);
       prev = t.points[k];
     }
   }
@@ -143,6 +146,7 @@ TEST(DwaPlanner, NoAdmissibleTrajectoryMeetsAPredictedMovingObstacle) {
   // Frozen where it is seen, the person at (12, 5) leaves the straight runs ahead looking
   // safe; predicted, they end where the person walks over them. The same targets in the
   // same order: some are admissible frozen and not predicted.
+  in.movers = {frozen_disc(1, person_at(0), radius, steps)};
   const DwaChoice f = frozen.choose(in);
   ASSERT_EQ(f.candidates.size(), c.candidates.size());
   int frozen_only = 0;

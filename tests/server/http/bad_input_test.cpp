@@ -41,7 +41,9 @@ const json kSimulate = {
     {"goal", {20, 11.5}},
     {"obstacles",
      {{"static", {{{"circle", {30, 11.5}}, {"radius", 0.5}}}},
-      {"moving", {{{"position", {50, 11.5}}, {"radius", 0.3}, {"velocity", {-0.5, 0}}}}}}},
+      {"moving", {{{"position", {50, 11.5}}, {"radius", 0.3}, {"velocity", {-0.5, 0}}}}},
+      {"agents",
+       {{{"kind", "miner"}, {"route", {{18, 11.2}, {6, 11.5}}}, {"speed", 1.2}, {"behaviour", "yielding"}, {"side", "right"}}}}}},
     {"options",
      {{"mode", "improved"},
       {"predict", true},
@@ -103,7 +105,7 @@ std::vector<Case> body_matrix(const json& valid, const std::vector<std::vector<s
       if ((w == "1" && at->is_number()) || (w == "true" && at->is_boolean()) ||
           (w == "{}" && (f.back() == "options" || f.back() == "obstacles" || f.back() == "robot")) ||
           (w == "-1" && f.back() == "v_min") ||
-          (w == "[]" && (f.back() == "static" || f.back() == "moving")))
+          (w == "[]" && (f.back() == "static" || f.back() == "moving" || f.back() == "agents")))
         continue;
       const std::string label = "wrong value " + w + " at " + f.back();
       out.push_back({label, replaced(with_value(valid, f, "@@@"), "\"@@@\"", w)});
@@ -150,6 +152,30 @@ void add_bad_chassis(std::vector<Case>& out, const json& valid, const std::vecto
   with("unknown footprint type", "footprint", json::parse(R"({"type": "blob"})"));
 }
 
+// Agents no roadway has: each error names the agent's index.
+void add_bad_agents(std::vector<Case>& out, const json& valid) {
+  auto with = [&](const char* label, const char* key, const json& value) {
+    json b = valid;
+    b["obstacles"]["agents"][0][key] = value;
+    out.push_back({label, b.dump()});
+  };
+  with("agent route through rock", "route", json::parse("[[18, 11.2], [18, 40]]"));
+  with("agent waypoint in rock", "route", json::parse("[[18, 11.2], [40, 3]]"));
+  with("agent route of one point", "route", json::parse("[[18, 11.2]]"));
+  with("agent kind unknown", "kind", "dragon");
+  with("agent behaviour unknown", "behaviour", "aggressive");
+  with("agent side unknown", "side", "middle");
+  with("agent speed 0", "speed", 0);
+  with("agent speed negative", "speed", -1.2);
+  with("agent speed NaN as text", "speed", "NaN");
+  with("agent speed too fast for a miner", "speed", 9);
+  with("agent start time negative", "start_time", -1);
+  with("agent radius huge", "radius", 50);
+  json many = valid;
+  for (int i = 0; i < 300; ++i) many["obstacles"]["agents"].push_back(valid["obstacles"]["agents"][0]);
+  out.push_back({"more agents than the limit", many.dump()});
+}
+
 std::vector<Case> plan_cases() {
   auto out = body_matrix(kPlan, {{"map"}, {"start"}, {"goal"}},
                          {{{"options", "heuristic"}, "dijkstra"}, {{"options", "width_term"}, "maybe"},
@@ -164,6 +190,16 @@ std::vector<Case> simulate_cases() {
   auto out = body_matrix(kSimulate, {{"map"}, {"start"}, {"goal"}},
                          {{{"options", "mode"}, "fast"}, {{"map"}, "..%2Fsecret"}}, {{"options", "max_time"}});
   add_bad_chassis(out, kSimulate, {"options", "robot"});
+  add_bad_agents(out, kSimulate);
+  return out;
+}
+const json kDemonstration = {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}, {"kind", "miner"},
+                              {"robot", {{"footprint", {{"type", "rectangle"}, {"length", 1.0}, {"width", 0.6}}}}}};
+std::vector<Case> demonstration_cases() {
+  auto out = body_matrix(kDemonstration, {{"map"}, {"start"}, {"goal"}, {"kind"}},
+                         {{{"kind"}, "earthquake"}, {{"map"}, "../x"}, {{"robot", "footprint", "type"}, "blob"}},
+                         {{"robot", "margin"}});
+  add_bad_chassis(out, kDemonstration, {"robot"});
   return out;
 }
 std::vector<Case> fits_cases() {
@@ -284,6 +320,7 @@ int expect_ws_rejected(std::uint16_t port) {
       {{"type", "set_speed"}, {"speed", 5}},
       {{"type", "add_obstacle"}, {"static", {{"circle", {30, 11.5}}, {"radius", 0.5}}}},
       {{"type", "add_obstacle"}, {"moving", {{"position", {50, 11.5}}, {"radius", 0.3}, {"velocity", {-0.5, 0}}}}},
+      {{"type", "add_obstacle"}, {"agent", kSimulate["obstacles"]["agents"][0]}},
       {{"type", "move_obstacle"}, {"id", 7}, {"position", {45, 11.5}}},
       {{"type", "remove_obstacle"}, {"id", 7}},
   };
@@ -380,10 +417,12 @@ TEST(BadInput, EveryRouteAndCommandRefusesEveryBadInputAndTheServerKeepsItsMemor
   const auto plans = plan_cases();
   const auto sims = simulate_cases();
   const auto fits = fits_cases();
+  const auto demonstrations = demonstration_cases();
   auto matrix = [&] {
     int n = expect_rejected(s.port(), "POST", "/api/v1/plan", plans);
     n += expect_rejected(s.port(), "POST", "/api/v1/simulate", sims);
     n += expect_rejected(s.port(), "POST", "/api/v1/fits", fits);
+    n += expect_rejected(s.port(), "POST", "/api/v1/demonstration", demonstrations);
     n += expect_targets_rejected(s.port());
     n += expect_ws_rejected(s.port());
     EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);

@@ -1,6 +1,8 @@
 // The REST routes over loopback with a real client: happy paths and errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -193,6 +195,72 @@ TEST(RestApi, Simulate) {
   EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", body).status, 400);
   body["options"] = {{"max_time", 100000}};
   EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", body).status, 400);
+}
+
+TEST(RestApi, AgentsWalkTheRoadwayAndEveryFrameCarriesThemAndTheSafetyLayer) {
+  TestServer s;
+  const json miner = {{"kind", "miner"}, {"route", {{19, 12.5}, {5, 11.5}}}, {"speed", 1.2}, {"behaviour", "non_reactive"}};
+  const json vehicle = {{"kind", "vehicle"}, {"route", {{30, 5.4}, {21, 7.5}}}, {"speed", 2.0}, {"side", "left"}};
+  json body = {{"map", "demo"},
+               {"start", {4, 11.5, 0}},
+               {"goal", {20, 11.5}},
+               {"frames", true},
+               {"obstacles", {{"agents", {miner, vehicle}}}}};
+  const HttpReply r = http_post_json(s.port(), "/api/v1/simulate", body);
+  ASSERT_EQ(r.status, 200) << r.body.substr(0, 300);
+  const json j = r.json();
+  EXPECT_EQ(j["metrics"]["collisions"]["at_fault"], 0) << j["metrics"].dump();
+  EXPECT_TRUE(j["metrics"]["collisions"]["not_at_fault"].is_number_integer());
+  const json& f = j["frames"][10];
+  ASSERT_EQ(f["agents"].size(), 2u);
+  EXPECT_EQ(f["agents"][0]["kind"], "miner");
+  EXPECT_EQ(f["agents"][1]["kind"], "vehicle");
+  for (const char* k : {"id", "x", "y", "theta"}) EXPECT_TRUE(f["agents"][0][k].is_number()) << k;
+  EXPECT_TRUE(f["safety"]["action"].is_string());
+  EXPECT_TRUE(f["safety"]["ttc"].is_number());
+  // The miner walks at the robot: the layer sees it coming (a time to collision within its
+  // 3 s horizon) at some point.
+  bool seen = false;
+  for (const json& fr : j["frames"]) seen = seen || fr["safety"]["action"] != "none" || fr["safety"]["ttc"].get<double>() < 3.0;
+  EXPECT_TRUE(seen);
+  // Through rock: a 400 that names the agent.
+  body["obstacles"]["agents"][1]["route"] = {{30, 5.4}, {30, 45}};
+  const HttpReply bad = http_post_json(s.port(), "/api/v1/simulate", body);
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(bad.json()["error"]["message"].get<std::string>().find("agents[1]"), std::string::npos) << bad.body;
+}
+
+TEST(RestApi, DemonstrationsArePlacedOnTheRouteAndRunAsPlaced) {
+  TestServer s;
+  const json body = {{"map", "mine_b"}, {"start", {4.05, 12.55, 0}}, {"goal", {195.95, 82.05}}, {"kind", "miner"}};
+  const HttpReply r = http_post_json(s.port(), "/api/v1/demonstration", body);
+  ASSERT_EQ(r.status, 200) << r.body.substr(0, 300);
+  const json placed = r.json();
+  ASSERT_EQ(placed["obstacles"]["agents"].size(), 1u);
+  const json& miner = placed["obstacles"]["agents"][0];
+  EXPECT_EQ(miner["kind"], "miner");
+  // It starts ahead on the route and walks back towards the robot, to a point 3 m or more
+  // from the start.
+  const json& end = miner["route"].back();
+  EXPECT_GE(std::hypot(end[0].get<double>() - 4.05, end[1].get<double>() - 12.55), 3.0);
+  EXPECT_GT(placed["route"].size(), 100u);
+  // Placed as it is, it runs.
+  json run = {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}, {"kind", "vehicle"}};
+  const json vehicle = http_post_json(s.port(), "/api/v1/demonstration", run).json();
+  ASSERT_EQ(vehicle["obstacles"]["agents"].size(), 1u) << vehicle.dump().substr(0, 300);
+  EXPECT_EQ(vehicle["obstacles"]["agents"][0]["kind"], "vehicle");
+  run.erase("kind");
+  run["obstacles"] = vehicle["obstacles"];
+  const HttpReply sim = http_post_json(s.port(), "/api/v1/simulate", run);
+  ASSERT_EQ(sim.status, 200) << sim.body.substr(0, 300);
+  EXPECT_EQ(sim.json()["metrics"]["collisions"]["at_fault"], 0);
+  // Bad kinds and starts are 400s.
+  json bad = body;
+  bad["kind"] = "dragon";
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/demonstration", bad).status, 400);
+  bad["kind"] = "ore";
+  bad["start"] = {0.5, 0.5, 0};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/demonstration", bad).status, 400);
 }
 
 TEST(RestApi, TheChassisPlansDrivesAndIsCheckedWhereItStands) {

@@ -1,0 +1,155 @@
+#include "engine/agents/agent_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift {
+
+namespace {
+
+constexpr double kMinerAccel = 1.5;     // a person's speed changes at most this [m/s^2]
+constexpr double kVehicleAccel = 1.0;   // [m/s^2]
+constexpr double kVehicleBrake = 2.5;   // [m/s^2]
+constexpr double kMinerLook = 3.0;      // a yielding miner stops for a robot this near ahead [m]
+constexpr double kHeadwayGap = 3.0;     // a yielding vehicle keeps this much room to the robot [m]
+constexpr double kHeadwayTime = 2.0;    // and this many seconds of its speed [s]
+
+// The pose at arc length s along the path (binary search on the arc lengths).
+Pose2 pose_at(const std::vector<Point2>& path, const std::vector<double>& arc, double s) {
+  if (path.size() < 2) return {path.front().x, path.front().y, 0.0};
+  const auto it = std::upper_bound(arc.begin(), arc.end(), s);
+  std::size_t i = it == arc.begin() ? 0 : static_cast<std::size_t>(it - arc.begin()) - 1;
+  i = std::min(i, path.size() - 2);
+  const double seg = arc[i + 1] - arc[i];
+  const double u = seg > 0.0 ? std::clamp((s - arc[i]) / seg, 0.0, 1.0) : 0.0;
+  const Point2 a = path[i], b = path[i + 1];
+  return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), std::atan2(b.y - a.y, b.x - a.x)};
+}
+
+}  // namespace
+
+AgentSet::Walker AgentSet::make(const AgentSpec& spec, std::vector<Point2> path) {
+  Walker w;
+  w.spec = spec;
+  w.path = std::move(path);
+  w.arc.assign(w.path.size(), 0.0);
+  for (std::size_t i = 1; i < w.path.size(); ++i) {
+    w.arc[i] = w.arc[i - 1] + std::hypot(w.path[i].x - w.path[i - 1].x, w.path[i].y - w.path[i - 1].y);
+  }
+  w.state.id = spec.id;
+  w.state.kind = spec.kind;
+  w.state.radius = spec.kind == AgentKind::Miner ? spec.radius : 0.0;
+  w.state.length = spec.kind == AgentKind::Vehicle ? spec.length : 0.0;
+  w.state.width = spec.kind == AgentKind::Vehicle ? spec.width : 0.0;
+  place(w);
+  return w;
+}
+
+void AgentSet::place(Walker& w) {
+  w.state.pose = pose_at(w.path, w.arc, w.s);
+  w.state.finished = w.s >= w.arc.back() - 1e-9;
+}
+
+AgentSet::AgentSet(const std::vector<AgentSpec>& specs, const AgentRouter& router) {
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (specs[j].id == specs[i].id) {
+        throw EngineError(ErrorCode::InvalidArgument, "agents[" + std::to_string(i) + "]: id " +
+                                                          std::to_string(specs[i].id) + " repeats");
+      }
+    }
+    agents_.push_back(make(specs[i], router.route(specs[i], static_cast<int>(i))));
+  }
+}
+
+void AgentSet::add(const AgentSpec& spec, const AgentRouter& router, double now) {
+  AgentSpec s = spec;
+  s.start_time = std::max(s.start_time, now);
+  agents_.push_back(make(s, router.route(s, static_cast<int>(agents_.size()))));
+}
+
+std::vector<AgentSpec> AgentSet::specs() const {
+  std::vector<AgentSpec> out;
+  for (const Walker& w : agents_) out.push_back(w.spec);
+  return out;
+}
+
+bool AgentSet::remove(int id) {
+  const auto it = std::find_if(agents_.begin(), agents_.end(), [&](const Walker& w) { return w.spec.id == id; });
+  if (it == agents_.end()) return false;
+  agents_.erase(it);
+  return true;
+}
+
+void AgentSet::move(int id, Point2 position, const AgentRouter& router, double now) {
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Walker& w = agents_[i];
+    if (w.spec.id != id) continue;
+    // From the new place on to where it was going.
+    AgentSpec s = w.spec;
+    s.route = {position, w.path.back()};
+    s.start_time = std::max(s.start_time, now);
+    w = make(s, router.route(s, static_cast<int>(i)));
+    return;
+  }
+  throw EngineError(ErrorCode::NotFound, "no agent with id " + std::to_string(id));
+}
+
+void AgentSet::reroute(const AgentRouter& router, double now) {
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Walker& w = agents_[i];
+    if (w.state.finished) continue;
+    // From where it is (or would start) on to where it was going.
+    AgentSpec s = w.spec;
+    s.route = {{w.state.pose.x, w.state.pose.y}, w.path.back()};
+    if (w.s > 0.0) s.start_time = now;
+    const double speed = w.state.speed;
+    w = make(s, router.route(s, static_cast<int>(i)));
+    w.state.speed = speed;
+  }
+}
+
+void AgentSet::step(double t, double dt, Pose2 robot) {
+  for (Walker& w : agents_) {
+    AgentState& st = w.state;
+    if (t + dt <= w.spec.start_time || st.finished) {
+      st.speed = 0.0;
+      continue;
+    }
+    double target = w.spec.speed;
+    if (w.spec.behaviour == AgentBehaviour::Yielding) {
+      // The robot relative to the agent: ahead along its heading, and across.
+      const double c = std::cos(st.pose.theta), s = std::sin(st.pose.theta);
+      const double dx = robot.x - st.pose.x, dy = robot.y - st.pose.y;
+      const double ahead = dx * c + dy * s, across = std::abs(-dx * s + dy * c);
+      if (w.spec.kind == AgentKind::Miner) {
+        if (ahead > 0.0 && std::hypot(dx, dy) < kMinerLook + w.spec.radius) target = 0.0;
+      } else if (ahead > 0.0 && across < 0.5 * w.spec.width + 1.5) {
+        const double room = ahead - 0.5 * w.spec.length - kHeadwayGap;
+        target = std::clamp(room / kHeadwayTime, 0.0, w.spec.speed);
+      }
+    }
+    const double up = (w.spec.kind == AgentKind::Miner ? kMinerAccel : kVehicleAccel) * dt;
+    const double down = (w.spec.kind == AgentKind::Miner ? kMinerAccel : kVehicleBrake) * dt;
+    st.speed = std::clamp(target, st.speed - down, st.speed + up);
+    w.s = std::min(w.arc.back(), w.s + st.speed * dt);
+    place(w);
+  }
+}
+
+AgentState AgentSet::carried_on(std::size_t i, double t, double ahead) const {
+  const Walker& w = agents_[i];
+  const double moving = std::max(0.0, t + ahead - std::max(t, w.spec.start_time));
+  const double speed = t < w.spec.start_time ? w.spec.speed : w.state.speed;
+  const double s = std::min(w.arc.back(), w.s + speed * moving);
+  AgentState out = w.state;
+  out.pose = pose_at(w.path, w.arc, s);
+  out.finished = s >= w.arc.back() - 1e-9;
+  out.speed = out.finished ? 0.0 : speed;
+  return out;
+}
+
+}  // namespace drift

@@ -1,0 +1,60 @@
+#pragma once
+// SafetyLayer: between the DWA and the tracks, the last check of a command, as Nav2's
+// Collision Monitor does, but with the movers predicted forward in time instead of frozen.
+//
+// Contract: the controller's target velocity (v, w) is rolled out as the DWA rolls it out
+// (ramping to it at the acceleration limits, then held) over the horizon; its time to
+// collision (TTC) is the first time the footprint meets a predicted disc or breaks the
+// clearance rule (margin 0) against the world. Zones:
+//  - stop:     TTC below the time to brake from the current speed plus stop_margin (or the
+//              robot would be hit standing and the command does no better): brake;
+//  - slow:     TTC below slow_ttc: the target speed is scaled down in proportion;
+//  - approach: a mover nearer than approach_distance: |v| is held to approach_speed.
+// A command whose TTC is longer than that of braking where the robot is (backing away from a
+// vehicle closing in) is never blocked. The result is this period's command towards the
+// target passed on, and its TTC.
+#include <vector>
+
+#include "engine/local/dwa_planner.hpp"
+#include "engine/local/prediction.hpp"
+#include "engine/robot/footprint_checker.hpp"
+#include "engine/robot/robot_params.hpp"
+
+namespace drift {
+
+enum class SafetyAction { None, Approach, Slow, Stop };
+const char* to_string(SafetyAction a);
+
+struct SafetyParams {
+  double horizon = 3.0;            // the command is rolled out this far [s]
+  double stop_margin = 0.5;        // stop when the TTC is below the braking time plus this [s]
+  double slow_ttc = 3.0;           // below it: slow down [s]
+  double approach_distance = 1.5;  // a mover this near the footprint: approach speed [m]
+  double approach_speed = 0.4;     // [m/s]
+  bool enabled = true;
+  void validate() const;  // throws EngineError(InvalidArgument)
+};
+
+struct SafetyResult {
+  SafetyAction action = SafetyAction::None;
+  double ttc = 0.0;   // [s]; the horizon when nothing is met
+  double v = 0.0, w = 0.0;  // the command passed on to the tracks
+};
+
+class SafetyLayer {
+ public:
+  SafetyLayer(const RobotParams& robot, const SafetyParams& params);
+  // The target (v, w) as the controller chose it; the movers as it had them (at least
+  // horizon / dt steps each).
+  SafetyResult filter(const RobotState& state, double v, double w, const FootprintChecker& world,
+                      const std::vector<PredictedDisc>& movers) const;
+  // The time to collision of ramping to (v, w) from the state and holding it [s].
+  double time_to_collision(const RobotState& state, double v, double w, const FootprintChecker& world,
+                           const std::vector<PredictedDisc>& movers) const;
+
+ private:
+  RobotParams robot_;
+  SafetyParams params_;
+};
+
+}  // namespace drift

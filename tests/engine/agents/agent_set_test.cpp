@@ -1,0 +1,146 @@
+#include "engine/agents/agent_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/global/planning_map.hpp"
+#include "engine/grid/ros_map_io.hpp"
+
+namespace drift {
+namespace {
+
+const PlanningMap& demo() {
+  static const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml"), {});
+  return map;
+}
+
+AgentRouter router() { return AgentRouter(demo().grid(), demo().clearance(), demo().penalty()); }
+
+std::string error_of(const AgentSpec& a) {
+  try {
+    AgentSet set({a}, router());
+  } catch (const EngineError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Agents, AMinerWalksTheRoadwayNeverThroughRock) {
+  // From the start of the demo's lower roadway to the far end of the upper one: the straight
+  // line between them crosses rock; the miner's path does not.
+  AgentSpec a;
+  a.id = 1;
+  a.route = {{4, 11.5}, {76, 31.5}};
+  AgentSet set({a}, router());
+  const OccupancyGrid& g = demo().grid();
+  for (const Point2& p : set.path(0)) {
+    ASSERT_TRUE(g.is_free(g.cell_at(p))) << p.x << ", " << p.y;
+    EXPECT_GE(demo().clearance().at(g.cell_at(p)), a.radius);
+  }
+  // It walks at its speed and arrives.
+  double t = 0;
+  while (!set.state(0).finished && t < 200) set.step(t, 0.1, {0, 0, 0}), t += 0.1;
+  EXPECT_TRUE(set.state(0).finished);
+  EXPECT_NEAR(set.state(0).pose.x, 76, 0.01);
+  EXPECT_GT(t, 80.0 / a.speed);  // the roadway is longer than the straight line
+}
+
+TEST(Agents, KeepToTheirSide) {
+  // Along the lower roadway eastwards, keeping right (south); then the same to the left.
+  AgentSpec right;
+  right.id = 1;
+  right.route = {{6, 11.5}, {20, 11.0}};
+  AgentSpec left = right;
+  left.id = 2;
+  left.side = AgentSide::Left;
+  AgentSpec centre = right;
+  centre.id = 3;
+  centre.side = AgentSide::Centre;
+  AgentSet set({right, left, centre}, router());
+  auto mean_y = [&](std::size_t i) {
+    double sum = 0;
+    int n = 0;
+    for (const Point2& p : set.path(i)) {
+      if (p.x > 9 && p.x < 17) sum += p.y, ++n;
+    }
+    return sum / n;
+  };
+  EXPECT_LT(mean_y(0), mean_y(2) - 0.3);
+  EXPECT_GT(mean_y(1), mean_y(2) + 0.3);
+}
+
+TEST(Agents, AYieldingMinerStopsForTheRobotAheadAndANonReactiveOneDoesNot) {
+  AgentSpec a;
+  a.id = 1;
+  a.route = {{4, 11.5}, {12, 10.8}};  // the demo's lower roadway, westwards
+  a.side = AgentSide::Centre;
+  AgentSpec yielding = a;
+  yielding.behaviour = AgentBehaviour::Yielding;
+  AgentSet worst({a}, router()), polite({yielding}, router());
+  const Pose2 robot{10, 11.0, M_PI};  // standing 6 m ahead of them
+  for (int k = 0; k < 80; ++k) {
+    worst.step(k * 0.1, 0.1, robot);
+    polite.step(k * 0.1, 0.1, robot);
+  }
+  EXPECT_GT(worst.state(0).pose.x, 10.5);   // walked on through
+  EXPECT_LT(polite.state(0).pose.x, 9.0);   // stopped short of the robot
+  EXPECT_NEAR(polite.state(0).speed, 0.0, 1e-9);
+}
+
+TEST(Agents, AYieldingVehicleKeepsItsHeadway) {
+  AgentSpec v;
+  v.id = 1;
+  v.kind = AgentKind::Vehicle;
+  v.speed = 2.5;
+  v.behaviour = AgentBehaviour::Yielding;
+  v.side = AgentSide::Centre;
+  v.route = {{30, 16.8}, {45, 19.0}};  // the demo's middle roadway, eastwards
+  AgentSet set({v}, router());
+  const Pose2 robot{42, 18.7, 0};
+  for (int k = 0; k < 200; ++k) set.step(k * 0.1, 0.1, robot);
+  const double gap = std::hypot(robot.x - set.state(0).pose.x, robot.y - set.state(0).pose.y) - 0.5 * v.length;
+  EXPECT_GT(gap, 2.5);
+  EXPECT_LT(set.state(0).speed, 0.1);
+}
+
+TEST(Agents, BadAgentsNameTheirIndexAndProblem) {
+  AgentSpec a;
+  a.id = 1;
+  a.route = {{4, 11.5}, {1, 1}};  // into rock
+  EXPECT_NE(error_of(a).find("agents[0]: route point 1 is in rock"), std::string::npos) << error_of(a);
+  a.route = {{4, 11.5}};
+  EXPECT_NE(error_of(a).find("2 to 64 points"), std::string::npos);
+  a.route = {{4, 11.5}, {20, 11}};
+  a.speed = 0;
+  EXPECT_NE(error_of(a).find("speed must be above 0"), std::string::npos);
+  a.speed = std::nan("");
+  EXPECT_NE(error_of(a).find("speed must be above 0"), std::string::npos);
+  a.speed = 1;
+  a.route = {{4, 11.5}, {500, 11}};
+  EXPECT_NE(error_of(a).find("outside the map"), std::string::npos);
+  // A vehicle does not fit where a person does.
+  AgentSpec v;
+  v.kind = AgentKind::Vehicle;
+  v.route = {{4, 11.5}, {4, 10.0}};
+  EXPECT_NE(error_of(v).find("a vehicle does not fit there"), std::string::npos) << error_of(v);
+}
+
+TEST(Agents, AreDeterministic) {
+  AgentSpec a;
+  a.id = 1;
+  a.route = {{4, 11.5}, {76, 31.5}};
+  a.behaviour = AgentBehaviour::Yielding;
+  AgentSet x({a}, router()), y({a}, router());
+  for (int k = 0; k < 300; ++k) {
+    const Pose2 robot{10 + 0.05 * k, 11.5, 0};
+    x.step(k * 0.1, 0.1, robot);
+    y.step(k * 0.1, 0.1, robot);
+    ASSERT_EQ(x.state(0).pose.x, y.state(0).pose.x);
+    ASSERT_EQ(x.state(0).pose.y, y.state(0).pose.y);
+  }
+}
+
+}  // namespace
+}  // namespace drift
