@@ -105,9 +105,9 @@ ExperimentResults run_experiments(const ExperimentConfig& config, ProgressObserv
   ExperimentResults res;
   res.config = config;
   const std::size_t n_maps = config.maps.size();
-  // Weights: a map load ~ 20 pairs, a DWA candidate route ~ 0.2, a scenario's runs ~ 6.
+  // Weights: a map load ~ 20 pairs, a DWA candidate route ~ 0.2, a scenario's runs ~ 10.
   const double total = n_maps * (20.0 + (config.pairs + 1) + 8.0 * config.dwa_scenarios * 0.2 +
-                                 6.0 * config.dwa_scenarios);
+                                 10.0 * config.dwa_scenarios);
   Progress progress(observer, total);
 
   res.maps.resize(n_maps);
@@ -181,9 +181,8 @@ ExperimentResults run_experiments(const ExperimentConfig& config, ProgressObserv
     if (traced) {
       res.pictures[m].dwa_route = scenarios[t].route;
       res.pictures[m].dwa_statics = scenarios[t].scenario.statics;
-      res.pictures[m].dwa_moving = scenarios[t].scenario.moving;
     }
-    progress.add("DWA runs", 6.0);
+    progress.add("DWA runs", 10.0);
   });
   for (auto& rows : dwa_out) res.dwa.insert(res.dwa.end(), rows.begin(), rows.end());
   progress.add("done", total);

@@ -86,8 +86,9 @@ struct SmoothingRow {
 struct DwaRow {
   std::string map;
   int scenario = 0;
-  std::string controller;  // classic / improved_frozen / improved
+  std::string controller;  // classic / improved_frozen / improved / improved_oracle
   std::string footprint;   // rectangle (the chassis) / disc (the paper's circle)
+  std::string agents;      // non_reactive / yielding
   std::string status;      // reached / collided / blocked / timeout / not_run (the footprint does not fit)
   std::string collided_with;
   double route_length_m = 0.0;
@@ -97,6 +98,10 @@ struct DwaRow {
   double min_obstacle_distance_m = 0.0;
   double distance_m = 0.0;  // driven
   int replans = 0;
+  int at_fault = 0, not_at_fault = 0;  // contacts with movers, by whose fault
+  double waited_s = 0.0;               // standing for movers that blocked the way
+  double barn_score = 0.0;             // success x (L / v_max) / clip(T, 2 L / v_max, 8 L / v_max)
+  double survivability_s = 0.0;        // the scenario's: a robot standing at the start lasts this long
 };
 
 struct NamedPath {
@@ -108,6 +113,7 @@ struct DwaTrace {
   std::string controller;
   std::vector<double> t, v, w, gap;
   std::vector<Point2> trail;
+  std::vector<std::vector<Point2>> agent_trails;  // each agent's, in the same run
 };
 
 // What the pictures of one map show.
@@ -116,7 +122,6 @@ struct MapPictures {
   std::vector<NamedPath> ablation_routes;   // the showcase route per variant
   std::vector<Point2> dwa_route;            // the first DWA scenario's global route
   std::vector<StaticObstacle> dwa_statics;
-  std::vector<MovingObstacle> dwa_moving;
   std::vector<DwaTrace> dwa_traces;
 };
 

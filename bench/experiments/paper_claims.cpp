@@ -20,9 +20,10 @@ const AblationSummary* variant(const ReportSummary& s, const std::string& map, c
   return nullptr;
 }
 const DwaSummary* controller(const ReportSummary& s, const std::string& map, const std::string& c) {
-  // The claims are about the controllers; they are judged on the tracked chassis.
+  // The claims are about the controllers; they are judged on the tracked chassis, against
+  // the worst case (agents that do not see the robot).
   for (const auto& x : s.dwa)
-    if (x.map == map && x.controller == c && x.footprint == "rectangle") return &x;
+    if (x.map == map && x.controller == c && x.footprint == "rectangle" && x.agents == "non_reactive") return &x;
   return nullptr;
 }
 
@@ -144,8 +145,10 @@ std::vector<ClaimCheck> check_paper_claims(const ExperimentResults& res, const R
                           const DwaSummary* i = controller(s, map, "improved");
                           if (!i || i->runs == 0) return false;
                           fig = std::to_string(i->reached) + " of " + std::to_string(i->runs) + " reached, " +
-                                std::to_string(i->collided) + " collisions";
-                          return i->collided == 0;
+                                std::to_string(i->collided) + " collisions (" + std::to_string(i->at_fault) +
+                                " contacts at fault), " + std::to_string(i->collided_static + i->collided_map) +
+                                " with the static world";
+                          return i->collided == 0 && i->at_fault == 0;
                         }));
   return out;
 }

@@ -77,12 +77,14 @@ std::vector<std::pair<std::string, std::string>> csv_files(const ExperimentResul
     std::ostringstream o;
     o.precision(17);
     o << "map,scenario,controller,footprint,status,collided_with,route_length_m,time_to_goal_s,mean_deviation_m,"
-         "max_deviation_m,w_std,w_variation,min_obstacle_distance_m,distance_m,replans\n";
+         "max_deviation_m,w_std,w_variation,min_obstacle_distance_m,distance_m,replans,agents,at_fault,not_at_fault,"
+         "waited_s,barn_score,survivability_s\n";
     for (const DwaRow& r : res.dwa) {
       o << field(r.map) << ',' << r.scenario << ',' << r.controller << ',' << r.footprint << ',' << r.status << ','
         << r.collided_with << ',' << r.route_length_m << ',' << r.time_to_goal_s << ',' << r.mean_deviation_m << ','
         << r.max_deviation_m << ',' << r.w_std << ',' << r.w_variation << ',' << r.min_obstacle_distance_m << ','
-        << r.distance_m << ',' << r.replans << '\n';
+        << r.distance_m << ',' << r.replans << ',' << r.agents << ',' << r.at_fault << ',' << r.not_at_fault << ','
+        << r.waited_s << ',' << r.barn_score << ',' << r.survivability_s << '\n';
     }
     files.emplace_back("dwa.csv", o.str());
   }

@@ -109,28 +109,56 @@ void smoothing_section(std::ostringstream& o, const ReportSummary& s) {
   o << "\n";
 }
 
-void dwa_section(std::ostringstream& o, const ReportSummary& s) {
-  o << "## DWA: classic against improved, on seeded obstacle scenarios\n\n"
-    << "Each scenario is a 40-70 m route with static obstacles on it and moving obstacles crossing it. "
-    << "*classic* is the DWA of the paper's eq. (17) without the deviation term, seeing moving obstacles frozen; *improved_frozen* adds the "
-    << "deviation cost but sees moving obstacles frozen where they are; *improved* also predicts them along "
-    << "their velocity (Drift's default). Deviation is from the global path; w fluctuation is the standard "
-    << "deviation of the angular velocity and the sum of its changes between control cycles over the run. "
-    << "Each runs with the tracked chassis (*rectangle*, 1.0 m x 0.6 m) and the paper's *disc* (radius 0.6 m), "
-    << "each planned and checked for its own footprint; *blocked* counts in brackets the runs that ended "
-    << "blocked without having moved 10 cm, and a footprint that does not fit at a scenario's start is not "
-    << "run (*not run*).\n\n"
-    << "| map | controller | footprint | reached | collided (map / static / moving) | blocked (unmoved) | timeout "
-    << "| not run | time to goal [s] | mean deviation [m] | max deviation [m] | w std [rad/s] "
-    << "| w variation, sum of abs(dw) [rad/s] | least gap [m] |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+void dwa_table(std::ostringstream& o, const ReportSummary& s, const std::string& agents) {
+  o << "| map | controller | footprint | reached | collided (map / static / moving) | contacts at fault / not "
+    << "| blocked (unmoved) | timeout | not run | time to goal [s] | BARN score | mean deviation [m] "
+    << "| max deviation [m] | w std [rad/s] | w variation, sum of abs(dw) [rad/s] | least gap [m] |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const DwaSummary& d : s.dwa) {
+    if (d.agents != agents) continue;
     o << "| " << d.map << " | " << d.controller << " | " << d.footprint << " | " << d.reached << "/" << d.runs << " | "
       << d.collided << " (" << d.collided_map << " / " << d.collided_static << " / " << d.collided_moving << ") | "
-      << d.blocked << " (" << d.blocked_unmoved << ") | " << d.timeout << " | " << d.start_blocked << " | "
-      << mean_sd(d.time_to_goal_s, 1) << " | " << mean_sd(d.mean_deviation_m, 3) << " | "
-      << mean_sd(d.max_deviation_m, 2) << " | " << mean_sd(d.w_std, 3) << " | " << mean_sd(d.w_variation, 2)
-      << " | " << fixed(d.min_gap_m, 2) << " |\n";
+      << d.at_fault << " / " << d.not_at_fault << " | " << d.blocked << " (" << d.blocked_unmoved << ") | " << d.timeout
+      << " | " << d.start_blocked << " | " << mean_sd(d.time_to_goal_s, 1) << " | " << mean_sd(d.barn_score, 3) << " | "
+      << mean_sd(d.mean_deviation_m, 3) << " | " << mean_sd(d.max_deviation_m, 2) << " | " << mean_sd(d.w_std, 3)
+      << " | " << mean_sd(d.w_variation, 2) << " | " << fixed(d.min_gap_m, 2) << " |\n";
+  }
+  o << "\n";
+}
+
+void dwa_section(std::ostringstream& o, const ReportSummary& s) {
+  o << "## DWA: classic against improved, with people and vehicles in the roadway\n\n"
+    << "Each scenario is a 40-70 m route with an ore heap half across it, a miner (a 0.35 m circle, "
+    << "0.5-1.5 m/s) walking the roadway towards the robot from ahead on its route, and a 4 m x 2 m vehicle "
+    << "coming out of the side roadway at a junction on the route, timed to meet the robot. The agents route "
+    << "themselves along the roadways (never through rock or the ore) and keep to their right; a miner's "
+    << "route never ends within 3 m of the robot's start. *classic* is the DWA of the paper's eq. (17) without "
+    << "the deviation term, seeing movers frozen; *improved_frozen* adds the deviation cost but sees movers "
+    << "frozen where they are; *improved* predicts them from what its sensor (10 m, line of sight) has seen, "
+    << "kept to the roadway, with an uncertainty that grows (Drift's default); *improved_oracle* reads their "
+    << "true futures instead. Every controller has the predictive safety layer between it and the tracks. "
+    << "A contact is *at fault* when the robot moved in the 0.5 s before it (|v| > 0.05 m/s or "
+    << "|w| > 0.1 rad/s); an at-fault contact ends the run *collided*, one that is not does not. The BARN "
+    << "score is success x (L / v_max) / clip(T, 2 L / v_max, 8 L / v_max) with L the route length and T the "
+    << "time to goal (1 would be twice as fast as the robot can drive; mean over every run). Deviation is "
+    << "from the global path; w fluctuation is the standard deviation of the angular velocity and the sum "
+    << "of its changes between control cycles. Each runs with the tracked chassis (*rectangle*, 1.0 m x "
+    << "0.6 m) and the paper's *disc* (radius 0.6 m), each planned and checked for its own footprint; "
+    << "*blocked* counts in brackets the runs that ended blocked without having moved 10 cm, and a footprint "
+    << "that does not fit at a scenario's start is not run (*not run*).\n\n"
+    << "### Non-reactive agents (the worst case: they do not see the robot)\n\n";
+  dwa_table(o, s, "non_reactive");
+  o << "### Yielding agents (a miner stops or steps aside when the robot is close ahead, a vehicle brakes "
+    << "to keep its headway)\n\n";
+  dwa_table(o, s, "yielding");
+  o << "### Survivability\n\nHow long a robot standing still at each scenario's start would last before a "
+    << "non-reactive agent touched it (capped at the run's 600 s): the scenarios' own difficulty.\n\n"
+    << "| map | scenarios | survivability [s] | least [s] | under 600 s |\n|---|---|---|---|---|\n";
+  for (const DwaSummary& d : s.dwa) {
+    if (d.agents != "non_reactive" || d.controller != "improved" || d.footprint != "rectangle") continue;
+    o << "| " << d.map << " | " << d.survivability_s.n << " | " << mean_sd(d.survivability_s, 1) << " | "
+      << fixed(d.survivability_s.n ? d.survivability_s.min : 0.0, 1) << " | ";
+    o << d.hit_standing << " |\n";
   }
   o << "\n";
 }

@@ -151,11 +151,14 @@ void draw_dwa(const std::string& path, const PlanningMap& map, const MapPictures
       cv::circle(img, v.px(o.centre), static_cast<int>(o.radius * ppm), {30, 80, 140}, cv::FILLED, cv::LINE_AA);
     }
   }
-  for (const MovingObstacle& o : pic.dwa_moving) {
-    const cv::Point at = v.px(o.start);
-    cv::circle(img, at, std::max(2, static_cast<int>(o.radius * ppm)), {160, 40, 160}, 2, cv::LINE_AA);
-    const Point2 ahead = o.waypoints.empty() ? Point2{o.start.x + 3 * o.velocity.x, o.start.y + 3 * o.velocity.y} : o.waypoints.front();
-    cv::arrowedLine(img, at, v.px(ahead), {160, 40, 160}, 2, cv::LINE_AA, 0, 0.15);
+  // The agents' trails in the improved run (they keep to the roadways), from where they start.
+  for (const DwaTrace& t : pic.dwa_traces) {
+    if (t.controller != "improved") continue;
+    for (const std::vector<Point2>& trail : t.agent_trails) {
+      if (trail.empty()) continue;
+      polyline(img, v, trail, {160, 40, 160}, 2);
+      cv::circle(img, v.px(trail.front()), 5, {160, 40, 160}, cv::FILLED, cv::LINE_AA);
+    }
   }
   polyline(img, v, pic.dwa_route, {150, 150, 150}, 4);
   std::vector<std::pair<std::string, cv::Scalar>> items{{"global route", {150, 150, 150}}};
@@ -164,7 +167,7 @@ void draw_dwa(const std::string& path, const PlanningMap& map, const MapPictures
     polyline(img, v, pic.dwa_traces[i].trail, trail_colour[i % 3], 2);
     items.emplace_back(pic.dwa_traces[i].controller, trail_colour[i % 3]);
   }
-  items.emplace_back("moving obstacle at t = 0", cv::Scalar(160, 40, 160));
+  items.emplace_back("agents (improved run), from their start", cv::Scalar(160, 40, 160));
   items.emplace_back("static obstacle", cv::Scalar(30, 80, 140));
   legend(img, items);
   write_png(path, img);

@@ -5,6 +5,7 @@
 
 #include "bench/experiments/paper_claims.hpp"
 #include "bench/experiments/route_tables.hpp"
+#include "engine/nav/fusion_params.hpp"
 
 namespace drift::experiments {
 
@@ -141,16 +142,25 @@ std::vector<SmoothingSummary> smoothing_summaries(const ExperimentResults& res) 
 std::vector<DwaSummary> dwa_summaries(const ExperimentResults& res) {
   std::vector<DwaSummary> out;
   for (const ExperimentMap& m : res.maps) {
-    for (const char* fp : {"rectangle", "disc"}) {
-    for (const char* c : {"classic", "improved_frozen", "improved"}) {
+    // In the order of the tables: non-reactive agents (rectangle, disc, the oracle), then yielding ones.
+    struct Key {
+      const char *agents, *footprint, *controller;
+    };
+    std::vector<Key> keys;
+    for (const char* fp : {"rectangle", "disc"})
+      for (const char* c : {"classic", "improved_frozen", "improved"}) keys.push_back({"non_reactive", fp, c});
+    keys.push_back({"non_reactive", "rectangle", "improved_oracle"});
+    for (const char* c : {"classic", "improved_frozen", "improved"}) keys.push_back({"yielding", "rectangle", c});
+    for (const Key& k : keys) {
       DwaSummary s;
       s.map = m.name;
-      s.controller = c;
-      s.footprint = fp;
+      s.controller = k.controller;
+      s.footprint = k.footprint;
+      s.agents = k.agents;
       s.min_gap_m = 1e9;
       std::vector<const DwaRow*> rows, reached;
       for (const DwaRow& r : res.dwa) {
-        if (r.map != m.name || r.controller != c || r.footprint != fp) continue;
+        if (r.map != m.name || r.controller != k.controller || r.footprint != k.footprint || r.agents != k.agents) continue;
         if (r.status == "not_run") {
           ++s.start_blocked;
           continue;
@@ -166,6 +176,9 @@ std::vector<DwaSummary> dwa_summaries(const ExperimentResults& res) {
         s.blocked += r.status == "blocked";
         s.blocked_unmoved += r.status == "blocked" && r.distance_m < 0.1;
         s.timeout += r.status == "timeout";
+        s.at_fault += r.at_fault;
+        s.hit_standing += r.survivability_s < SimulationParams{}.max_time - 1e-9;
+        s.not_at_fault += r.not_at_fault;
         s.min_gap_m = std::min(s.min_gap_m, r.min_obstacle_distance_m);
       }
       if (rows.empty()) s.min_gap_m = 0.0;
@@ -174,8 +187,9 @@ std::vector<DwaSummary> dwa_summaries(const ExperimentResults& res) {
       s.max_deviation_m = spread(rows, [](const DwaRow& r) { return r.max_deviation_m; });
       s.w_std = spread(rows, [](const DwaRow& r) { return r.w_std; });
       s.w_variation = spread(rows, [](const DwaRow& r) { return r.w_variation; });
+      s.barn_score = spread(rows, [](const DwaRow& r) { return r.barn_score; });
+      s.survivability_s = spread(rows, [](const DwaRow& r) { return r.survivability_s; });
       out.push_back(s);
-    }
     }
   }
   return out;

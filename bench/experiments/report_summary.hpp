@@ -44,12 +44,16 @@ struct SmoothingSummary {
 };
 
 struct DwaSummary {
-  std::string map, controller, footprint;
+  std::string map, controller, footprint, agents;
   int runs = 0, reached = 0, collided = 0, collided_map = 0, collided_static = 0, collided_moving = 0, blocked = 0,
       timeout = 0;
   int blocked_unmoved = 0;  // ended blocked without having moved 10 cm
   int start_blocked = 0;    // the footprint did not fit at the start or goal: not run
+  int at_fault = 0, not_at_fault = 0;  // contacts with movers over the runs
   Spread time_to_goal_s, mean_deviation_m, max_deviation_m, w_std, w_variation;
+  Spread barn_score;                   // over every run (0 for those that did not reach)
+  Spread survivability_s;              // of the scenarios run
+  int hit_standing = 0;                // scenarios where a standing robot is touched within the run's time
   double min_gap_m = 0.0;
 };
 

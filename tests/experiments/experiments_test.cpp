@@ -60,7 +60,7 @@ TEST_F(ExperimentsTest, RunsEveryExperimentOnBothMapsWithTheCloudImported) {
   EXPECT_EQ(res().heuristics.size(), 2u * 5 * 4);
   EXPECT_EQ(res().ablation.size(), 2u * 5 * 6);
   EXPECT_EQ(res().smoothing.size(), 2u * 4);
-  EXPECT_EQ(res().dwa.size(), 2u * 2 * 6);  // 3 controllers x 2 footprints
+  EXPECT_EQ(res().dwa.size(), 2u * 2 * 10);  // 3 controllers x 2 footprints, the oracle, 3 with yielding agents
   for (const HeuristicRow& r : res().heuristics) EXPECT_TRUE(r.found) << r.map << " " << r.pair;
 }
 
@@ -137,16 +137,18 @@ TEST_F(ExperimentsTest, TheFirstDwaScenarioIsRedoneByADirectSimulation) {
       if (!route.empty() && route_length(route) <= 90.0) break;
     }
     ASSERT_FALSE(route.empty());
-    const Scenario obstacles = random_obstacle_scenario(map, route, dwa_obstacle_seed(c, m, 0));
+    const Scenario obstacles = random_agent_scenario(map, route, dwa_obstacle_seed(c, m, 0), AgentBehaviour::NonReactive);
     s.statics = obstacles.statics;
-    s.moving = obstacles.moving;
+    s.agents = obstacles.agents;
     s.start.theta = heading_along(route, 0.5);
     Simulation sim(map, s, SimulationParams{});  // plans its own route, as the server does
     while (!sim.done()) sim.step();
     const RunMetrics direct = sim.metrics();
     const DwaRow* row = nullptr;
     for (const DwaRow& r : res().dwa)
-      if (r.map == res().maps[m].name && r.scenario == 0 && r.controller == "improved" && r.footprint == "rectangle") row = &r;
+      if (r.map == res().maps[m].name && r.scenario == 0 && r.controller == "improved" && r.footprint == "rectangle" &&
+          r.agents == "non_reactive")
+        row = &r;
     ASSERT_NE(row, nullptr);
     EXPECT_EQ(row->status, to_string(direct.status)) << res().maps[m].name;
     EXPECT_DOUBLE_EQ(row->time_to_goal_s, direct.time_to_goal_s);
@@ -165,7 +167,22 @@ TEST_F(ExperimentsTest, NoRunEndsBlockedWithoutHavingMoved) {
     }
     rectangle_runs += r.footprint == "rectangle" && r.status != "not_run";
   }
-  EXPECT_EQ(rectangle_runs, 2 * 2 * 3);
+  EXPECT_EQ(rectangle_runs, 2 * 2 * 7);
+}
+
+// The BARN score: 0 unless reached, and at most 1/2 (a run can at best drive its route at v_max).
+TEST_F(ExperimentsTest, EveryRunIsScoredAndEveryScenarioHasItsSurvivability) {
+  for (const DwaRow& r : res().dwa) {
+    if (r.status == "not_run") continue;
+    if (r.status != "reached") EXPECT_EQ(r.barn_score, 0.0);
+    else EXPECT_GT(r.barn_score, 0.0);
+    EXPECT_LE(r.barn_score, 0.5 + 1e-12);
+    EXPECT_GT(r.survivability_s, 0.0);
+    if (r.status == "reached") {
+      const double ideal = r.route_length_m / RobotParams{}.v_max;
+      EXPECT_NEAR(r.barn_score, ideal / std::clamp(r.time_to_goal_s, 2 * ideal, 8 * ideal), 1e-12);
+    }
+  }
 }
 
 TEST_F(ExperimentsTest, SummaryMeansAreTheMeansOfTheRows) {
@@ -184,7 +201,8 @@ TEST_F(ExperimentsTest, SummaryMeansAreTheMeansOfTheRows) {
   for (const DwaSummary& d : s.dwa) {
     int runs = 0, reached = 0;
     for (const DwaRow& r : res().dwa)
-      if (r.map == d.map && r.controller == d.controller && r.footprint == d.footprint && r.status != "not_run")
+      if (r.map == d.map && r.controller == d.controller && r.footprint == d.footprint && r.agents == d.agents &&
+          r.status != "not_run")
         ++runs, reached += r.status == "reached";
     EXPECT_EQ(d.runs, runs);
     EXPECT_EQ(d.reached, reached);
