@@ -10,4 +10,9 @@ export const legend = [
   ['#ff5a4e', 'raw A* path / classic'], ['#4fb3ff', 'smoothed path / improved'], ['rgba(255,220,90,0.9)', 'tried curves'],
   ['#78c8ff', 'search: opened'], ['#ffaa3c', 'search: closed'], ['#5fd17a', 'robot, chosen trajectory'],
   ['#c77dff', 'robot trail'], ['#ffd23f', 'sub-goal'], ['#e0a060', 'static obstacle'], ['#ff9bff', 'moving obstacle'],
+  ['#ff8c1a', 'miner and trail'], ['#f2e94e', 'vehicle and trail'],
+  ['rgba(95,209,122,0.9)', 'safety zone: clear'], ['#ffd23f', 'safety zone: approach'], ['#ff9f1c', 'safety zone: slow'],
+  ['#ff3b30', 'safety zone: stop'],
 ];
+// The safety layer's action, as the zone round the chassis is drawn.
+export const safetyColour = { none: 'rgba(95,209,122,0.9)', approach: '#ffd23f', slow: '#ff9f1c', stop: '#ff3b30' };

@@ -6,7 +6,7 @@ import { MapView } from './map_view.js';
 import { SearchPlayer, parseSearchBatch } from './search_player.js';
 import { Plots } from './plots.js';
 import { UiState, States } from './ui_state.js';
-import { demonstration, validScenario } from './scenarios.js';
+import { validScenario } from './scenarios.js';
 import { legend } from './colours.js';
 import { robotOptions, showShapeFields, checkFits, setRobotOptions } from './chassis.js';
 
@@ -15,7 +15,7 @@ const fmt = (v, d = 2) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 
 let socket = null;  // the DriftSocket, made once the handlers exist
 const app = {
-  maps: [], map: null, start: null, goal: null, statics: [], moving: [], nextId: 1,
+  maps: [], map: null, start: null, goal: null, statics: [], moving: [], agents: [], nextId: 1,
   plan: null, tried: [], frames: [], run: null, widthCells: null, ref: 0, job: null,
 };
 
@@ -56,6 +56,7 @@ function scene() {
   s.footprint = app.run?.robot?.footprint ?? robotOptions().footprint;
   s.statics = app.run ? app.run.statics : app.statics;
   s.moving = app.run ? app.run.moving : app.moving;
+  s.agents = app.run ? app.run.agents : app.agents;
   view.redraw();
 }
 
@@ -176,7 +177,7 @@ async function openMap(id) {
   const blob = await (await request(`/api/v1/maps/${encodeURIComponent(id)}/image`)).blob();
   const image = await createImageBitmap(blob);
   app.map = info; app.widthCells = null;
-  app.start = app.goal = null; app.statics = []; app.moving = []; app.frames = []; clearPlan();
+  app.start = app.goal = null; app.statics = []; app.moving = []; app.agents = []; app.frames = []; clearPlan();
   $('comparison').tBodies[0].innerHTML = ''; $('run-metrics').tBodies[0].innerHTML = ''; plots.clear();
   view.setMap(info, image);
   $('map-info').textContent = `${info.width}×${info.height} cells`;
@@ -194,14 +195,6 @@ async function widthCells() {
   return app.widthCells;
 }
 async function showWidth() { view.setWidthLayer(await widthCells()); }
-function widthAt(x, y) {
-  const m = app.map, c = app.widthCells;
-  if (!c) return null;
-  const cx = Math.floor((x - m.origin[0]) / m.resolution), cy = Math.floor((y - m.origin[1]) / m.resolution);
-  if (cx < 0 || cy < 0 || cx >= m.width || cy >= m.height) return null;
-  const v = c[cy * m.width + cx];
-  return v === 255 ? null : v * 0.05;
-}
 
 // ---------- planning ----------
 function planOptions() {
@@ -217,7 +210,8 @@ function planOptions() {
 function robotFootprint() { const r = robotOptions(); return { footprint: r.footprint, margin: r.margin }; }
 function clearPlan() {
   app.plan = null; app.tried = [];
-  Object.assign(view.scene, { raw: null, smoothed: null, tried: null, compare: null, robot: null, trail: null, chosen: null, candidates: null, subGoal: null });
+  Object.assign(view.scene, { raw: null, smoothed: null, tried: null, compare: null, robot: null, trail: null, chosen: null, candidates: null, subGoal: null,
+    agentStates: null, agentTrails: null, safety: null });
   player.reset(); view.clearSearch();
   $('search-count').textContent = 'opened 0 · closed 0';
   $('metrics').tBodies[0].innerHTML = '';
@@ -255,6 +249,15 @@ function showPlanResult(r) {
   if (r.start_manoeuvre) rows.push(['start manoeuvre', 'start_manoeuvre', `${r.start_manoeuvre.kind.replace(/_/g, ' ')} (${fmt(r.start_manoeuvre.turn_rad * 180 / Math.PI, 0)}°)`]);
   $('metrics').tBodies[0].innerHTML = rows.map(([l, k, v]) => `<tr data-key="${k}"><td>${l}</td><td>${v}</td></tr>`).join('');
   view.redraw();
+}
+
+// A run started without a plan on screen: the path metrics show the run's own route, and stay
+// through the run and after it.
+function showRunRoute(path) {
+  if (!path || $('metrics').tBodies[0].rows.length) return;
+  let length = 0;
+  for (let i = 1; i < path.length; ++i) length += Math.hypot(path[i][0] - path[i - 1][0], path[i][1] - path[i - 1][1]);
+  $('metrics').tBodies[0].innerHTML = `<tr data-key="length_m"><td>length (the run's route)</td><td>${fmt(length)} m</td></tr>`;
 }
 
 // The smoothing replayed after the search: the raw path, each tried curve, the result.
@@ -302,12 +305,14 @@ function simulate() {
   if (!ui.enabled('btn-sim', { route: app.start && app.goal, socket: socket.up })) return;
   const speed = Math.min(50, Math.max(0.01, Number($('sim-speed').value) || 1));
   app.frames = []; plots.clear(); view.clearSearch();
-  Object.assign(view.scene, { trail: [], chosen: null, candidates: null, robot: null, compare: null });
+  Object.assign(view.scene, { trail: [], chosen: null, candidates: null, robot: null, compare: null, agentStates: null,
+    agentTrails: new Map(), safety: null });
+  $('run-metrics').tBodies[0].innerHTML = '';
   const mode = $('sim-mode').value;
   app.job = send({ type: 'simulate', map: app.map.id, start: app.start, goal: app.goal, speed, candidates: view.layers.candidates,
-    obstacles: { static: app.statics, moving: app.moving },
+    obstacles: { static: app.statics, moving: app.moving, agents: app.agents },
     options: { mode, predict: mode === 'improved', robot: robotOptions() } });
-  if (app.job) { app.run = { statics: app.statics.slice(), moving: app.moving.slice() }; ui.go(States.Simulating); }
+  if (app.job) { app.run = { statics: app.statics.slice(), moving: app.moving.slice(), agents: app.agents.slice() }; ui.go(States.Simulating); }
 }
 function onFrame(f) {
   app.frames.push(f);
@@ -317,6 +322,13 @@ function onFrame(f) {
   s.chosen = f.chosen?.points;
   s.candidates = f.candidates ? f.candidates.filter((_, i) => i % Math.ceil(f.candidates.length / 60) === 0).map((c) => c.points) : null;
   s.subGoal = f.sub_goal;
+  s.safety = f.safety; s.speed = Math.abs(f.v);
+  s.agentStates = f.agents || [];
+  for (const a of s.agentStates) {
+    if (!s.agentTrails.has(a.id)) s.agentTrails.set(a.id, { kind: a.kind, points: [] });
+    s.agentTrails.get(a.id).points.push([a.x, a.y]);
+  }
+  if (view.layers.follow) view.follow(f.pose.x, f.pose.y);
   if (app.run && f.moving) app.run.moving = f.moving;
   plots.add(f);
   if (app.frames.length % 3 === 0) plots.draw();
@@ -330,6 +342,8 @@ function endRun(msg) {
     ['distance driven', `${fmt(m.distance_m, 1)} m`], ['least gap to obstacles', `${fmt(m.min_obstacle_distance_m)} m`],
     ['mean / max deviation', `${fmt(m.mean_deviation_m, 3)} / ${fmt(m.max_deviation_m)} m`],
     ['w std / variation', `${fmt(m.w_std, 3)} / ${fmt(m.w_variation)}`], ['replans', m.replans ?? '—'],
+    ['contacts at fault / not', m.collisions ? `${m.collisions.at_fault} / ${m.collisions.not_at_fault}` : '—'],
+    ['waited for movers', `${fmt(m.waited_s, 1)} s`],
   ].map(([k, v]) => `<tr data-key="${k}"><td>${k}</td><td>${v}</td></tr>`).join('');
   app.run = null;
   say(`Simulation ${msg.status}`, msg.status === 'reached' ? 'info' : 'error');
@@ -347,14 +361,17 @@ function onMessage(msg) {
     case 'plan_result': app.plan = msg.result; break;
     case 'simulation':
       view.scene.smoothed = msg.path; view.scene.raw = null;
+      showRunRoute(msg.path);
       if (app.run) app.run.robot = msg.robot;
-      if (msg.obstacles && app.run) { app.run.statics = msg.obstacles.static; app.run.moving = msg.obstacles.moving; }
+      if (msg.obstacles && app.run) {
+        app.run.statics = msg.obstacles.static; app.run.moving = msg.obstacles.moving; app.run.agents = msg.obstacles.agents || [];
+      }
       scene();
       break;
     case 'frame': onFrame(msg); break;
     case 'path': view.scene.smoothed = msg.path; view.redraw(); break;
     case 'obstacles':
-      if (app.run) { app.run.statics = msg.obstacles.static; app.run.moving = msg.obstacles.moving; }
+      if (app.run) { app.run.statics = msg.obstacles.static; app.run.moving = msg.obstacles.moving; app.run.agents = msg.obstacles.agents || []; }
       scene();
       break;
     case 'ack':
@@ -441,7 +458,7 @@ function download(name, blob) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 function scenarioJson() {
-  return { version: 1, map: app.map.id, start: app.start, goal: app.goal, obstacles: { static: app.statics, moving: app.moving },
+  return { version: 1, map: app.map.id, start: app.start, goal: app.goal, obstacles: { static: app.statics, moving: app.moving, agents: app.agents },
     options: { plan: planOptions(), dwa: $('sim-mode').value, speed: Number($('sim-speed').value), robot: robotOptions() } };
 }
 async function loadScenario(s) {
@@ -453,6 +470,7 @@ async function loadScenario(s) {
   app.start = s.start || null; app.goal = s.goal || null;
   app.statics = (s.obstacles?.static || []).map((o) => ({ id: app.nextId++, ...o }));
   app.moving = (s.obstacles?.moving || []).map((o) => ({ id: app.nextId++, ...o }));
+  app.agents = (s.obstacles?.agents || []).map((o) => ({ id: app.nextId++, ...o }));
   const p = s.options?.plan;
   if (p) {
     $('opt-heuristic').value = p.heuristic; $('opt-corner').checked = p.corner_rule; $('opt-width').value = p.width_term;
@@ -470,14 +488,23 @@ async function runDemo(kind) {
     app.start = [4, 11.5, 0]; app.goal = [76, 31.5]; updateRouteText();
   }
   try {
-    await widthCells();
-    const route = (await postJson('/api/v1/plan', { map: app.map.id, start: app.start.slice(0, 2), goal: app.goal, options: planOptions(), robot: robotFootprint() }));
-    const obstacles = demonstration(kind, route.smoothed_path || route.path, widthAt);
-    app.statics = obstacles.static.map((o) => ({ id: app.nextId++, ...o }));
-    app.moving = obstacles.moving.map((o) => ({ id: app.nextId++, ...o }));
-    clearPlan(); view.scene.smoothed = route.smoothed_path; scene();
+    // The server places it on the route (the engine's scenario generator: agents on the roadways).
+    const placed = await postJson('/api/v1/demonstration', { map: app.map.id, start: app.start, goal: app.goal, kind, robot: robotFootprint() });
+    const o = placed.obstacles;
+    app.statics = o.static.map((x) => ({ ...x, id: app.nextId++ }));
+    app.moving = o.moving.map((x) => ({ ...x, id: app.nextId++ }));
+    app.agents = o.agents.map((x) => ({ ...x, id: app.nextId++ }));
+    clearPlan(); view.scene.smoothed = placed.route; scene();
     say(`Demonstration loaded: press Run`, 'info');
   } catch (e) { say(`Cannot place the demonstration: ${e.message}`); }
+}
+
+// The follow-robot view: the view re-centres on the robot as it drives (large maps).
+function toggleFollow() {
+  view.layers.follow = !view.layers.follow;
+  $('zoom-follow').setAttribute('aria-pressed', String(view.layers.follow));
+  $('zoom-follow').classList.toggle('on', view.layers.follow);
+  if (view.layers.follow && view.scene.robot) { view.follow(view.scene.robot.x, view.scene.robot.y); view.redraw(); }
 }
 
 // ---------- controls ----------
@@ -486,7 +513,7 @@ function bind() {
   $('upload-input').onchange = (e) => { uploadFiles(e.target.files); e.target.value = ''; };
   $('btn-plan').onclick = plan;
   $('btn-compare').onclick = compare;
-  $('btn-clear').onclick = () => { app.start = app.goal = null; app.statics = []; app.moving = []; clearPlan(); $('comparison').tBodies[0].innerHTML = ''; updateRouteText(); scene(); };
+  $('btn-clear').onclick = () => { app.start = app.goal = null; app.statics = []; app.moving = []; app.agents = []; clearPlan(); $('comparison').tBodies[0].innerHTML = ''; updateRouteText(); scene(); };
   $('btn-anim-play').onclick = () => player.toggle();
   $('btn-anim-step').onclick = () => player.step();
   $('btn-anim-skip').onclick = () => player.skip();
@@ -503,6 +530,7 @@ function bind() {
   $('zoom-in').onclick = () => view.zoom(1.25);
   $('zoom-out').onclick = () => view.zoom(0.8);
   $('zoom-fit').onclick = () => view.fit();
+  $('zoom-follow').onclick = toggleFollow;
   document.querySelectorAll('#layers input').forEach((el) => {
     el.checked = view.layers[el.dataset.layer];
     el.onchange = async () => {
@@ -535,6 +563,7 @@ function bind() {
     else if (k === 'e' || k === 'E') click('btn-anim-skip');
     else if (k === 'a' || k === 'A') click('btn-anim-play');
     else if (k === 'f' || k === 'F') view.fit();
+    else if (k === 'l' || k === 'L') toggleFollow();
     else if (k === '+' || k === '=') view.zoom(1.25);
     else if (k === '-') view.zoom(0.8);
   });

@@ -1,7 +1,7 @@
 // The map canvas: the map drawn once to an offscreen canvas, the roadway-width and search
 // layers as offscreen images of the grid, and the overlays (paths, robot, obstacles) drawn
 // in world coordinates each frame. Pan by dragging, zoom by wheel, pinch or buttons.
-import { viridis } from './colours.js';
+import { viridis, safetyColour } from './colours.js';
 import { outline } from './chassis.js';
 
 export class MapView {
@@ -12,7 +12,7 @@ export class MapView {
     this.onCursor = onCursor;
     this.map = null;
     this.layers = { grid: false, width: false, search: true, raw: true, smoothed: true, subgoals: true, trail: true,
-                    candidates: true, obstacles: true };
+                    candidates: true, obstacles: true, follow: false };
     this.scene = {};
     this.cx = 0; this.cy = 0; this.scale = 10;  // view centre [m], pixels per metre
     this.dirty = true;
@@ -275,6 +275,7 @@ export class MapView {
         if (o.circle) this.circle(o.circle[0], o.circle[1], o.radius, 'rgba(160,90,40,0.9)', '#e0a060');
         if (o.polygon) this.polyline([...o.polygon, o.polygon[0]], '#e0a060', 3);
       }
+      this.drawAgents(s);
       for (const m of s.moving || []) {
         this.circle(m.position[0], m.position[1], m.radius, 'rgba(200,60,200,0.8)', '#ff9bff', 5);
         if (m.velocity) this.arrow(m.position[0], m.position[1], m.velocity[0] * 2, m.velocity[1] * 2, '#ff9bff');
@@ -282,12 +283,61 @@ export class MapView {
       }
       if (s.draft) s.draft(this);
     }
+    if (s.robot && s.safety) this.safetyZone(s.robot, s.footprint, s.safety, s.speed ?? 0);
     if (s.robot) this.chassis(s.robot, s.footprint, 'rgba(95,209,122,0.35)', '#5fd17a');
     if (s.start) {
       const th = s.start[2] || 0;
       this.chassis({ x: s.start[0], y: s.start[1], theta: th }, s.footprint, 'rgba(95,209,122,0.6)', '#ffffff');
     }
     if (s.goal) this.circle(s.goal[0], s.goal[1], 0.6, '#ff5a4e', '#ffffff');
+  }
+
+  // Agents: their planned routes (before a run), their trails, and where they are now; miners
+  // as circles, vehicles as their rectangles.
+  drawAgents(s) {
+    const colour = (kind) => (kind === 'vehicle' ? '#f2e94e' : '#ff8c1a');
+    if (!s.agentStates) {
+      for (const a of s.agents || []) {
+        this.polyline(a.route, colour(a.kind), 1.5, [6, 4]);
+        const [x, y] = a.route[0];
+        if (a.kind === 'vehicle') this.circle(x, y, 1.0, 'rgba(242,233,78,0.5)', colour(a.kind), 5);
+        else this.circle(x, y, a.radius ?? 0.35, 'rgba(255,140,26,0.6)', colour(a.kind), 5);
+      }
+      return;
+    }
+    for (const [, t] of s.agentTrails || []) this.polyline(t.points, colour(t.kind), 2);
+    for (const a of s.agentStates) {
+      if (a.kind === 'vehicle') {
+        const c = Math.cos(a.theta), n = Math.sin(a.theta), l = (a.length ?? 4) / 2, w = (a.width ?? 2) / 2;
+        const corner = (u, v) => [a.x + u * c - v * n, a.y + u * n + v * c];
+        this.polygon([corner(-l, -w), corner(l, -w), corner(l, w), corner(-l, w)], 'rgba(242,233,78,0.6)', colour(a.kind));
+        this.arrow(a.x, a.y, c * l * 1.4, n * l * 1.4, '#ffffff');
+      } else {
+        this.circle(a.x, a.y, a.radius ?? 0.35, 'rgba(255,140,26,0.85)', '#ffffff', 5);
+      }
+    }
+  }
+
+  // The safety layer's zone round the chassis: as far as the robot needs to stop, plus the
+  // layer's margin, coloured by what the layer did.
+  safetyZone(pose, footprint, safety, speed) {
+    const o = outline(footprint, pose);
+    const size = o.circle ?? Math.hypot(footprint.length || 1, footprint.width || 0.6) / 2;
+    const reach = size + 0.5 + speed * speed / (2 * 0.5);
+    const { ctx } = this, [sx, sy] = this.toScreen(pose.x, pose.y);
+    ctx.beginPath();
+    ctx.arc(sx, sy, Math.max(reach * this.scale, 9 * this.dpr), 0, 2 * Math.PI);
+    ctx.strokeStyle = safetyColour[safety.action] || safetyColour.none;
+    ctx.lineWidth = (safety.action === 'none' ? 1.5 : 3) * this.dpr;
+    ctx.setLineDash(safety.action === 'none' ? [5 * this.dpr, 5 * this.dpr] : []);
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+
+  // Keeps a point in view (the follow-robot view): re-centres once it leaves the middle half.
+  follow(x, y) {
+    const [sx, sy] = this.toScreen(x, y), w = this.canvas.width, h = this.canvas.height;
+    if (sx < w / 4 || sx > 3 * w / 4 || sy < h / 4 || sy > 3 * h / 4) { this.cx = x; this.cy = y; }
   }
 
   // The chassis at a pose: its outline, its tracks and an arrow for the heading (outline()).
