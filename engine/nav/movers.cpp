@@ -21,11 +21,17 @@ Sighting of_agent(const AgentState& s, double t) {
   return out;
 }
 
-// The heading of a scripted obstacle at t, from where it goes next.
-Pose2 scripted_pose(const MovingObstacle& o, double t) {
-  const Point2 a = o.position_at(t), b = o.position_at(t + 0.1);
-  const double heading = std::hypot(b.x - a.x, b.y - a.y) > 1e-9 ? std::atan2(b.y - a.y, b.x - a.x) : 0.0;
-  return {a.x, a.y, heading};
+// A scripted obstacle's motion at t, from where its script has it a little later: where it
+// is, its heading and its speed.
+struct ScriptedMotion {
+  Pose2 pose;
+  double speed = 0.0;  // [m/s]
+};
+ScriptedMotion scripted_motion(const MovingObstacle& o, double t) {
+  constexpr double kAhead = 0.1;  // [s]
+  const Point2 a = o.position_at(t), b = o.position_at(t + kAhead);
+  const double step = std::hypot(b.x - a.x, b.y - a.y);
+  return {{a.x, a.y, step > 1e-9 ? std::atan2(b.y - a.y, b.x - a.x) : 0.0}, step / kAhead};
 }
 
 }  // namespace
@@ -56,7 +62,7 @@ std::vector<Sighting> Movers::truth(double t) const {
     Sighting s;
     s.id = o.id;
     s.t = t;
-    s.pose = scripted_pose(o, t);
+    s.pose = scripted_motion(o, t).pose;
     s.radius = o.radius;
     out.push_back(s);
   }
@@ -88,7 +94,7 @@ std::vector<PredictedDisc> Movers::oracle(const std::vector<Sighting>& sensed, d
         if (agents_.spec(i).id == s.id) agent = i;
       for (int k = 0; k < steps; ++k) {
         const double ahead = (k + 1) * dt;
-        if (scripted != scripted_.end()) poses[k] = scripted_pose(*scripted, t + ahead);
+        if (scripted != scripted_.end()) poses[k] = scripted_motion(*scripted, t + ahead).pose;
         else if (agent < agents_.size()) poses[k] = agents_.carried_on(agent, t, ahead).pose;
       }
     }
@@ -112,8 +118,8 @@ std::vector<PredictedDisc> Movers::oracle(const std::vector<Sighting>& sensed, d
 std::vector<Movers::Gap> Movers::gaps(const Footprint& footprint, Pose2 pose, double t, double enough) const {
   std::vector<Gap> out;
   for (const MovingObstacle& o : scripted_) {
-    const Point2 at = o.position_at(t), next = o.position_at(t + 0.1);
-    out.push_back({o.id, gap_to_disc(footprint, pose, at, o.radius, enough), std::hypot(next.x - at.x, next.y - at.y) / 0.1});
+    const ScriptedMotion m = scripted_motion(o, t);
+    out.push_back({o.id, gap_to_disc(footprint, pose, {m.pose.x, m.pose.y}, o.radius, enough), m.speed});
   }
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     const AgentState& s = agents_.state(i);
