@@ -76,18 +76,13 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
   // starting from rest gains millimetres in the first periods), and leave nothing admissible.
   // Such a mover only rules out the points that come closer to it than the robot is now:
   // the way out stays open.
-  // (Gaps are 0 once shapes meet, so "closer" is measured between centres.)
-  std::vector<char> grown(nobs, 1);
-  std::vector<double> floor(nobs, -1.0);
-  for (std::size_t o = 0; o < nobs; ++o) {
-    const PredictedDisc& d = in.movers[o];
-    grown[o] = gap_to_disc(fp, here, d.now, d.radius_now, r.margin) >= r.margin;
-    if (!grown[o]) floor[o] = std::hypot(d.now.x - here.x, d.now.y - here.y) - 1e-6;
-  }
+  // (closer_than, the rule shared with the safety layer.)
+  std::vector<double> floor(nobs);
+  for (std::size_t o = 0; o < nobs; ++o) floor[o] = closer_than(fp, here, in.movers[o], r.margin);
   auto disc_at = [&](std::size_t o, int k) {
     const PredictedDisc& d = in.movers[o];
     const std::size_t i = std::min(static_cast<std::size_t>(k), d.at.size() - 1);
-    return std::make_pair(d.at[i], grown[o] ? d.radius[i] : d.radius_now);
+    return std::make_pair(d.at[i], std::isinf(floor[o]) ? d.radius[i] : d.radius_now);
   };
   struct Near {
     Point2 at;
@@ -173,7 +168,7 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
         if (d2 >= reach * reach) continue;
         const double lower = std::sqrt(d2) - n.radius - outer;
         const double g = lower > mover_margin ? lower : gap_to_disc(fp, pose, q.c, q.s, n.at, n.radius, mover_margin + 1e-9);
-        mover_hit = mover_hit || (g <= mover_margin && std::sqrt(d2) < (n.floor < 0.0 ? kInf : n.floor));
+        mover_hit = mover_hit || (g <= mover_margin && std::sqrt(d2) < n.floor);
         gap = std::min(gap, std::max(g, 0.0));
       }
       if (sgap <= margin || mover_hit) {
@@ -222,7 +217,7 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
           if ((op.x - end.x) * (op.x - end.x) + (op.y - end.y) * (op.y - end.y) >= reach * reach) continue;
           const double g = gap_to_disc(fp, last, end.c, end.s, op, radius, mover_margin + 1e-9);
           const double apart = std::hypot(op.x - end.x, op.y - end.y);
-          if (g <= mover_margin && apart < (floor[o] < 0.0 ? kInf : floor[o])) {
+          if (g <= mover_margin && apart < floor[o]) {
             hit = true;
             k = steps;
             break;

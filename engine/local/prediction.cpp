@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/robot/footprint_gap.hpp"
 
 namespace drift {
 
@@ -150,6 +152,12 @@ PredictedDisc frozen_disc(int source, Point2 at, double radius, int steps) {
   d.at.assign(static_cast<std::size_t>(steps), at);
   d.radius.assign(static_cast<std::size_t>(steps), radius);
   return d;
+}
+
+double closer_than(const Footprint& footprint, Pose2 here, const PredictedDisc& d, double margin) {
+  const double gap = gap_to_disc(footprint, here, d.now, d.radius_now, std::max(margin, 1e-9));
+  if (gap >= margin && gap > 0.0) return std::numeric_limits<double>::infinity();
+  return std::hypot(d.now.x - here.x, d.now.y - here.y) - 1e-6;
 }
 
 }  // namespace drift

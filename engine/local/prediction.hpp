@@ -10,6 +10,7 @@
 
 #include "engine/core/geometry.hpp"
 #include "engine/grid/occupancy_grid.hpp"
+#include "engine/robot/footprint.hpp"
 
 namespace drift {
 
@@ -69,5 +70,12 @@ void inflate(std::vector<PredictedDisc>& discs, double by);
 // Discs that stay where they are now (the classic controller's frozen view), or move along
 // a known future (an oracle's), as predictions.
 PredictedDisc frozen_disc(int source, Point2 at, double radius, int steps);
+
+// The one rule for a mover the robot is already within `margin` of (the room round people
+// and vehicles is bigger than the robot's margin): it is checked at its present size, and a
+// point counts against it only when the centres come closer than they are now (gaps are 0
+// once shapes meet). Returns that centre distance, less a hair, or infinity when the robot
+// is not that near (then every point within the margin counts).
+double closer_than(const Footprint& footprint, Pose2 here, const PredictedDisc& d, double margin);
 
 }  // namespace drift

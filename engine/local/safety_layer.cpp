@@ -45,14 +45,9 @@ double SafetyLayer::time_to_collision(const RobotState& state, double v, double 
   // A mover whose predicted disc the robot is already in (the room around people and
   // vehicles is bigger than the robot's margin) counts at its present size, and only as the
   // robot comes closer to it: moving away, or standing, is not a collision with it.
-  // (Gaps are 0 once shapes meet, so "closer" is measured between centres.)
-  std::vector<double> floor(movers.size(), 0.0);
-  std::vector<char> inside(movers.size(), 0);
-  for (std::size_t o = 0; o < movers.size(); ++o) {
-    const PredictedDisc& d = movers[o];
-    inside[o] = gap_to_disc(fp, state.pose, d.now, d.radius_now, 1e-9) <= 0.0;
-    if (inside[o]) floor[o] = std::hypot(d.now.x - state.pose.x, d.now.y - state.pose.y) - 1e-6;
-  }
+  // (closer_than, the rule shared with the DWA.)
+  std::vector<double> floor(movers.size());
+  for (std::size_t o = 0; o < movers.size(); ++o) floor[o] = closer_than(fp, state.pose, movers[o], 0.0);
   Rollout roll(robot_, state.pose, state.v, state.w, v, w);
   for (int k = 0; k < steps; ++k) {
     const RolloutPoint q = roll.next();
@@ -63,8 +58,8 @@ double SafetyLayer::time_to_collision(const RobotState& state, double v, double 
       const PredictedDisc& d = movers[o];
       if (d.at.empty()) continue;
       const std::size_t i = std::min(static_cast<std::size_t>(k), d.at.size() - 1);
-      const double g = gap_to_disc(fp, pose, q.c, q.s, d.at[i], inside[o] ? d.radius_now : d.radius[i], 1e-9);
-      if (g <= 0.0 && (!inside[o] || std::hypot(d.at[i].x - q.x, d.at[i].y - q.y) < floor[o])) return t;
+      const double g = gap_to_disc(fp, pose, q.c, q.s, d.at[i], std::isinf(floor[o]) ? d.radius[i] : d.radius_now, 1e-9);
+      if (g <= 0.0 && std::hypot(d.at[i].x - q.x, d.at[i].y - q.y) < floor[o]) return t;
     }
   }
   return params_.horizon;
