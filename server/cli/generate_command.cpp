@@ -22,7 +22,8 @@ constexpr const char* kUsage =
     "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
     "                      [--image pgm|png]\n"
     "       drift generate --cloud OUT.pcd|OUT.ply [-o TRUTH.yaml] [--size WxH] [--seed N]\n"
-    "                      [--density D] [--tilt X,Y] [--encoding binary_compressed|binary|ascii]\n"
+    "                      [--density D] [--tilt X,Y] [--grade DEG] [--levels N]\n"
+    "                      [--encoding binary_compressed|binary|ascii]\n"
     "                      [--no-clutter]\n"
     "  --size        map extent in metres (default 60x40)\n"
     "  --resolution  [m/cell] (default 0.1)\n"
@@ -32,7 +33,7 @@ constexpr const char* kUsage =
 
 int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("generate", kUsage, err, [&]() -> int {
-    const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding"},
+    const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding", "grade", "levels"},
                     {"help", "no-clutter"});
     if (a.has("help")) {
       out << kUsage;
@@ -73,6 +74,10 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
         cp.tilt_y = t.y;
       }
       cp.clutter = !a.has("no-clutter");
+      cp.grade_deg = a.number("grade", cp.grade_deg);
+      const long long levels = a.integer("levels", cp.levels);
+      if (levels < 1 || levels > 4) throw UsageError("--levels must be 1 to 4");
+      cp.levels = static_cast<int>(levels);
       const std::string enc = a.get_or("encoding", "binary_compressed");
       CloudEncoding encoding = CloudEncoding::PcdBinaryCompressed;
       if (cloud_path->ends_with(".ply")) encoding = CloudEncoding::Ply;
@@ -81,9 +86,17 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
       else if (enc != "binary_compressed") throw UsageError("--encoding must be binary_compressed, binary or ascii");
       const RoadwayCloud cloud = generate_roadway_cloud(layout, cp);
       write_cloud(*cloud_path, cloud.points, encoding);
-      if (out_path) write_ros_map(cloud.scanned_truth, *out_path, "." + image);
+      // The truth of level k > 0 beside the first: MAP_level1.yaml, ...
+      json truths = json::array();
+      for (std::size_t k = 0; out_path && k < cloud.level_truths.size(); ++k) {
+        std::string path = *out_path;
+        if (k > 0) path = path.substr(0, path.rfind(".yaml") == std::string::npos ? path.size() : path.rfind(".yaml")) + "_level" + std::to_string(k) + ".yaml";
+        write_ros_map(cloud.level_truths[k], path, "." + image);
+        truths.push_back(path);
+      }
       out << json{{"cloud", *cloud_path}, {"points", cloud.points.size()}, {"seed", params.seed},
-                  {"tilt_deg", {cp.tilt_x, cp.tilt_y}}, {"truth", out_path ? *out_path : ""}}
+                  {"tilt_deg", {cp.tilt_x, cp.tilt_y}}, {"grade_deg", cp.grade_deg}, {"levels", cp.levels},
+                  {"truth", out_path ? *out_path : ""}, {"truths", truths}}
                  .dump()
           << "\n";
       return 0;
