@@ -53,6 +53,9 @@ add_library(drift_engine STATIC
   cloud/import_params.cpp
   cloud/roadway_cloud.cpp
   cloud/cloud_import.cpp
+  cloud/voxel_thinning.cpp
+  cloud/ground_map.cpp
+  cloud/up_axis.cpp
   cloud/cloud_file.cpp
 )
 target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})

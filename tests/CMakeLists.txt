@@ -3,6 +3,7 @@ add_library(drift_test_support STATIC
   support/ascii_map.cpp
   support/bgl_grid_astar.cpp
   support/geometry_check.cpp
+  support/free_iou.cpp
 )
 target_link_libraries(drift_test_support PUBLIC drift_engine)
 target_include_directories(drift_test_support SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
@@ -44,8 +45,10 @@ add_executable(drift_engine_tests
   engine/nav/agent_scenarios_test.cpp
   engine/nav/simulation_batch_test.cpp
   engine/cloud/cloud_import_test.cpp
+  engine/cloud/cloud_terrain_test.cpp
+  engine/cloud/real_scan_test.cpp
 )
-target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main)
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 include(GoogleTest)
 gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)

@@ -2,15 +2,10 @@
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/conversions.h>
-#include <pcl/filters/crop_box.h>
 #include <pcl/filters/extract_indices.h>
-#include <pcl/filters/radius_outlier_removal.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
-#include <pcl/common/common.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
@@ -25,6 +20,9 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/cloud/ground_map.hpp"
+#include "engine/cloud/up_axis.hpp"
+#include "engine/cloud/voxel_thinning.hpp"
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
@@ -272,8 +270,10 @@ void load(const std::string& path, std::int64_t max_points, pcl::PCLPointCloud2&
   }
 }
 
-// The floor: the lower of the (up to) two largest near-horizontal planes.
-Eigen::Vector4d fit_floor(const Cloud::Ptr& cloud, const ImportParams& p, double* tilt_deg) {
+// The levelling plane: the lower of the (up to) two largest near-horizontal planes, on an
+// even sample of at most 200 k points (as accurate for a plane this large). Returns false
+// when there is none holding a tenth of the points.
+bool fit_level_plane(const std::vector<ScanPoint>& points, const ImportParams& p, Eigen::Vector4d* out) {
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
@@ -284,11 +284,9 @@ Eigen::Vector4d fit_floor(const Cloud::Ptr& cloud, const ImportParams& p, double
   seg.setMaxIterations(p.ransac_iterations);
   std::vector<Eigen::Vector4d> planes;
   std::vector<std::size_t> sizes;
-  // RANSAC on an even sample of at most 200 k points: as accurate for a plane this large,
-  // and the refit below uses every floor point.
   Cloud::Ptr rest(new Cloud);
-  const std::size_t stride = std::max<std::size_t>(1, cloud->size() / 200000);
-  for (std::size_t i = 0; i < cloud->size(); i += stride) rest->push_back(cloud->points[i]);
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 200000);
+  for (std::size_t i = 0; i < points.size(); i += stride) rest->push_back({points[i].x, points[i].y, points[i].z});
   for (int round = 0; round < 2 && rest->size() > 100; ++round) {
     pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
     pcl::ModelCoefficients coeff;
@@ -308,68 +306,66 @@ Eigen::Vector4d fit_floor(const Cloud::Ptr& cloud, const ImportParams& p, double
     extract.filter(*next);
     rest = next;
   }
-  if (planes.empty()) {
-    throw EngineError(ErrorCode::InvalidArgument, "no floor found: no near-horizontal plane in the cloud");
-  }
+  // Levelling by a plane is right for a tilted scanner over a level floor, where the floor
+  // is one plane holding much of the scan (28 % of the synthetic clouds' points). On real
+  // scans of grades and ramps the largest plane held 3-4 % and was a ramp's section: those
+  // maps come from SLAM, already level, and are left so.
+  if (planes.empty() || sizes[0] * 10 < rest->size() + sizes[0] + (sizes.size() > 1 ? sizes[1] : 0)) return false;
   Eigen::Vector4d floor = planes[0];
   // The second plane counts as the roof only when it is parallel and comparable in size;
   // then the floor is whichever lies below the other.
   if (planes.size() == 2 && sizes[1] * 4 > sizes[0] && planes[0].head<3>().dot(planes[1].head<3>()) > 0.99) {
-    // Height of plane 1 above plane 0, measured at a point of plane 1.
     const Eigen::Vector3d on1 = -planes[1][3] * planes[1].head<3>();
     const double above = planes[0].head<3>().dot(on1) + planes[0][3];
     if (above < 0) floor = planes[1];
   }
-  *tilt_deg = std::acos(std::min(1.0, std::abs(floor[2]))) * 180.0 / kPi;
-  return floor;
+  *out = floor;
+  return true;
 }
 
-// Outlier removal on the downsampled cloud: a point is kept when at least `needed` other
-// voxels of its 3 x 3 x 3 neighbourhood hold points, tested in a bitmap of the voxels.
-// PCL's StatisticalOutlierRemoval (k = 16) took 14.3 s on the 2.0 M points left of a
-// 10 M-point scan here, this takes 0.2 s and drops the same scattered points; it is a radius
-// outlier removal with the radius one voxel. Clouds too wide for the bitmap (over 2^31
-// voxels) use PCL's RadiusOutlierRemoval instead.
-void remove_isolated(Cloud& cloud, double leaf, int needed) {
-  if (cloud.empty()) return;
-  Eigen::Vector4f lo, hi;
-  pcl::getMinMax3D(cloud, lo, hi);
-  const double nx = std::floor((hi[0] - lo[0]) / leaf) + 3, ny = std::floor((hi[1] - lo[1]) / leaf) + 3,
-               nz = std::floor((hi[2] - lo[2]) / leaf) + 3;
-  if (nx * ny * nz > 2147483648.0) {
-    pcl::RadiusOutlierRemoval<pcl::PointXYZ> ror;
-    ror.setRadiusSearch(1.5 * leaf);
-    ror.setMinNeighborsInRadius(needed);
-    Cloud::Ptr in(new Cloud(cloud));
-    ror.setInputCloud(in);
-    ror.filter(cloud);
-    return;
+// How level the levelled floor came out: a least-squares plane through the floor points
+// near z = 0 (the levelling plane's height).
+double levelled_tilt(const std::vector<Eigen::Vector3d>& floor_pts) {
+  if (floor_pts.size() < 3) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : floor_pts) mean += q;
+  mean /= static_cast<double>(floor_pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& q : floor_pts) cov += (q - mean) * (q - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  return std::acos(std::min(1.0, std::abs(eig.eigenvectors().col(0).z()))) * 180.0 / kPi;
+}
+
+std::string metres(double v) {
+  std::ostringstream o;
+  o.precision(v < 1 ? 2 : 3);
+  o << v;
+  return o.str();
+}
+
+GroundPreview preview_of(const GroundMap& g) {
+  GroundPreview p;
+  const int f = std::max(1, (std::max(g.width, g.height) + 159) / 160);
+  p.cell = g.cell * f;
+  p.origin[0] = g.origin_x, p.origin[1] = g.origin_y;
+  p.width = (g.width + f - 1) / f, p.height = (g.height + f - 1) / f;
+  p.z.assign(static_cast<std::size_t>(p.width) * p.height, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      double sum = 0;
+      int n = 0;
+      for (int dy = 0; dy < f; ++dy) {
+        for (int dx = 0; dx < f; ++dx) {
+          const int gx = x * f + dx, gy = y * f + dy;
+          if (gx >= g.width || gy >= g.height) continue;
+          const std::size_t i = static_cast<std::size_t>(gy) * g.width + gx;
+          if (g.kind[i] == 1 || g.kind[i] == 2) sum += g.z[i], ++n;
+        }
+      }
+      if (n > 0) p.z[static_cast<std::size_t>(y) * p.width + x] = static_cast<float>(sum / n);
+    }
   }
-  const auto sx = static_cast<std::int64_t>(nx), sy = static_cast<std::int64_t>(ny);
-  auto index = [&](const pcl::PointXYZ& q) {
-    const auto x = static_cast<std::int64_t>((q.x - lo[0]) / leaf) + 1, y = static_cast<std::int64_t>((q.y - lo[1]) / leaf) + 1,
-               z = static_cast<std::int64_t>((q.z - lo[2]) / leaf) + 1;
-    return (z * sy + y) * sx + x;
-  };
-  std::vector<bool> occupied(static_cast<std::size_t>(nx * ny * nz), false);
-  for (const auto& q : cloud.points) occupied[static_cast<std::size_t>(index(q))] = true;
-  auto& v = cloud.points;
-  v.erase(std::remove_if(v.begin(), v.end(),
-                         [&](const pcl::PointXYZ& q) {
-                           const std::int64_t c = index(q);
-                           int found = 0;
-                           for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                             for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                               for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                                 if ((dx || dy || dz) && occupied[static_cast<std::size_t>(c + (dz * sy + dy) * sx + dx)]) ++found;
-                               }
-                             }
-                           }
-                           return found < needed;
-                         }),
-          v.end());
-  cloud.width = static_cast<std::uint32_t>(v.size());
-  cloud.height = 1;
+  return p;
 }
 
 }  // namespace
@@ -385,10 +381,11 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
     return result;
   };
 
-  // Load. The raw scan stays in PCL's blob until the voxel grid has thinned it: the full
-  // cloud is never held twice (blob and points), which keeps the peak near the file's size.
+  // Load. The raw scan stays in PCL's blob until the voxels have thinned it: the full
+  // cloud is never held twice, which keeps the peak near the file's size.
   pcl::PCLPointCloud2::Ptr blob(new pcl::PCLPointCloud2);
   load(path, params.max_points, *blob);
+  RawPoints raw;
   int offset[3] = {-1, -1, -1};
   for (const auto& f : blob->fields) {
     report.fields.push_back(f.name);
@@ -398,109 +395,183 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
     if (f.name == "z" && single) offset[2] = static_cast<int>(f.offset);
   }
   if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0) bad_file(path, "the cloud has no float x, y, z fields");
-  const std::int64_t loaded = static_cast<std::int64_t>(blob->width) * blob->height;
-  if (loaded == 0) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no points");
-  if (!stages.done("load", loaded, 0.25)) return cancelled();
+  raw.data = blob->data.data();
+  raw.count = static_cast<std::int64_t>(blob->width) * blob->height;
+  raw.step = blob->point_step;
+  for (int k = 0; k < 3; ++k) raw.offset[k] = static_cast<std::size_t>(offset[k]);
+  if (raw.count == 0) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no points");
+  if (!stages.done("load", raw.count, 0.25)) return cancelled();
 
-  // Count the finite points and their extent, straight from the blob.
-  std::int64_t finite = 0;
-  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
-  float hi[3] = {-lo[0], -lo[1], -lo[2]};
-  for (std::int64_t i = 0; i < loaded; ++i) {
-    const std::uint8_t* pt = blob->data.data() + i * blob->point_step;
-    float v[3];
-    for (int k = 0; k < 3; ++k) std::memcpy(&v[k], pt + offset[k], sizeof(float));
-    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) continue;
-    ++finite;
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+  // Downsample: hashed voxels, never finer than the grid.
+  const double leaf = params.voxel > 0.0 ? std::min(params.voxel, params.resolution) : params.resolution;
+  if (params.voxel > params.resolution) {
+    report.warnings.push_back("the voxel (" + metres(params.voxel) + " m) was coarser than the resolution; " + metres(leaf) + " m was used");
   }
-  if (finite == 0) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no finite points (all NaN or infinite)");
-  blob->is_dense = finite == loaded;  // PCL's filters then skip the non-finite ones
-  if (!stages.done("finite", finite, 0.3)) return cancelled();
-
-  // Crop, only when a box was given.
-  const bool cropping = params.crop_min[0] > -1e6 || params.crop_min[1] > -1e6 || params.crop_min[2] > -1e6 ||
-                        params.crop_max[0] < 1e6 || params.crop_max[1] < 1e6 || params.crop_max[2] < 1e6;
-  if (cropping) {
-    pcl::CropBox<pcl::PCLPointCloud2> crop;
-    crop.setMin(Eigen::Vector4f(static_cast<float>(params.crop_min[0]), static_cast<float>(params.crop_min[1]),
-                                static_cast<float>(params.crop_min[2]), 1.0f));
-    crop.setMax(Eigen::Vector4f(static_cast<float>(params.crop_max[0]), static_cast<float>(params.crop_max[1]),
-                                static_cast<float>(params.crop_max[2]), 1.0f));
-    crop.setInputCloud(blob);
-    pcl::PCLPointCloud2::Ptr out(new pcl::PCLPointCloud2);
-    crop.filter(*out);
-    blob = out;
-    for (int k = 0; k < 3; ++k) lo[k] = std::max(lo[k], static_cast<float>(params.crop_min[k])), hi[k] = std::min(hi[k], static_cast<float>(params.crop_max[k]));
+  report.voxel_m = leaf;
+  Box3 crop;
+  for (int k = 0; k < 3; ++k) crop.lo[k] = params.crop_min[k], crop.hi[k] = params.crop_max[k];
+  ThinningCounts counts;
+  VoxelCloud voxels = thin_to_voxels(raw, leaf, crop, &counts);
+  blob.reset();
+  report.non_finite_points = counts.non_finite;
+  report.out_of_range_points = counts.out_of_range;
+  report.outside_crop_points = counts.outside_crop;
+  if (counts.non_finite == raw.count) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no finite points (all NaN or infinite)");
+  if (counts.kept == 0) throw EngineError(ErrorCode::InvalidArgument, "no points inside the crop box");
+  if (voxels.points.size() == 1) {
+    throw EngineError(ErrorCode::InvalidArgument, "every point of the cloud lies in one " + metres(leaf) + " m voxel: it is not a scan");
   }
-  const std::int64_t cropped = static_cast<std::int64_t>(blob->width) * blob->height;
-  if (cropped == 0) throw EngineError(ErrorCode::InvalidArgument, "no points inside the crop box");
-  if (!stages.done("crop", cropping ? cropped : finite, 0.35)) return cancelled();
+  if (counts.out_of_range > 0) report.warnings.push_back(std::to_string(counts.out_of_range) + " points far outside the scan were dropped");
+  if (!stages.done("downsample", static_cast<std::int64_t>(voxels.points.size()), 0.45)) return cancelled();
 
-  // Downsample. VoxelGrid indexes voxels with 32 bits; refuse a leaf too fine for the extent.
-  Cloud::Ptr cloud(new Cloud);
-  if (params.voxel > 0.0) {
-    const double voxels = (std::floor((hi[0] - lo[0]) / params.voxel) + 1) * (std::floor((hi[1] - lo[1]) / params.voxel) + 1) *
-                          (std::floor((hi[2] - lo[2]) / params.voxel) + 1);
-    if (voxels > 2.0e9) {
-      throw EngineError(ErrorCode::TooLarge, "the cloud spans too much for a " + std::to_string(params.voxel) +
-                                                 " m voxel grid; use a larger voxel or crop it");
+  report.isolated_points = drop_isolated_voxels(voxels, params.outlier_neighbours);
+  if (report.isolated_points < 0) {
+    report.isolated_points = 0;
+    report.warnings.push_back("most points have no neighbour within a " + metres(leaf) + " m voxel: the cloud is sparser than the voxels, and no outliers were removed");
+  }
+  if (!stages.done("outliers", static_cast<std::int64_t>(voxels.points.size()), 0.5)) return cancelled();
+
+  Box3 dense;
+  report.stray_points = drop_strays(voxels, 2.0, params.stray_gap, params.stray_share, &dense);
+  for (int k = 0; k < 3; ++k) report.dense_box[k] = dense.lo[k], report.dense_box[3 + k] = dense.hi[k];
+  if (report.stray_points > 0) {
+    report.warnings.push_back(std::to_string(report.stray_points) + " stray points more than " + metres(params.stray_gap) +
+                              " m from the dense scan were dropped");
+  }
+  std::vector<ScanPoint> points = std::move(voxels.points);
+  const std::vector<std::uint32_t> weights = std::move(voxels.counts);
+  voxels = {};
+  if (points.size() < 100) {
+    throw EngineError(ErrorCode::InvalidArgument, "too few distinct points left (" + std::to_string(points.size()) +
+                                                      " voxels of " + metres(leaf) + " m): not a scan of a roadway");
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (dense.hi[k] - dense.lo[k] < 1.0 && dense.hi[k + 1] - dense.lo[k + 1] < 1.0) {
+      throw EngineError(ErrorCode::InvalidArgument, "the cloud spans less than a metre on two axes: not a scan of a roadway");
     }
-    pcl::VoxelGrid<pcl::PCLPointCloud2> voxel;
-    const auto leaf = static_cast<float>(params.voxel);
-    voxel.setLeafSize(leaf, leaf, leaf);
-    voxel.setInputCloud(blob);
-    pcl::PCLPointCloud2 thinned;
-    voxel.filter(thinned);
-    blob.reset();
-    pcl::fromPCLPointCloud2(thinned, *cloud);
-  } else {
-    pcl::fromPCLPointCloud2(*blob, *cloud);
-    blob.reset();
   }
-  // Non-finite points may remain when nothing was downsampled.
-  cloud->points.erase(std::remove_if(cloud->points.begin(), cloud->points.end(),
-                                     [](const pcl::PointXYZ& q) {
-                                       return !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z);
-                                     }),
-                      cloud->points.end());
-  cloud->width = static_cast<std::uint32_t>(cloud->points.size());
-  cloud->height = 1;
-  if (!stages.done("downsample", static_cast<std::int64_t>(cloud->size()), 0.55)) return cancelled();
+  if (!stages.done("strays", static_cast<std::int64_t>(points.size()), 0.55)) return cancelled();
 
-  if (params.outlier_neighbours > 0) remove_isolated(*cloud, params.voxel > 0.0 ? params.voxel : params.resolution, params.outlier_neighbours);
-  if (cloud->size() < 100) throw EngineError(ErrorCode::InvalidArgument, "too few points left to find a floor");
-  if (!stages.done("outliers", static_cast<std::int64_t>(cloud->size()), 0.75)) return cancelled();
-
-  // Level: rotate the floor's normal onto +z and lift the floor to z = 0.
-  const Eigen::Vector4d floor = fit_floor(cloud, params, &report.floor_tilt_deg);
-  for (int i = 0; i < 4; ++i) report.floor_plane[i] = floor[i];
-  const Eigen::Quaterniond to_up = Eigen::Quaterniond::FromTwoVectors(floor.head<3>(), Eigen::Vector3d::UnitZ());
-  const Eigen::Matrix3d rot = to_up.toRotationMatrix();
-  const double lift = floor[3];  // a point on the floor has n.p = -d; after rotation z = -d
-  std::vector<Eigen::Vector3d> floor_pts, wall_pts;
-  for (const auto& pt : cloud->points) {
-    Eigen::Vector3d q = rot * Eigen::Vector3d(pt.x, pt.y, pt.z);
-    q.z() += lift;
-    if (std::abs(q.z()) <= params.floor_band) floor_pts.push_back(q);
-    else if (q.z() >= params.wall_min && q.z() <= params.wall_max) wall_pts.push_back(q);
+  // Up: given or found, then turned to +z.
+  UpAxis up = parse_up_axis(params.up);
+  if (up.found) up = detect_up_axis(points, weights);
+  report.up_axis = up.name();
+  report.up_detected = up.found;
+  turn_up(points, up);
+  {
+    // A roadway is wider than it is tall divided by two; a cloud that stands taller than
+    // twice its narrowest span, and under 10 m across, is on its side.
+    float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+    for (const ScanPoint& q : points) {
+      const float v[3] = {q.x, q.y, q.z};
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+    }
+    const double across = std::min(hi[0] - lo[0], hi[1] - lo[1]), tall = hi[2] - lo[2];
+    if (across < 10.0 && tall > 2.0 * across) {
+      throw EngineError(ErrorCode::InvalidArgument, "with " + up.name() + " up" + (up.found ? " (found)" : "") + " the cloud stands " + metres(tall) +
+                                                        " m tall and only " + metres(across) +
+                                                        " m across: not a roadway's floor; if its up axis is another, give it (--up x|y|z|-x|-y|-z)");
+    }
   }
-  cloud.reset();
+  if (!stages.done("up", static_cast<std::int64_t>(points.size()), 0.6)) return cancelled();
+
+  // Level: the largest near-level plane's normal onto +z, that floor to z = 0.
+  Eigen::Vector4d plane(0, 0, 1, 0);
+  if (params.level_floor && !fit_level_plane(points, params, &plane)) {
+    report.warnings.push_back("no one floor plane holds a tenth of the scan (grades or ramps): its frame was taken as level");
+  } else if (params.level_floor) {
+    for (int i = 0; i < 4; ++i) report.floor_plane[i] = plane[i];
+    report.floor_tilt_deg = std::acos(std::min(1.0, std::abs(plane[2]))) * 180.0 / kPi;
+    const Eigen::Matrix3d rot = Eigen::Quaterniond::FromTwoVectors(plane.head<3>(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    for (ScanPoint& q : points) {
+      Eigen::Vector3d v = rot * Eigen::Vector3d(q.x, q.y, q.z);
+      q = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z() + plane[3])};
+    }
+  }
+  if (!stages.done("floor", static_cast<std::int64_t>(points.size()), 0.7)) return cancelled();
+
+  // The local ground: grades, ramps and levels.
+  GroundParams gp;
+  gp.cell = params.ground_cell;
+  gp.max_slope_deg = params.max_slope;
+  gp.max_step = params.max_step;
+  gp.level = params.level;
+  const GroundMap ground = find_ground(points, gp);
+  for (const GroundLevel& l : ground.levels) report.levels.push_back({l.floor_m2, l.z_min, l.z_max});
+  report.level = ground.chosen;
+  report.grade_p50_deg = ground.grade_p50_deg;
+  report.grade_p95_deg = ground.grade_p95_deg;
+  report.grade_max_deg = ground.grade_max_deg;
+  report.steep_patches = ground.steep_patches;
+  report.ground = preview_of(ground);
+  if (ground.levels.size() > 1) {
+    report.warnings.push_back(std::to_string(ground.levels.size()) + " levels found where floors pass over one another; level " +
+                              std::to_string(ground.chosen) + " was imported (--level N for another)");
+  }
+
+  // Classify each point by its height above the floor beneath it.
+  std::vector<Eigen::Vector3d> floor_pts, wall_pts, flat_floor;
+  const GroundLevel& chosen = ground.levels[static_cast<std::size_t>(ground.chosen)];
+  std::vector<std::uint8_t> holds(ground.z.size(), 0);  // patches holding points of this level
+  for (const ScanPoint& q : points) {
+    const std::int64_t at = ground.patch_of(q.x, q.y);
+    if (at < 0) continue;
+    const auto patch = static_cast<std::size_t>(at);
+    if (q.z >= chosen.z_min - 2.0 && q.z <= chosen.z_max + 6.0) holds[patch] = 1;
+    const float base = ground.z[patch];
+    if (std::isnan(base)) continue;
+    const double h = q.z - base;
+    const Eigen::Vector3d v(q.x, q.y, q.z);
+    if (std::abs(h) <= params.floor_band) {
+      // Ground too steep to drive counts against the cell, as a wall does.
+      if (ground.kind[patch] == 2) {
+        for (int k = 0; k < params.min_wall_points; ++k) wall_pts.push_back(v);
+      } else {
+        floor_pts.push_back(v);
+        if (ground.kind[patch] == 1 && std::abs(q.z) <= params.floor_band) flat_floor.push_back(v);
+      }
+    } else if (h >= params.wall_min && h <= params.wall_max) {
+      wall_pts.push_back(v);
+    }
+  }
+  points = {};
+  std::int64_t held = 0, on_ground = 0;
+  for (std::size_t i = 0; i < holds.size(); ++i) {
+    held += holds[i];
+    on_ground += holds[i] && (ground.kind[i] == 1 || ground.kind[i] == 2);
+  }
+  report.floor_coverage = held ? static_cast<double>(on_ground) / static_cast<double>(held) : 0.0;
   report.floor_points = static_cast<std::int64_t>(floor_pts.size());
   report.wall_points = static_cast<std::int64_t>(wall_pts.size());
-  if (floor_pts.size() < 100) throw EngineError(ErrorCode::InvalidArgument, "no floor found: too few floor points after levelling");
-  // The levelled floor, fitted again by least squares: how level it came out.
-  {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& q : floor_pts) mean += q;
-    mean /= static_cast<double>(floor_pts.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& q : floor_pts) cov += (q - mean) * (q - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    const Eigen::Vector3d normal = eig.eigenvectors().col(0);
-    report.levelled_tilt_deg = std::acos(std::min(1.0, std::abs(normal.z()))) * 180.0 / kPi;
+  report.levelled_tilt_deg = levelled_tilt(flat_floor);
+  if (report.floor_coverage < 0.25 || floor_pts.size() < 100) {
+    throw EngineError(ErrorCode::InvalidArgument,
+                      "no floor found covering a plausible part of the cloud: " + std::to_string(static_cast<int>(100 * report.floor_coverage)) +
+                          " % of its footprint with " + report.up_axis + " up" + (up.found ? " (found)" : "") +
+                          "; if the cloud's up axis is another, give it (--up x|y|z|-x|-y|-z)");
   }
-  if (!stages.done("floor", report.floor_points + report.wall_points, 0.85)) return cancelled();
+  if (wall_pts.size() * 200 < floor_pts.size()) {
+    throw EngineError(ErrorCode::InvalidArgument, "the cloud is one plane with nothing standing on it (no walls found): not a scan of a roadway");
+  }
+  // How far apart the floor's points lie, against the grid's cells.
+  const double ground_area = static_cast<double>(ground.ground_patches) * ground.cell * ground.cell;
+  report.point_spacing_m = std::sqrt(ground_area / static_cast<double>(floor_pts.size()));
+  const double res = params.resolution;
+  const double ratio = report.point_spacing_m / res;
+  if (ratio > 4.0) {
+    const double works = std::ceil(report.point_spacing_m / 4.0 * 100.0) / 100.0;
+    throw EngineError(ErrorCode::InvalidArgument, "the floor's points lie " + metres(report.point_spacing_m) + " m apart, far coarser than a " +
+                                                      metres(res) + " m grid (its walls would have gaps); use a resolution of " +
+                                                      metres(works) + " m or coarser");
+  }
+  // A sparse cloud: each cell takes the points of the cells round it, so walls stay whole.
+  report.evidence_radius_cells = ratio > 1.25 ? static_cast<int>(std::ceil(ratio - 0.25)) - 1 : 0;
+  if (report.evidence_radius_cells > 0) {
+    report.warnings.push_back("the points lie " + metres(report.point_spacing_m) + " m apart, more than the " + metres(res) +
+                              " m cells: each cell takes the points within " + std::to_string(report.evidence_radius_cells) +
+                              " cells (walls a little thicker)");
+  }
+  if (!stages.done("ground", report.floor_points + report.wall_points, 0.85)) return cancelled();
 
   // Rasterise.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
@@ -509,10 +580,9 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
       x0 = std::min(x0, q.x()), y0 = std::min(y0, q.y()), x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
     }
   }
-  const double res = params.resolution;
   const double wx = std::floor((x1 - x0) / res) + 3, wy = std::floor((y1 - y0) / res) + 3;  // one cell of margin
   if (wx * wy > static_cast<double>(params.max_cells)) {
-    throw EngineError(ErrorCode::TooLarge, "a " + std::to_string(res) + " m grid of this cloud would have " +
+    throw EngineError(ErrorCode::TooLarge, "a " + metres(res) + " m grid of this cloud would have " +
                                                std::to_string(static_cast<long long>(wx * wy)) + " cells, over the limit of " +
                                                std::to_string(params.max_cells));
   }
@@ -525,23 +595,103 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
   };
   for (const auto& q : floor_pts) bin(q, floor_hits);
   for (const auto& q : wall_pts) bin(q, wall_hits);
+  floor_pts = {};
+  wall_pts = {};
+  if (report.evidence_radius_cells > 0) {
+    const int k = 2 * report.evidence_radius_cells + 1;
+    cv::boxFilter(floor_hits, floor_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    cv::boxFilter(wall_hits, wall_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  }
+  // The wall threshold follows the density: a wall through a cell (and the cells round it
+  // that count for it) leaves about `expected` points in the wall band; a fifth of that
+  // is a wall, less is the scatter of returns in the air of a real scan (dust, the person
+  // carrying the scanner), which was seen to dot a real drift with false obstacles.
+  const double spacing = std::max(report.point_spacing_m, leaf);
+  const int window = 2 * report.evidence_radius_cells + 1;
+  const double expected = window * (res / spacing) * ((params.wall_max - params.wall_min) / spacing);
+  report.wall_threshold = std::max(params.min_wall_points, static_cast<int>(std::lround(0.2 * expected)));
   cv::Mat free_mask(h, w, CV_8U, cv::Scalar(0)), wall_mask(h, w, CV_8U, cv::Scalar(0));
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      if (wall_hits.at<int>(y, x) >= params.min_wall_points) wall_mask.at<std::uint8_t>(y, x) = 255;
+      if (wall_hits.at<int>(y, x) >= report.wall_threshold) wall_mask.at<std::uint8_t>(y, x) = 255;
       else if (floor_hits.at<int>(y, x) > 0) free_mask.at<std::uint8_t>(y, x) = 255;
     }
   }
-  // Clean-up: drop tiny occupied specks surrounded by floor, close small holes in free space.
-  if (params.max_speck_cells > 0) {
+  // Holes in the floor's points (a sparse scan pattern) inside the ground, away from its
+  // edges, are floor: the ground was found there.
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (wall_mask.at<std::uint8_t>(y, x) || free_mask.at<std::uint8_t>(y, x)) continue;
+      const std::int64_t at = ground.patch_of(origin.x + (x + 0.5) * res, origin.y + (y + 0.5) * res);
+      if (at < 0) continue;
+      const auto px = static_cast<int>(at % ground.width), py = static_cast<int>(at / ground.width);
+      bool interior = px >= 1 && py >= 1 && px + 1 < ground.width && py + 1 < ground.height;
+      for (int dy = -1; dy <= 1 && interior; ++dy) {
+        for (int dx = -1; dx <= 1 && interior; ++dx) interior = ground.kind[static_cast<std::size_t>(py + dy) * ground.width + px + dx] == 1;
+      }
+      if (interior) free_mask.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  // Clean-up: drop small occupied islands standing alone in free space (touching nothing
+  // unknown), then close small holes in free space. On the real handheld scans the islands
+  // were thin vertical returns in pairs of scan lines, 0.4-1.5 m up, strung along the
+  // drift: the person carrying the scanner, seen at each step, which otherwise closed the
+  // drift to the robot. What stands for longer, or is larger, is kept.
+  if (params.max_speck_m2 > 0.0) {
+    // Small pockets of nothing seen inside free space (the floor in the shadow of what
+    // stood there) are floor: only the unknown beyond the scan counts as outside.
+    {
+      cv::Mat unknown = (wall_mask == 0) & (free_mask == 0), labels, stats, centroids;
+      const int n = cv::connectedComponentsWithStats(unknown, labels, stats, centroids, 4, CV_32S);
+      const double pocket = params.max_speck_m2 / (res * res);
+      // A pocket among walls is rock, not floor: only those bordered more by free cells.
+      std::vector<int> free_side(static_cast<std::size_t>(n), 0), wall_side(static_cast<std::size_t>(n), 0);
+      for (int y = 1; y + 1 < h; ++y) {
+        for (int x = 1; x + 1 < w; ++x) {
+          const int l = labels.at<int>(y, x);
+          if (l <= 0) continue;
+          const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+          for (int k = 0; k < 4; ++k) {
+            free_side[static_cast<std::size_t>(l)] += free_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
+            wall_side[static_cast<std::size_t>(l)] += wall_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
+          }
+        }
+      }
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const int l = labels.at<int>(y, x);
+          if (l <= 0 || l >= n || stats.at<int>(l, cv::CC_STAT_AREA) > pocket) continue;
+          if (free_side[static_cast<std::size_t>(l)] <= wall_side[static_cast<std::size_t>(l)]) continue;
+          if (stats.at<int>(l, cv::CC_STAT_LEFT) == 0 || stats.at<int>(l, cv::CC_STAT_TOP) == 0 ||
+              stats.at<int>(l, cv::CC_STAT_LEFT) + stats.at<int>(l, cv::CC_STAT_WIDTH) == w ||
+              stats.at<int>(l, cv::CC_STAT_TOP) + stats.at<int>(l, cv::CC_STAT_HEIGHT) == h) continue;
+          free_mask.at<std::uint8_t>(y, x) = 255;
+        }
+      }
+    }
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
+    std::vector<bool> touches(static_cast<std::size_t>(n), false);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (wall_mask.at<std::uint8_t>(y, x) || free_mask.at<std::uint8_t>(y, x)) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h) touches[static_cast<std::size_t>(labels.at<int>(ny, nx))] = true;
+          }
+        }
+      }
+    }
+    // Measured on the cells before the sparse-cloud widening added round each.
+    const double cells = params.max_speck_m2 / (res * res) + 4.0 * report.evidence_radius_cells * std::sqrt(params.max_speck_m2) / res;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const int l = labels.at<int>(y, x);
-        if (l > 0 && l < n && stats.at<int>(l, cv::CC_STAT_AREA) <= params.max_speck_cells) {
+        if (l > 0 && l < n && !touches[static_cast<std::size_t>(l)] && stats.at<int>(l, cv::CC_STAT_AREA) <= cells) {
           wall_mask.at<std::uint8_t>(y, x) = 0;
           free_mask.at<std::uint8_t>(y, x) = 255;
+          ++report.speck_cells;
         }
       }
     }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/cloud/up_axis.hpp"
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
@@ -18,6 +19,13 @@ void ImportParams::validate() const {
   }
   require(std::isfinite(voxel) && voxel >= 0.0 && voxel <= 1.0, "voxel must be in [0, 1] m");
   require(outlier_neighbours >= 0 && outlier_neighbours <= 26, "outlier_neighbours must be in 0..26");
+  require(std::isfinite(stray_gap) && stray_gap >= 1.0 && stray_gap <= 1000.0, "stray_gap must be in [1, 1000] m");
+  require(std::isfinite(stray_share) && stray_share >= 0.0 && stray_share < 0.5, "stray_share must be in [0, 0.5)");
+  parse_up_axis(up);
+  require(std::isfinite(ground_cell) && ground_cell >= 0.1 && ground_cell <= 5.0, "ground_cell must be in [0.1, 5] m");
+  require(std::isfinite(max_slope) && max_slope >= 1.0 && max_slope <= 45.0, "max_slope must be in [1, 45] deg");
+  require(std::isfinite(max_step) && max_step >= 0.0 && max_step <= 2.0, "max_step must be in [0, 2] m");
+  require(level >= -1 && level <= 1000, "level must be -1 (the one with most floor) or 0..1000");
   require(std::isfinite(floor_threshold) && floor_threshold > 0.0 && floor_threshold <= 1.0, "floor_threshold must be in (0, 1] m");
   require(std::isfinite(max_floor_tilt) && max_floor_tilt > 0.0 && max_floor_tilt <= 45.0, "max_floor_tilt must be in (0, 45] deg");
   require(ransac_iterations >= 10 && ransac_iterations <= 100000, "ransac_iterations must be in 10..100000");
@@ -26,7 +34,7 @@ void ImportParams::validate() const {
           "the wall band must satisfy floor_band <= wall_min < wall_max <= 20 m");
   require(min_wall_points >= 1 && min_wall_points <= 1000, "min_wall_points must be in 1..1000");
   require(close_holes >= 0 && close_holes <= 10, "close_holes must be in 0..10");
-  require(max_speck_cells >= 0 && max_speck_cells <= 1000, "max_speck_cells must be in 0..1000");
+  require(std::isfinite(max_speck_m2) && max_speck_m2 >= 0.0 && max_speck_m2 <= 4.0, "max_speck_m2 must be in [0, 4] m^2");
   require(max_cells >= 1 && max_points >= 1, "limits must be positive");
 }
 

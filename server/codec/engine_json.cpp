@@ -80,11 +80,39 @@ json to_json(const SmoothingReport& r) {
 json to_json(const ImportReport& r) {
   json stages = json::array();
   for (const ImportStage& s : r.stages) stages.push_back({{"stage", s.name}, {"points", s.points}, {"ms", s.ms}});
+  json levels = json::array();
+  for (const ImportLevel& l : r.levels) levels.push_back({{"floor_m2", l.floor_m2}, {"z_min", l.z_min}, {"z_max", l.z_max}});
+  json heights = json::array();
+  for (float z : r.ground.z) heights.push_back(std::isnan(z) ? json(nullptr) : json(std::round(z * 100.0) / 100.0));
   return {{"stages", std::move(stages)},
+          {"warnings", r.warnings},
           {"fields", r.fields},
+          {"up_axis", r.up_axis},
+          {"up_detected", r.up_detected},
           {"floor_plane", {r.floor_plane[0], r.floor_plane[1], r.floor_plane[2], r.floor_plane[3]}},
           {"floor_tilt_deg", r.floor_tilt_deg},
           {"levelled_tilt_deg", r.levelled_tilt_deg},
+          {"dropped", {{"non_finite", r.non_finite_points},
+                       {"out_of_range", r.out_of_range_points},
+                       {"outside_crop", r.outside_crop_points},
+                       {"isolated", r.isolated_points},
+                       {"stray", r.stray_points}}},
+          {"dense_box", {{"min", {r.dense_box[0], r.dense_box[1], r.dense_box[2]}}, {"max", {r.dense_box[3], r.dense_box[4], r.dense_box[5]}}}},
+          {"voxel_m", r.voxel_m},
+          {"point_spacing_m", r.point_spacing_m},
+          {"evidence_radius_cells", r.evidence_radius_cells},
+          {"wall_threshold", r.wall_threshold},
+          {"speck_cells", r.speck_cells},
+          {"grade_deg", {{"p50", r.grade_p50_deg}, {"p95", r.grade_p95_deg}, {"max", r.grade_max_deg}}},
+          {"steep_patches", r.steep_patches},
+          {"levels", std::move(levels)},
+          {"level", r.level},
+          {"floor_coverage", r.floor_coverage},
+          {"ground", {{"cell_m", r.ground.cell},
+                      {"origin", {r.ground.origin[0], r.ground.origin[1]}},
+                      {"width", r.ground.width},
+                      {"height", r.ground.height},
+                      {"z", std::move(heights)}}},
           {"floor_points", r.floor_points},
           {"wall_points", r.wall_points},
           {"free_cells", r.free_cells},

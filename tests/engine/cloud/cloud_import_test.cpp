@@ -14,6 +14,7 @@
 #include "engine/nav/route_planner.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/nav/random_pairs.hpp"
+#include "tests/support/free_iou.hpp"
 
 namespace drift {
 namespace {
@@ -42,31 +43,6 @@ class CloudImport : public ::testing::Test {
   }
   static std::string file(const std::string& name) { return (dir_ / name).string(); }
 
-  // Intersection over union of free space, compared at the truth's cell centres in world
-  // coordinates (the import's grid has its own origin), plus the import's free cells
-  // that fall outside the truth grid.
-  static double free_iou(const OccupancyGrid& truth, const OccupancyGrid& got) {
-    std::int64_t both = 0, either = 0, missed = 0;
-    for (int y = 0; y < truth.height(); ++y) {
-      for (int x = 0; x < truth.width(); ++x) {
-        const Point2 p = truth.centre_of({x, y});
-        const bool a = truth.is_free({x, y});
-        const bool b = got.contains_point(p) && got.is_free(got.cell_at(p));
-        both += a && b;
-        either += a || b;
-        missed += a && !b;
-      }
-    }
-    for (int y = 0; y < got.height(); ++y) {
-      for (int x = 0; x < got.width(); ++x) {
-        if (got.is_free({x, y}) && !truth.contains_point(got.centre_of({x, y}))) ++either;
-      }
-    }
-    std::printf("[ numbers  ] free cells: %lld in both, %lld only in the truth, %lld only imported\n",
-                static_cast<long long>(both), static_cast<long long>(missed), static_cast<long long>(either - both - missed));
-    return either ? static_cast<double>(both) / either : 0.0;
-  }
-
   static inline fs::path dir_;
   static inline RoadwayLayout* layout_ = nullptr;
   static inline RoadwayCloud* cloud_ = nullptr;
@@ -75,7 +51,7 @@ class CloudImport : public ::testing::Test {
 TEST_F(CloudImport, RecoversTheScannedFreeSpaceAndIsClosed) {
   const ImportResult r = import_cloud(file("roadway.pcd"), {});
   ASSERT_EQ(r.status, ImportStatus::Done);
-  const double iou = free_iou(cloud_->scanned_truth, r.grid);
+  const double iou = test::free_iou(cloud_->scanned_truth, r.grid);
   std::printf("[ numbers  ] import IoU %.4f; %lld free cells; %.0f ms\n", iou, static_cast<long long>(r.report.free_cells),
               r.report.total_ms);
   EXPECT_GE(iou, 0.95);
@@ -89,7 +65,11 @@ TEST_F(CloudImport, RecoversTheScannedFreeSpaceAndIsClosed) {
     EXPECT_FALSE(r.grid.is_free({r.grid.width() - 1, y}));
   }
   EXPECT_EQ(r.report.unknown_cells, 0);  // closed as obstacles
-  ASSERT_EQ(r.report.stages.size(), 7u);
+  ASSERT_EQ(r.report.stages.size(), 8u);
+  EXPECT_EQ(r.report.up_axis, "+z");
+  EXPECT_TRUE(r.report.up_detected);
+  EXPECT_EQ(r.report.levels.size(), 1u);
+  EXPECT_EQ(r.report.stray_points, 0);
   EXPECT_EQ(r.report.stages.front().name, "load");
 }
 
@@ -215,11 +195,29 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
   std::vector<CloudPoint> nan_points(500, CloudPoint{NAN, NAN, NAN, 0});
   write_cloud(file("nan.pcd"), nan_points, CloudEncoding::PcdBinary, CloudExtraField::None);
   EXPECT_NE(code_of(file("nan.pcd")).find("no finite points"), std::string::npos) << code_of(file("nan.pcd"));
-  // No floor: a single vertical wall.
+  // No ground: points strewn through a 10 m cube, no surface among them.
+  {
+    std::vector<CloudPoint> strewn;
+    std::uint64_t s = 12345;
+    auto next = [&] { return static_cast<float>(((s = s * 6364136223846793005ull + 1442695040888963407ull) >> 40) % 100000) * 1e-4f; };
+    for (int i = 0; i < 300000; ++i) strewn.push_back({10 * next(), 10 * next(), 10 * next(), 0});
+    write_cloud(file("strewn.pcd"), strewn, CloudEncoding::PcdBinary, CloudExtraField::None);
+    EXPECT_NE(code_of(file("strewn.pcd")).find("no floor"), std::string::npos) << code_of(file("strewn.pcd"));
+  }
+  // All one plane: a wall 10 m long, 3 m high, nothing else (whichever way is up).
   std::vector<CloudPoint> wall;
-  for (int i = 0; i < 4000; ++i) wall.push_back({0.01f * (i % 100), 0.0f, 0.05f * (i / 100), 0});
+  for (int i = 0; i < 4000; ++i) wall.push_back({0.1f * (i % 100), 0.0f, 0.075f * (i / 100), 0});
   write_cloud(file("wall.pcd"), wall, CloudEncoding::PcdBinary, CloudExtraField::None);
-  EXPECT_NE(code_of(file("wall.pcd")).find("no floor"), std::string::npos) << code_of(file("wall.pcd"));
+  EXPECT_NE(code_of(file("wall.pcd")).find("one plane"), std::string::npos) << code_of(file("wall.pcd"));
+  // Every point equal.
+  std::vector<CloudPoint> same(1000, CloudPoint{3.0f, 4.0f, 5.0f, 0});
+  write_cloud(file("same.pcd"), same, CloudEncoding::PcdBinary, CloudExtraField::None);
+  EXPECT_NE(code_of(file("same.pcd")).find("one 0.1 m voxel"), std::string::npos) << code_of(file("same.pcd"));
+  // Points at 1e30.
+  std::vector<CloudPoint> huge;
+  for (int i = 0; i < 1000; ++i) huge.push_back({1e30f * (1 + i % 7), 1e30f, 1e30f * (i % 3), 0});
+  write_cloud(file("huge.pcd"), huge, CloudEncoding::PcdBinary, CloudExtraField::None);
+  EXPECT_NE(code_of(file("huge.pcd")).find("beyond 1e7 m"), std::string::npos) << code_of(file("huge.pcd"));
   // A grid over the cell limit.
   ImportParams small;
   small.max_cells = 1000;
