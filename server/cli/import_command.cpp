@@ -18,7 +18,16 @@ using nlohmann::json;
 
 constexpr const char* kUsage =
     "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml [--resolution M] [--voxel M]\n"
-    "                    [--wall-band MIN,MAX] [--keep-unknown] [--image pgm|png] [--quiet]\n";
+    "                    [--up auto|x|y|z|-x|-y|-z] [--level N] [--max-slope DEG] [--max-step M]\n"
+    "                    [--no-level] [--max-speck M2] [--wall-band MIN,MAX] [--keep-unknown]\n"
+    "                    [--image pgm|png] [--quiet]\n"
+    "  --up          the cloud's up axis (default: found from its floors and roofs)\n"
+    "  --level N     where floors pass over one another, the level to import, 0 the lowest\n"
+    "                (default: the one with the most floor)\n"
+    "  --max-slope   steeper ground is not free (default 15 deg); --max-step: a step (0.2 m)\n"
+    "  --no-level    keep the cloud's frame as it is (by default the largest floor plane, when\n"
+    "                it holds a tenth of the scan, is turned level: a tilted scanner)\n"
+    "  --max-speck   occupied islands this small alone in free space are dropped (0.3 m^2)\n";
 
 // Progress on stderr, one line a stage, so a long import shows it is moving.
 class StderrProgress : public ImportObserver {
@@ -36,7 +45,8 @@ class StderrProgress : public ImportObserver {
 
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("import", kUsage, err, [&]() -> int {
-    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image"}, {"keep-unknown", "help", "quiet"});
+    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "neighbours"},
+                    {"keep-unknown", "help", "quiet", "no-level"});
     if (a.has("help")) {
       out << kUsage;
       return 0;
@@ -53,6 +63,15 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
       params.wall_max = band.y;
     }
     params.keep_unknown = a.has("keep-unknown");
+    params.up = a.get_or("up", params.up);
+    const long long level = a.integer("level", params.level);
+    if (level < -1 || level > 1000) throw UsageError("--level must be 0 to 1000");
+    params.level = static_cast<int>(level);
+    params.max_slope = a.number("max-slope", params.max_slope);
+    params.max_step = a.number("max-step", params.max_step);
+    params.level_floor = !a.has("no-level");
+    params.max_speck_m2 = a.number("max-speck", params.max_speck_m2);
+    params.outlier_neighbours = static_cast<int>(a.integer("neighbours", params.outlier_neighbours));
     const std::string image = a.get_or("image", "png");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
     StderrProgress progress(err);

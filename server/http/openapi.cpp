@@ -15,7 +15,9 @@ const std::vector<RouteSpec>& api_routes() {
       {"POST", "/api/v1/maps",
        "Upload a map, streamed to disk. ?name=ID&format=png|pgm with ?yaml=<the ROS YAML text> (or "
        "?resolution=&origin_x=&origin_y=&negate=) and the image as the body makes a map now (201); "
-       "?format=pcd|ply[&resolution=M] with the cloud as the body starts an import job (202)."},
+       "?format=pcd|ply[&resolution=M&up=auto|x|y|z|-x|-y|-z&level=N&max_slope=DEG&max_step=M&level_floor=0|1] "
+       "with the cloud as the body starts an import job (202); the job's result holds the import report "
+       "(stages, up axis, grades, levels, dropped points, warnings, a coarse ground height map)."},
       {"GET", "/api/v1/maps/{id}", "A map's metadata: size, resolution, origin, source, created, cell counts."},
       {"DELETE", "/api/v1/maps/{id}", "Delete an uploaded map (bundled maps are read-only: 403)."},
       {"GET", "/api/v1/maps/{id}/image", "The map as a PNG (map_saver colours: free 254, occupied 0, unknown 205)."},
@@ -175,7 +177,12 @@ std::string openapi_document() {
           {{"name", "resolution"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
           {{"name", "origin_x"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
           {{"name", "origin_y"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
-          {{"name", "negate"}, {"in", "query"}, {"schema", {{"type", "integer"}, {"enum", {0, 1}}}}}};
+          {{"name", "negate"}, {"in", "query"}, {"schema", {{"type", "integer"}, {"enum", {0, 1}}}}},
+          {{"name", "up"}, {"in", "query"}, {"schema", {{"type", "string"}, {"enum", {"auto", "x", "y", "z", "-x", "-y", "-z"}}}}},
+          {{"name", "level"}, {"in", "query"}, {"schema", {{"type", "integer"}, {"minimum", -1}}}},
+          {{"name", "max_slope"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
+          {{"name", "max_step"}, {"in", "query"}, {"schema", {{"type", "number"}}}},
+          {{"name", "level_floor"}, {"in", "query"}, {"schema", {{"type", "integer"}, {"enum", {0, 1}}}}}};
       op["requestBody"] = {{"required", true},
                            {"content", {{"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
       resp.erase("200");

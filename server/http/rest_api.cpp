@@ -281,6 +281,12 @@ ApiResponse RestApi::upload_map(const ApiRequest& req) {
       ImportParams params;
       params.resolution = query_number(t, "resolution", params.resolution, 0.01, 10.0);
       params.voxel = params.resolution;
+      if (const auto up = t.param("up")) params.up = *up;
+      params.level = static_cast<int>(query_number(t, "level", -1, -1, 1000));
+      if (params.level != query_number(t, "level", -1, -1, 1000)) throw ApiError(400, "invalid_argument", "level must be a whole number");
+      params.max_slope = query_number(t, "max_slope", params.max_slope, 1.0, 45.0);
+      params.max_step = query_number(t, "max_step", params.max_step, 0.0, 2.0);
+      params.level_floor = query_number(t, "level_floor", 1.0, 0.0, 1.0) != 0.0;
       params.validate();
       // The importer reads by extension.
       const fs::path cloud = fs::path(req.upload).replace_extension("." + *format);
