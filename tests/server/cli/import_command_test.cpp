@@ -37,6 +37,13 @@ TEST(ImportCommand, BadArgumentsAndFiles) {
   EXPECT_EQ(run_import({"-o", "/tmp/x.yaml"}, out, err), 2);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd"}, out, err), 2);
   EXPECT_EQ(run_import({"/nonexistent.pcd", "-o", "/tmp/x.yaml"}, out, err), 1);
+  const std::string cloud = std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd";
+  std::ostringstream e1, e2, e3;
+  EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--up", "sideways"}, out, e1), 0);
+  EXPECT_NE(e1.str().find("up must be"), std::string::npos) << e1.str();
+  EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--level", "1.5"}, out, e2), 2) << e2.str();
+  EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--max-slope", "80"}, out, e3), 0);
+  EXPECT_NE(e3.str().find("max_slope"), std::string::npos) << e3.str();
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "-o", "/tmp/x.yaml"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--resolution", "0"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--wall-band", "2,1"}, out, err), 1);

@@ -282,6 +282,12 @@ std::vector<TargetCase> target_cases() {
       {"POST", "/api/v1/maps?name=up1&format=png&resolution=0.1", ""},
       {"POST", "/api/v1/maps?name=up1&format=png&resolution=0.1", png},
       {"POST", "/api/v1/maps?name=up1&format=pcd&resolution=-0.1", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&up=sideways", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&level=1.5", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&level=-2", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&max_slope=90", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&max_step=nan", "# .PCD v0.7\n"},
+      {"POST", "/api/v1/maps?name=up1&format=pcd&level_floor=2", "# .PCD v0.7\n"},
       {"POST", "/api/v1/maps?name=up1&format=pcd&resolution=0.1", std::string(3 << 20, 'x')},  // over this server's 2 MiB
   };
   return v;
