@@ -228,6 +228,17 @@ test('a generated cloud uploads, its import reaches 100 % and the new map opens'
   assert.ok(progress.some((t) => t.startsWith('import')), progress.join(' | '));
   const maps = await rest('/api/v1/maps');
   assert.ok(maps.maps.some((m) => m.id === 'scan_small'));
+  // The import's report: the axis found, the stages, and the ground's height drawn.
+  assert.equal(await page.$eval('#import-report', (e) => e.hidden), false);
+  assert.match(await page.textContent('#import-table'), /up axis\s*\+z \(found\)/);
+  assert.match(await page.textContent('#import-table'), /stage raster/);
+  assert.equal(await page.$eval('#import-ground', (e) => e.hidden), false);
+  assert.ok(await page.$eval('#import-ground', (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let lit = 0;
+    for (let i = 0; i < d.length; i += 4) lit += d[i] > 30 ? 1 : 0;
+    return lit > 20;
+  }), 'the ground preview draws the floor');
   await shot('09-uploaded-map');
 });
 

@@ -1,5 +1,6 @@
 // The operator's page: wires the map view, the socket, the REST calls and the panels
 // together through one UI state (ui_state.js).
+import { showImportReport } from './import_report.js';
 import { getJson, postJson, getBytes, request, upload, setTokenPrompt } from './api.js';
 import { DriftSocket } from './socket.js';
 import { MapView } from './map_view.js';
@@ -429,11 +430,12 @@ async function uploadFiles(files) {
   try {
     progress(0, 'sending 0 %');
     const res = await upload(path, file, (f) => progress(f, `sending ${Math.round(f * 100)} %`));
+    showImportReport(null);
     if (res.job) {
       for (;;) {
         const j = await getJson(`/api/v1/jobs/${res.job.id}`);
         progress(j.progress, `import: ${j.stage} ${Math.round(j.progress * 100)} %`);
-        if (j.state === 'done') break;
+        if (j.state === 'done') { showImportReport(j.result?.report); break; }
         if (j.state === 'failed' || j.state === 'cancelled') throw new Error(j.error?.message || `import ${j.state}`);
         await new Promise((r) => setTimeout(r, 250));
       }
