@@ -1,12 +1,15 @@
 // Point-cloud import against PCL's reading of the same file alone, in the same run: a
-// generated 10 M-point binary PCD of the mine_a layout. Peak memory is measured on the
-// command line (see the README): /usr/bin/time -v drift import CLOUD -o MAP.yaml.
+// generated 10 M-point binary PCD of the mine_a layout, and a cloud over a kilometre: four
+// scans of a 60 x 40 m layout a kilometre apart and 200 m up (1.06 x 1.04 km x 204 m, at
+// 0.1 m voxels into a 0.2 m grid). Peak memory is measured on the command line (see the
+// README): /usr/bin/time -v drift import CLOUD -o MAP.yaml.
 //
-//   build/release/bench/drift_import_bench [--keep /path/cloud.pcd]
+//   build/release/bench/drift_import_bench        (DRIFT_KEEP_CLOUDS=1 keeps the two clouds for /usr/bin/time)
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "bench/ratio_reporter.hpp"
@@ -18,18 +21,22 @@
 namespace drift {
 namespace {
 
-std::string g_cloud;
+std::string g_cloud, g_kilometre;
 
-void PclRead(benchmark::State& state) {
+void PclRead(benchmark::State& state, const std::string* path) {
   long long n = 0;
-  for (auto _ : state) n = read_cloud_with_pcl(g_cloud);
+  for (auto _ : state) n = read_cloud_with_pcl(*path);
   state.counters["points"] = static_cast<double>(n);
 }
 
-void Import(benchmark::State& state) {
+void Import(benchmark::State& state, const std::string* path, double resolution) {
   ImportResult r;
-  for (auto _ : state) r = import_cloud(g_cloud, {});
+  ImportParams p;
+  p.resolution = resolution;
+  p.voxel = 0.1;
+  for (auto _ : state) r = import_cloud(*path, p);
   for (const ImportStage& s : r.report.stages) state.counters[s.name + "_ms"] = s.ms;
+  state.counters["cells"] = static_cast<double>(r.grid.cell_count());
 }
 
 }  // namespace
@@ -53,11 +60,32 @@ int main(int argc, char** argv) {
     std::printf("generated %zu points in %s (%.0f MB)\n", cloud.points.size(), drift::g_cloud.c_str(),
                 static_cast<double>(fs::file_size(drift::g_cloud)) / 1e6);
   }
-  benchmark::RegisterBenchmark("pcl_read/mine_a_10M", drift::PclRead)->Unit(benchmark::kMillisecond)->Iterations(3);
-  benchmark::RegisterBenchmark("import/mine_a_10M", drift::Import)->Unit(benchmark::kMillisecond)->Iterations(3);
+  drift::g_kilometre = (dir / "kilometre.pcd").string();
+  {
+    drift::RoadwayGeneratorParams g;
+    g.extent_x_m = 60;
+    g.extent_y_m = 40;
+    g.seed = 3;
+    drift::RoadwayCloudParams c;
+    c.seed = 5;
+    c.tilt_x = c.tilt_y = 0.0;
+    const auto one = drift::generate_roadway_cloud(drift::generate_roadway_layout(g), c);
+    std::vector<drift::CloudPoint> pts;
+    const float shift[4][3] = {{0, 0, 0}, {1000, 0, 0}, {0, 1000, 0}, {1000, 1000, 200}};
+    for (const auto& d : shift) {
+      for (const auto& q : one.points) pts.push_back({q.x + d[0], q.y + d[1], q.z + d[2], q.intensity});
+    }
+    drift::write_cloud(drift::g_kilometre, pts, drift::CloudEncoding::PcdBinary);
+    std::printf("generated %zu points in %s, 1.06 x 1.04 km x 204 m\n", pts.size(), drift::g_kilometre.c_str());
+  }
+  benchmark::RegisterBenchmark("pcl_read/mine_a_10M", drift::PclRead, &drift::g_cloud)->Unit(benchmark::kMillisecond)->Iterations(3);
+  benchmark::RegisterBenchmark("import/mine_a_10M", drift::Import, &drift::g_cloud, 0.1)->Unit(benchmark::kMillisecond)->Iterations(3);
+  benchmark::RegisterBenchmark("pcl_read/kilometre", drift::PclRead, &drift::g_kilometre)->Unit(benchmark::kMillisecond)->Iterations(3);
+  benchmark::RegisterBenchmark("import/kilometre", drift::Import, &drift::g_kilometre, 0.2)->Unit(benchmark::kMillisecond)->Iterations(3);
   benchmark::Initialize(&argc, argv);
   drift::bench::RatioReporter reporter("import/", "pcl_read/");
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  fs::remove_all(dir);
+  if (std::getenv("DRIFT_KEEP_CLOUDS")) std::printf("clouds kept in %s\n", dir.c_str());
+  else fs::remove_all(dir);
 }
