@@ -53,6 +53,11 @@ add_library(drift_engine STATIC
   cloud/import_params.cpp
   cloud/roadway_cloud.cpp
   cloud/cloud_import.cpp
+  cloud/cloud_file_checks.cpp
+  cloud/cloud_load.cpp
+  cloud/level_plane.cpp
+  cloud/height_bands.cpp
+  cloud/cloud_raster.cpp
   cloud/voxel_thinning.cpp
   cloud/ground_map.cpp
   cloud/up_axis.cpp

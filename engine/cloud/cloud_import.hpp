@@ -1,16 +1,12 @@
 #pragma once
-// import_cloud: a roadway point cloud (PCD or PLY) to a closed roadway grid map, paper 2.1.
-//
-// Stages: load with PCL's readers (any fields; x, y, z are used) -> drop non-finite points ->
-// crop -> VoxelGrid downsample -> outlier removal (isolated voxels, see the .cpp for why not
-// PCL's StatisticalOutlierRemoval) -> fit the floor (RANSAC plane within max_floor_tilt of
-// horizontal, on a 200 k-point sample; of the two largest such planes, floor and roof, the
-// lower one) and level the cloud so the floor is z = 0 -> keep the floor band
-// and the wall band -> rasterise: a cell is free where floor was seen and no wall point
-// fell, occupied where wall points fell, unknown elsewhere -> clean up with OpenCV (close
-// small holes in free space, drop tiny occupied specks) -> unknown closed as occupied, so no
-// route leaves the scanned roadway. The grid's origin is the levelled cloud's minimum
-// corner less one cell.
+// import_cloud: a roadway point cloud (PCD or PLY) to a closed roadway grid map, paper 2.1
+// with a local ground. The stages, each in its own file:
+//   load (cloud_load, headers checked first by cloud_file_checks) -> hashed voxels, isolated
+//   voxels, stray parts (voxel_thinning) -> the up axis, given or found (up_axis) -> a tilted
+//   scanner's floor plane levelled (level_plane) -> the local ground: grades, ramps, levels
+//   (ground_map) -> each point by its height above the floor beneath it (height_bands) -> the
+//   grid: density against resolution, walls, clean-up, unknown closed (cloud_raster).
+// The grid's origin is the imported points' minimum corner less one cell.
 #include <string>
 
 #include "engine/cloud/import_params.hpp"

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <string>
 
@@ -12,7 +13,7 @@ namespace drift {
 
 namespace {
 
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kClusterGap = 0.4;  // a vertical gap this large splits a patch's points [m]
 constexpr double kLayer = 0.25;      // a cluster's bottom layer, the candidate surface [m]
 constexpr int kMinLayerPoints = 3;
@@ -298,6 +299,31 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
     if (!grew) break;
   }
   return g;
+}
+
+GroundPreview preview_of(const GroundMap& g) {
+  GroundPreview p;
+  const int f = std::max(1, (std::max(g.width, g.height) + 159) / 160);
+  p.cell = g.cell * f;
+  p.origin[0] = g.origin_x, p.origin[1] = g.origin_y;
+  p.width = (g.width + f - 1) / f, p.height = (g.height + f - 1) / f;
+  p.z.assign(static_cast<std::size_t>(p.width) * p.height, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < p.height; ++y) {
+    for (int x = 0; x < p.width; ++x) {
+      double sum = 0;
+      int n = 0;
+      for (int dy = 0; dy < f; ++dy) {
+        for (int dx = 0; dx < f; ++dx) {
+          const int gx = x * f + dx, gy = y * f + dy;
+          if (gx >= g.width || gy >= g.height) continue;
+          const std::size_t i = static_cast<std::size_t>(gy) * g.width + gx;
+          if (g.kind[i] == 1 || g.kind[i] == 2) sum += g.z[i], ++n;
+        }
+      }
+      if (n > 0) p.z[static_cast<std::size_t>(y) * p.width + x] = static_cast<float>(sum / n);
+    }
+  }
+  return p;
 }
 
 }  // namespace drift

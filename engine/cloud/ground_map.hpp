@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/cloud/import_params.hpp"
 #include "engine/cloud/voxel_thinning.hpp"
 
 namespace drift {
@@ -51,5 +52,8 @@ struct GroundMap {
 
 // Throws EngineError(InvalidArgument) when no floor is found or the asked level does not exist.
 GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& params);
+
+// The chosen level's heights (ground and steep ground, not the filled), at most 160 a side.
+GroundPreview preview_of(const GroundMap& ground);
 
 }  // namespace drift

@@ -1,12 +1,20 @@
 #include "engine/cloud/import_params.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "engine/cloud/up_axis.hpp"
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
+
+std::string format_metres(double v) {
+  std::ostringstream o;
+  o.precision(v < 1 ? 2 : 3);
+  o << v;
+  return o.str();
+}
 
 void ImportParams::validate() const {
   auto require = [](bool ok, const std::string& what) {

@@ -41,6 +41,9 @@ struct ImportParams {
   void validate() const;            // throws EngineError(InvalidArgument) naming the field
 };
 
+// A length for a message: "0.15", "2.5", "104".
+std::string format_metres(double v);
+
 struct ImportStage {
   std::string name;
   std::int64_t points = 0;  // points after the stage

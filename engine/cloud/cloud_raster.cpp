@@ -1,0 +1,171 @@
+#include "engine/cloud/cloud_raster.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "engine/core/engine_error.hpp"
+
+namespace drift {
+
+OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const ImportParams& params, double leaf, ImportReport& report) {
+  // How far apart the floor's points lie, against the grid's cells.
+  const double ground_area = static_cast<double>(ground.ground_patches) * ground.cell * ground.cell;
+  report.point_spacing_m = std::sqrt(ground_area / static_cast<double>(bands.floor.size()));
+  const double res = params.resolution;
+  const double ratio = report.point_spacing_m / res;
+  if (ratio > 4.0) {
+    const double works = std::ceil(report.point_spacing_m / 4.0 * 100.0) / 100.0;
+    throw EngineError(ErrorCode::InvalidArgument, "the floor's points lie " + format_metres(report.point_spacing_m) + " m apart, far coarser than a " +
+                                                      format_metres(res) + " m grid (its walls would have gaps); use a resolution of " +
+                                                      format_metres(works) + " m or coarser");
+  }
+  // A sparse cloud: each cell takes the points of the cells round it, so walls stay whole.
+  report.evidence_radius_cells = ratio > 1.25 ? static_cast<int>(std::ceil(ratio - 0.25)) - 1 : 0;
+  if (report.evidence_radius_cells > 0) {
+    report.warnings.push_back("the points lie " + format_metres(report.point_spacing_m) + " m apart, more than the " + format_metres(res) +
+                              " m cells: each cell takes the points within " + std::to_string(report.evidence_radius_cells) +
+                              " cells (walls a little thicker)");
+  }
+
+  // Rasterise.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto* set : {&bands.floor, &bands.walls}) {
+    for (const auto& q : *set) {
+      x0 = std::min(x0, double{q.x}), y0 = std::min(y0, double{q.y}), x1 = std::max(x1, double{q.x}), y1 = std::max(y1, double{q.y});
+    }
+  }
+  const double wx = std::floor((x1 - x0) / res) + 3, wy = std::floor((y1 - y0) / res) + 3;  // one cell of margin
+  if (wx * wy > static_cast<double>(params.max_cells)) {
+    throw EngineError(ErrorCode::TooLarge, "a " + format_metres(res) + " m grid of this cloud would have " +
+                                               std::to_string(static_cast<long long>(wx * wy)) + " cells, over the limit of " +
+                                               std::to_string(params.max_cells));
+  }
+  const int w = static_cast<int>(wx), h = static_cast<int>(wy);
+  const Point2 origin{x0 - res, y0 - res};
+  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0));
+  auto bin = [&](const ScanPoint& q, cv::Mat& m) {
+    const int cx = static_cast<int>((q.x - origin.x) / res), cy = static_cast<int>((q.y - origin.y) / res);
+    if (cx >= 0 && cy >= 0 && cx < w && cy < h) ++m.at<int>(cy, cx);
+  };
+  for (const ScanPoint& q : bands.floor) bin(q, floor_hits);
+  for (const ScanPoint& q : bands.walls) bin(q, wall_hits);
+  if (report.evidence_radius_cells > 0) {
+    const int k = 2 * report.evidence_radius_cells + 1;
+    cv::boxFilter(floor_hits, floor_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    cv::boxFilter(wall_hits, wall_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  }
+  // The wall threshold follows the density: a wall through a cell (and the cells round it
+  // that count for it) leaves about `expected` points in the wall band; a fifth of that
+  // is a wall, less is the scatter of returns in the air of a real scan (dust, the person
+  // carrying the scanner), which was seen to dot a real drift with false obstacles.
+  const double spacing = std::max(report.point_spacing_m, leaf);
+  const int window = 2 * report.evidence_radius_cells + 1;
+  const double expected = window * (res / spacing) * ((params.wall_max - params.wall_min) / spacing);
+  report.wall_threshold = std::max(params.min_wall_points, static_cast<int>(std::lround(0.2 * expected)));
+  cv::Mat free_mask(h, w, CV_8U, cv::Scalar(0)), wall_mask(h, w, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (wall_hits.at<int>(y, x) >= report.wall_threshold) wall_mask.at<std::uint8_t>(y, x) = 255;
+      else if (floor_hits.at<int>(y, x) > 0) free_mask.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  // Holes in the floor's points (a sparse scan pattern) inside the ground, away from its
+  // edges, are floor: the ground was found there.
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (wall_mask.at<std::uint8_t>(y, x) || free_mask.at<std::uint8_t>(y, x)) continue;
+      const std::int64_t at = ground.patch_of(origin.x + (x + 0.5) * res, origin.y + (y + 0.5) * res);
+      if (at < 0) continue;
+      const auto px = static_cast<int>(at % ground.width), py = static_cast<int>(at / ground.width);
+      bool interior = px >= 1 && py >= 1 && px + 1 < ground.width && py + 1 < ground.height;
+      for (int dy = -1; dy <= 1 && interior; ++dy) {
+        for (int dx = -1; dx <= 1 && interior; ++dx) interior = ground.kind[static_cast<std::size_t>(py + dy) * ground.width + px + dx] == 1;
+      }
+      if (interior) free_mask.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  // Clean-up: drop small occupied islands standing alone in free space (touching nothing
+  // unknown), then close small holes in free space. On the real handheld scans the islands
+  // were thin vertical returns in pairs of scan lines, 0.4-1.5 m up, strung along the
+  // drift: the person carrying the scanner, seen at each step, which otherwise closed the
+  // drift to the robot. What stands for longer, or is larger, is kept.
+  if (params.max_speck_m2 > 0.0) {
+    // Small pockets of nothing seen inside free space (the floor in the shadow of what
+    // stood there) are floor: only the unknown beyond the scan counts as outside.
+    {
+      cv::Mat unknown = (wall_mask == 0) & (free_mask == 0), labels, stats, centroids;
+      const int n = cv::connectedComponentsWithStats(unknown, labels, stats, centroids, 4, CV_32S);
+      const double pocket = params.max_speck_m2 / (res * res);
+      // A pocket among walls is rock, not floor: only those bordered more by free cells.
+      std::vector<int> free_side(static_cast<std::size_t>(n), 0), wall_side(static_cast<std::size_t>(n), 0);
+      for (int y = 1; y + 1 < h; ++y) {
+        for (int x = 1; x + 1 < w; ++x) {
+          const int l = labels.at<int>(y, x);
+          if (l <= 0) continue;
+          const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+          for (int k = 0; k < 4; ++k) {
+            free_side[static_cast<std::size_t>(l)] += free_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
+            wall_side[static_cast<std::size_t>(l)] += wall_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
+          }
+        }
+      }
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const int l = labels.at<int>(y, x);
+          if (l <= 0 || l >= n || stats.at<int>(l, cv::CC_STAT_AREA) > pocket) continue;
+          if (free_side[static_cast<std::size_t>(l)] <= wall_side[static_cast<std::size_t>(l)]) continue;
+          if (stats.at<int>(l, cv::CC_STAT_LEFT) == 0 || stats.at<int>(l, cv::CC_STAT_TOP) == 0 ||
+              stats.at<int>(l, cv::CC_STAT_LEFT) + stats.at<int>(l, cv::CC_STAT_WIDTH) == w ||
+              stats.at<int>(l, cv::CC_STAT_TOP) + stats.at<int>(l, cv::CC_STAT_HEIGHT) == h) continue;
+          free_mask.at<std::uint8_t>(y, x) = 255;
+        }
+      }
+    }
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
+    std::vector<bool> touches(static_cast<std::size_t>(n), false);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (wall_mask.at<std::uint8_t>(y, x) || free_mask.at<std::uint8_t>(y, x)) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h) touches[static_cast<std::size_t>(labels.at<int>(ny, nx))] = true;
+          }
+        }
+      }
+    }
+    // Measured on the cells before the sparse-cloud widening added round each.
+    const double cells = params.max_speck_m2 / (res * res) + 4.0 * report.evidence_radius_cells * std::sqrt(params.max_speck_m2) / res;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int l = labels.at<int>(y, x);
+        if (l > 0 && l < n && !touches[static_cast<std::size_t>(l)] && stats.at<int>(l, cv::CC_STAT_AREA) <= cells) {
+          wall_mask.at<std::uint8_t>(y, x) = 0;
+          free_mask.at<std::uint8_t>(y, x) = 255;
+          ++report.speck_cells;
+        }
+      }
+    }
+  }
+  if (params.close_holes > 0) {
+    const int k = 2 * params.close_holes + 1;
+    cv::morphologyEx(free_mask, free_mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));
+    free_mask.setTo(0, wall_mask);  // never over a wall
+  }
+  OccupancyGrid grid(w, h, res, origin, params.keep_unknown ? CellState::Unknown : CellState::Occupied, params.max_cells);
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      if (wall_mask.at<std::uint8_t>(y, x)) grid.set({x, y}, CellState::Occupied);
+      else if (free_mask.at<std::uint8_t>(y, x)) grid.set({x, y}, CellState::Free);
+    }
+  }
+  report.free_cells = grid.count(CellState::Free);
+  report.occupied_cells = grid.count(CellState::Occupied);
+  report.unknown_cells = grid.count(CellState::Unknown);
+  return grid;
+}
+
+}  // namespace drift

@@ -1,0 +1,39 @@
+#include "engine/cloud/height_bands.hpp"
+
+#include <cmath>
+
+namespace drift {
+
+HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMap& ground, const ImportParams& params) {
+  HeightBands b;
+  const GroundLevel& chosen = ground.levels[static_cast<std::size_t>(ground.chosen)];
+  std::vector<std::uint8_t> holds(ground.z.size(), 0);  // patches holding points of this level
+  for (const ScanPoint& q : points) {
+    const std::int64_t at = ground.patch_of(q.x, q.y);
+    if (at < 0) continue;
+    const auto patch = static_cast<std::size_t>(at);
+    if (q.z >= chosen.z_min - 2.0 && q.z <= chosen.z_max + 6.0) holds[patch] = 1;
+    const float base = ground.z[patch];
+    if (std::isnan(base)) continue;
+    const double h = q.z - base;
+    if (std::abs(h) <= params.floor_band) {
+      if (ground.kind[patch] == 2) {
+        for (int k = 0; k < params.min_wall_points; ++k) b.walls.push_back(q);
+      } else {
+        b.floor.push_back(q);
+        if (ground.kind[patch] == 1 && std::abs(q.z) <= params.floor_band) b.level_floor.push_back(q);
+      }
+    } else if (h >= params.wall_min && h <= params.wall_max) {
+      b.walls.push_back(q);
+    }
+  }
+  std::int64_t held = 0, on_ground = 0;
+  for (std::size_t i = 0; i < holds.size(); ++i) {
+    held += holds[i];
+    on_ground += holds[i] && (ground.kind[i] == 1 || ground.kind[i] == 2);
+  }
+  b.coverage = held ? static_cast<double>(on_ground) / static_cast<double>(held) : 0.0;
+  return b;
+}
+
+}  // namespace drift

@@ -1,0 +1,98 @@
+#include "engine/cloud/level_plane.hpp"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/extract_indices.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace drift {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+}  // namespace
+
+bool fit_level_plane(const std::vector<ScanPoint>& points, const ImportParams& p, double out[4]) {
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setAxis(Eigen::Vector3f(0, 0, 1));
+  seg.setEpsAngle(p.max_floor_tilt * std::numbers::pi / 180.0);
+  seg.setDistanceThreshold(p.floor_threshold);
+  seg.setMaxIterations(p.ransac_iterations);
+  std::vector<Eigen::Vector4d> planes;
+  std::vector<std::size_t> sizes;
+  Cloud::Ptr rest(new Cloud);
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 200000);
+  for (std::size_t i = 0; i < points.size(); i += stride) rest->push_back({points[i].x, points[i].y, points[i].z});
+  for (int round = 0; round < 2 && rest->size() > 100; ++round) {
+    pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
+    pcl::ModelCoefficients coeff;
+    seg.setInputCloud(rest);
+    seg.segment(*inliers, coeff);
+    if (inliers->indices.size() < 100 || coeff.values.size() != 4) break;
+    Eigen::Vector4d plane(coeff.values[0], coeff.values[1], coeff.values[2], coeff.values[3]);
+    plane /= plane.head<3>().norm();
+    if (plane[2] < 0) plane = -plane;  // normal up
+    planes.push_back(plane);
+    sizes.push_back(inliers->indices.size());
+    pcl::ExtractIndices<pcl::PointXYZ> extract;
+    extract.setInputCloud(rest);
+    extract.setIndices(inliers);
+    extract.setNegative(true);
+    Cloud::Ptr next(new Cloud);
+    extract.filter(*next);
+    rest = next;
+  }
+  // Levelling by a plane is right for a tilted scanner over a level floor, where the floor
+  // is one plane holding much of the scan (28 % of the synthetic clouds' points). On real
+  // scans of grades and ramps the largest plane held 3-4 % and was a ramp's section: those
+  // maps come from SLAM, already level, and are left so.
+  if (planes.empty() || sizes[0] * 10 < rest->size() + sizes[0] + (sizes.size() > 1 ? sizes[1] : 0)) return false;
+  Eigen::Vector4d floor = planes[0];
+  // The second plane counts as the roof only when it is parallel and comparable in size;
+  // then the floor is whichever lies below the other.
+  if (planes.size() == 2 && sizes[1] * 4 > sizes[0] && planes[0].head<3>().dot(planes[1].head<3>()) > 0.99) {
+    const Eigen::Vector3d on1 = -planes[1][3] * planes[1].head<3>();
+    const double above = planes[0].head<3>().dot(on1) + planes[0][3];
+    if (above < 0) floor = planes[1];
+  }
+  for (int k = 0; k < 4; ++k) out[k] = floor[k];
+  return true;
+}
+
+
+void level_points(std::vector<ScanPoint>& points, const double plane[4]) {
+  const Eigen::Vector3d normal(plane[0], plane[1], plane[2]);
+  const Eigen::Matrix3d rot = Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (ScanPoint& q : points) {
+    const Eigen::Vector3d v = rot * Eigen::Vector3d(q.x, q.y, q.z);
+    q = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z() + plane[3])};
+  }
+}
+
+double plane_tilt_deg(const double plane[4]) { return std::acos(std::min(1.0, std::abs(plane[2]))) * 180.0 / std::numbers::pi; }
+
+double fitted_tilt_deg(const std::vector<ScanPoint>& points) {
+  if (points.size() < 3) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const ScanPoint& q : points) mean += Eigen::Vector3d(q.x, q.y, q.z);
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const ScanPoint& q : points) {
+    const Eigen::Vector3d d = Eigen::Vector3d(q.x, q.y, q.z) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  return std::acos(std::min(1.0, std::abs(eig.eigenvectors().col(0).z()))) * 180.0 / std::numbers::pi;
+}
+
+}  // namespace drift
