@@ -39,14 +39,10 @@ class Stages {
 };
 
 // A cloud that stands taller than twice its narrowest span, under 10 m across, is on its
-// side: a roadway is not.
-void refuse_on_its_side(const std::vector<ScanPoint>& points, const UpAxis& up) {
-  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
-  for (const ScanPoint& q : points) {
-    const float v[3] = {q.x, q.y, q.z};
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
-  }
-  const double across = std::min(hi[0] - lo[0], hi[1] - lo[1]), tall = hi[2] - lo[2];
+// side: a roadway is not. The extents are the dense box's, read along the turned axes.
+void refuse_on_its_side(const Box3& dense, const UpAxis& up) {
+  const int a = up.axis, b = (a + 1) % 3, c = (a + 2) % 3;
+  const double tall = dense.hi[a] - dense.lo[a], across = std::min(dense.hi[b] - dense.lo[b], dense.hi[c] - dense.lo[c]);
   if (across < 10.0 && tall > 2.0 * across) {
     throw EngineError(ErrorCode::InvalidArgument, "with " + up.name() + " up" + (up.found ? " (found)" : "") + " the cloud stands " +
                                                       format_metres(tall) + " m tall and only " + format_metres(across) +
@@ -129,7 +125,7 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
   report.up_axis = up.name();
   report.up_detected = up.found;
   turn_up(points, up);
-  refuse_on_its_side(points, up);
+  refuse_on_its_side(dense, up);
   if (!stages.done("up", static_cast<std::int64_t>(points.size()), 0.6)) return cancelled();
 
   // Level: a tilted scanner's floor plane onto z = 0.

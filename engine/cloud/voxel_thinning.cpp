@@ -64,31 +64,28 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
   ThinningCounts c;
   VoxelCloud out;
   out.leaf = leaf;
-  // The centre: the median of an even sample, so a few far points cannot move it.
-  std::int64_t finite_n = 0, ranged = 0;
+  // One pass counts the finite points and those in range, and takes an even sample for the
+  // centre: its median, so a few far points cannot move it.
+  std::int64_t finite_n = 0, ranged = 0, seen = 0;
+  std::vector<float> sample[3];
+  const std::int64_t stride = std::max<std::int64_t>(1, raw.count / 100000);
   for (std::int64_t i = 0; i < raw.count; ++i) {
     float v[3];
     read_xyz(raw, i, v);
     if (!finite(v)) continue;
     ++finite_n;
-    if (in_range(v)) ++ranged;
+    if (!in_range(v)) continue;
+    ++ranged;
+    if (!inside(crop, v)) continue;
+    if (seen++ % stride == 0) {
+      for (int k = 0; k < 3; ++k) sample[k].push_back(v[k]);
+    }
   }
   c.non_finite = raw.count - finite_n;
   if (finite_n > 0 && ranged * 2 < finite_n) {
     throw EngineError(ErrorCode::InvalidArgument, "most of the cloud's points lie beyond 1e7 m (" + std::to_string(finite_n - ranged) +
                                                       " of " + std::to_string(finite_n) +
                                                       "): it is not a scan in metres");
-  }
-  std::vector<float> sample[3];
-  const std::int64_t stride = std::max<std::int64_t>(1, ranged / 100000);
-  std::int64_t seen = 0;
-  for (std::int64_t i = 0; i < raw.count; ++i) {
-    float v[3];
-    read_xyz(raw, i, v);
-    if (!finite(v) || !in_range(v) || !inside(crop, v)) continue;
-    if (seen++ % stride == 0) {
-      for (int k = 0; k < 3; ++k) sample[k].push_back(v[k]);
-    }
   }
   if (sample[0].empty()) {
     if (counts) *counts = c;
