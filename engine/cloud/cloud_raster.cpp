@@ -81,7 +81,7 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
       const auto px = static_cast<int>(at % ground.width), py = static_cast<int>(at / ground.width);
       bool interior = px >= 1 && py >= 1 && px + 1 < ground.width && py + 1 < ground.height;
       for (int dy = -1; dy <= 1 && interior; ++dy) {
-        for (int dx = -1; dx <= 1 && interior; ++dx) interior = ground.kind[static_cast<std::size_t>(py + dy) * ground.width + px + dx] == 1;
+        for (int dx = -1; dx <= 1 && interior; ++dx) interior = ground.kind[static_cast<std::size_t>(py + dy) * ground.width + px + dx] == PatchKind::Ground;
       }
       if (interior) free_mask.at<std::uint8_t>(y, x) = 255;
     }

@@ -78,8 +78,7 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
     std::vector<bool> seen(static_cast<std::size_t>(g.width) * g.height, false);
     std::int64_t held = 0;
     for (const ScanPoint& q : points) {
-      const auto i = static_cast<std::size_t>(static_cast<std::int64_t>((q.y - g.origin_y) / cell) * g.width +
-                                              static_cast<std::int64_t>((q.x - g.origin_x) / cell));
+      const auto i = static_cast<std::size_t>(g.patch_of(q.x, q.y));
       held += !seen[i];
       seen[i] = true;
     }
@@ -215,7 +214,7 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
   // The chosen level's height map: in a patch with two candidates of that level, the
   // lowest (the floor under a roof that was taken for floor where its own floor is missing).
   g.z.assign(static_cast<std::size_t>(patches), std::numeric_limits<float>::quiet_NaN());
-  g.kind.assign(static_cast<std::size_t>(patches), 0);
+  g.kind.assign(static_cast<std::size_t>(patches), PatchKind::None);
   std::vector<int> best(static_cast<std::size_t>(patches), 0);
   for (std::size_t a = 0; a < nodes.size(); ++a) {
     if (!floor_part[part[a]] || level_of(nodes[a].z) != g.chosen) continue;
@@ -223,7 +222,7 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
     if (best[c] == 0) {
       best[c] = nodes[a].points;
       g.z[c] = nodes[a].z;
-      g.kind[c] = 1;
+      g.kind[c] = PatchKind::Ground;
     }
   }
   // Grades, and the patches too steep to drive: a least-squares plane through the ground
@@ -234,14 +233,14 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
-      if (g.kind[i] != 1) continue;
+      if (g.kind[i] != PatchKind::Ground) continue;
       double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, sxy = 0, sxz = 0, syz = 0;
       for (int dy = -2; dy <= 2; ++dy) {
         for (int dx = -2; dx <= 2; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
           const std::size_t j = static_cast<std::size_t>(ny) * g.width + nx;
-          if (g.kind[j] != 1) continue;
+          if (g.kind[j] != PatchKind::Ground) continue;
           const double px = dx * cell_m, py = dy * cell_m, pz = g.z[j];
           n += 1, sx += px, sy += py, sz += pz, sxx += px * px, syy += py * py, sxy += px * py, sxz += px * pz, syz += py * pz;
         }
@@ -260,14 +259,14 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
   }
   for (std::size_t i = 0; i < steep.size(); ++i) {
     if (steep[i]) {
-      g.kind[i] = 2;
+      g.kind[i] = PatchKind::Steep;
       ++g.steep_patches;
     }
   }
   g.grade_p50_deg = percentile(grades, 0.5);
   g.grade_p95_deg = percentile(grades, 0.95);
   g.grade_max_deg = grades.empty() ? 0.0 : *std::max_element(grades.begin(), grades.end());
-  for (std::uint8_t k : g.kind) g.ground_patches += k != 0;
+  for (PatchKind k : g.kind) g.ground_patches += found_floor(k);
   // Carry the floor's height beside it, under the walls and what stands on the floor.
   const int passes = static_cast<int>(std::ceil(kFillReach / cell_m));
   std::vector<float> next;
@@ -290,7 +289,7 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
         }
         if (n > 0) {
           next[i] = static_cast<float>(sum / n);
-          g.kind[i] = 3;
+          g.kind[i] = PatchKind::Filled;
           grew = true;
         }
       }
@@ -317,7 +316,7 @@ GroundPreview preview_of(const GroundMap& g) {
           const int gx = x * f + dx, gy = y * f + dy;
           if (gx >= g.width || gy >= g.height) continue;
           const std::size_t i = static_cast<std::size_t>(gy) * g.width + gx;
-          if (g.kind[i] == 1 || g.kind[i] == 2) sum += g.z[i], ++n;
+          if (found_floor(g.kind[i])) sum += g.z[i], ++n;
         }
       }
       if (n > 0) p.z[static_cast<std::size_t>(y) * p.width + x] = static_cast<float>(sum / n);

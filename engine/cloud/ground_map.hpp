@@ -20,6 +20,16 @@
 
 namespace drift {
 
+// What a patch of the chosen level is.
+enum class PatchKind : std::uint8_t {
+  None,    // no floor of this level
+  Ground,  // floor found
+  Steep,   // floor found, steeper than max_slope: an obstacle
+  Filled,  // no floor found, its height carried in from the floor beside it (walls, clutter)
+};
+// Floor was found there, drivable or not.
+inline bool found_floor(PatchKind k) { return k == PatchKind::Ground || k == PatchKind::Steep; }
+
 struct GroundParams {
   double cell = 0.5;            // patch size [m]
   double max_slope_deg = 15.0;  // steeper ground is not traversable
@@ -38,12 +48,12 @@ struct GroundMap {
   double origin_x = 0.0, origin_y = 0.0;  // the corner of patch (0, 0)
   int width = 0, height = 0;
   std::vector<float> z;           // the chosen level's floor height, NaN where none; filled beside the floor
-  std::vector<std::uint8_t> kind;  // 0 none, 1 ground, 2 ground too steep, 3 filled beside the ground
+  std::vector<PatchKind> kind;
   std::vector<GroundLevel> levels;
   int chosen = 0;
   double grade_p50_deg = 0.0, grade_p95_deg = 0.0, grade_max_deg = 0.0;
   std::int64_t footprint_patches = 0;  // patches holding any point
-  std::int64_t ground_patches = 0;     // of the chosen level
+  std::int64_t ground_patches = 0;     // of the chosen level where floor was found (drivable or steep)
   std::int64_t steep_patches = 0;
 
   // The patch under (x, y), row-major; -1 outside the grid.

@@ -17,11 +17,11 @@ HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMa
     if (std::isnan(base)) continue;
     const double h = q.z - base;
     if (std::abs(h) <= params.floor_band) {
-      if (ground.kind[patch] == 2) {
+      if (ground.kind[patch] == PatchKind::Steep) {
         for (int k = 0; k < params.min_wall_points; ++k) b.walls.push_back(q);
       } else {
         b.floor.push_back(q);
-        if (ground.kind[patch] == 1 && std::abs(q.z) <= params.floor_band) b.level_floor.push_back(q);
+        if (ground.kind[patch] == PatchKind::Ground && std::abs(q.z) <= params.floor_band) b.level_floor.push_back(q);
       }
     } else if (h >= params.wall_min && h <= params.wall_max) {
       b.walls.push_back(q);
@@ -30,7 +30,7 @@ HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMa
   std::int64_t held = 0, on_ground = 0;
   for (std::size_t i = 0; i < holds.size(); ++i) {
     held += holds[i];
-    on_ground += holds[i] && (ground.kind[i] == 1 || ground.kind[i] == 2);
+    on_ground += holds[i] && found_floor(ground.kind[i]);
   }
   b.coverage = held ? static_cast<double>(on_ground) / static_cast<double>(held) : 0.0;
   return b;
