@@ -38,6 +38,15 @@ class CloudTerrain : public ::testing::Test {
     g.seed = seed;
     return generate_roadway_layout(g);
   }
+  // The 60 x 40 m layout's cloud (layout seed 3, cloud seed 5), tilted as the generator
+  // tilts by default or not at all.
+  static RoadwayCloud small_cloud(double density, bool tilted) {
+    RoadwayCloudParams c;
+    c.seed = 5;
+    c.density = density;
+    if (!tilted) c.tilt_x = c.tilt_y = 0.0;
+    return generate_roadway_cloud(layout(60, 40, 3), c);
+  }
   static std::string error_of(const std::string& path, const ImportParams& p) {
     try {
       import_cloud(path, p);
@@ -210,11 +219,7 @@ TEST_F(CloudTerrain, ALatticeCloudKeepsItsWallsAtAFinerResolution) {
 }
 
 TEST_F(CloudTerrain, AYUpCloudIsFoundOrGivenAndAWrongAxisRefused) {
-  const RoadwayLayout l = layout(60, 40, 3);
-  RoadwayCloudParams c;
-  c.seed = 5;
-  c.density = 80;
-  RoadwayCloud cloud = generate_roadway_cloud(l, c);
+  RoadwayCloud cloud = small_cloud(80, true);
   // Up becomes +y: (x, y, z) -> (x, z, -y).
   for (CloudPoint& q : cloud.points) q = {q.x, q.z, -q.y, q.intensity};
   write_cloud(file("yup.pcd"), cloud.points, CloudEncoding::PcdBinary);
@@ -235,11 +240,7 @@ TEST_F(CloudTerrain, AYUpCloudIsFoundOrGivenAndAWrongAxisRefused) {
 }
 
 TEST_F(CloudTerrain, StrayPointsAHundredMetresAwayAreDroppedAndCounted) {
-  const RoadwayLayout l = layout(60, 40, 3);
-  RoadwayCloudParams c;
-  c.seed = 5;
-  c.density = 80;
-  RoadwayCloud cloud = generate_roadway_cloud(l, c);
+  RoadwayCloud cloud = small_cloud(80, true);
   const std::size_t before = cloud.points.size();
   for (int i = 0; i < 600; ++i) {
     // A little cloud of returns 100 m beyond the scan, and single ones scattered further.
@@ -257,12 +258,7 @@ TEST_F(CloudTerrain, StrayPointsAHundredMetresAwayAreDroppedAndCounted) {
 
 TEST_F(CloudTerrain, AnExtentOverAKilometreImports) {
   // Four scans of one layout, a kilometre apart and 200 m up: 1.06 km x 1.04 km x 204 m.
-  const RoadwayLayout l = layout(60, 40, 3);
-  RoadwayCloudParams c;
-  c.seed = 5;
-  c.density = 60;
-  c.tilt_x = c.tilt_y = 0.0;
-  const RoadwayCloud cloud = generate_roadway_cloud(l, c);
+  const RoadwayCloud cloud = small_cloud(60, false);
   std::vector<CloudPoint> pts;
   const float shift[4][3] = {{0, 0, 0}, {1000, 0, 0}, {0, 1000, 0}, {1000, 1000, 200}};
   for (const auto& d : shift) {
