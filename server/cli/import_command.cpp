@@ -71,7 +71,9 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
     params.max_step = a.number("max-step", params.max_step);
     params.level_floor = !a.has("no-level");
     params.max_speck_m2 = a.number("max-speck", params.max_speck_m2);
-    params.outlier_neighbours = static_cast<int>(a.integer("neighbours", params.outlier_neighbours));
+    const long long neighbours = a.integer("neighbours", params.outlier_neighbours);
+    if (neighbours < 0 || neighbours > 26) throw UsageError("--neighbours must be 0 to 26");
+    params.outlier_neighbours = static_cast<int>(neighbours);
     const std::string image = a.get_or("image", "png");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
     StderrProgress progress(err);

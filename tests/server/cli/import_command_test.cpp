@@ -42,6 +42,8 @@ TEST(ImportCommand, BadArgumentsAndFiles) {
   EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--up", "sideways"}, out, e1), 0);
   EXPECT_NE(e1.str().find("up must be"), std::string::npos) << e1.str();
   EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--level", "1.5"}, out, e2), 2) << e2.str();
+  std::ostringstream e4;
+  EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--neighbours", "4294967297"}, out, e4), 2) << e4.str();
   EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--max-slope", "80"}, out, e3), 0);
   EXPECT_NE(e3.str().find("max_slope"), std::string::npos) << e3.str();
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "-o", "/tmp/x.yaml"}, out, err), 1);
