@@ -16,6 +16,8 @@ add_library(drift_server STATIC
   codec/robot_json.cpp
   codec/bounded_json.cpp
   codec/request_json.cpp
+  codec/base64.cpp
+  codec/grid_bytes.cpp
   app/utc_time.cpp
   app/api_error.cpp
   app/serve_config.cpp
@@ -25,6 +27,7 @@ add_library(drift_server STATIC
   app/job_registry.cpp
   app/server_metrics.cpp
   app/planner_cache.cpp
+  app/run_store.cpp
   http/http_target.cpp
   http/rest_api.cpp
   http/static_files.cpp
@@ -33,7 +36,17 @@ add_library(drift_server STATIC
   http/http_server.cpp
   ws/ws_command.cpp
   ws/outgoing_queue.cpp
+  ws/websocket_options.cpp
   ws/ws_session.cpp
+  ws/foxglove_session.cpp
+  foxglove/mcap_writer.cpp
+  foxglove/foxglove_schemas.cpp
+  foxglove/topics.cpp
+  foxglove/topic_messages.cpp
+  foxglove/run_publisher.cpp
+  foxglove/mcap_sink.cpp
+  foxglove/foxglove_hub.cpp
+  foxglove/client_queue.cpp
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})

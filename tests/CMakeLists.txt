@@ -73,6 +73,8 @@ add_executable(drift_server_tests
   server/http/upload_test.cpp
   server/http/codec_test.cpp
   server/http/bad_input_test.cpp
+  server/foxglove/mcap_writer_test.cpp
+  server/foxglove/foxglove_session_test.cpp
   support/test_client.cpp
 )
 add_dependencies(drift_server_tests drift)

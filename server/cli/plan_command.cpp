@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
 #include "engine/nav/route_planner.hpp"
 #include "engine/grid/map_file.hpp"
 #include "engine/grid/movingai_io.hpp"
@@ -16,6 +18,7 @@
 #include "server/cli/run_command.hpp"
 #include "server/codec/engine_json.hpp"
 #include "server/codec/request_json.hpp"
+#include "server/foxglove/mcap_sink.hpp"
 
 namespace drift::cli {
 
@@ -28,7 +31,7 @@ constexpr const char* kUsage =
     "                  [--corner-rule on|off] [--width-term off|h|g] [--lambda L]\n"
     "                  [--footprint rect:LxW|circle:R|poly:x1,y1;x2,y2;...] [--radius R] [--margin M]\n"
     "                  [--max-expansions N] [--max-time-ms T] [--max-cells N]\n"
-    "                  [--smooth auto|off|k=K,s=S] [--max-deviation M]\n"
+    "                  [--smooth auto|off|k=K,s=S] [--max-deviation M] [--mcap OUT.mcap]\n"
     "       drift plan --scen FILE.scen [--map FILE.map]\n";
 
 SearchParams search_params_from(const CliArgs& a) {
@@ -154,6 +157,18 @@ int run_single(const CliArgs& a, std::ostream& out) {
   const PlanningMapParams map_params = PlanningMapParams::for_robot(robot);
   const PlanningMap map(std::move(grid), map_params);
   RoutePlanner planner(map);
+  // --mcap: the search, the smoothing and the routes on the live stream's topics (docs/foxglove.md).
+  const auto mcap_path = a.get("mcap");
+  std::ostringstream mcap;
+  std::optional<foxglove::McapSink> sink;
+  std::optional<foxglove::RunPublisher> publisher;
+  RouteObservers observers;
+  if (mcap_path) {
+    sink.emplace(mcap, foxglove::session_prefix("cli"), foxglove::plan_topics());
+    publisher.emplace(*sink);
+    publisher->map(map);
+    observers = {&*publisher, &*publisher};
+  }
   Route route;
   if (a.has("cells")) {
     auto to_cell = [](Point2 p, const char* what) {
@@ -163,11 +178,18 @@ int run_single(const CliArgs& a, std::ostream& out) {
       return Cell{static_cast<int>(p.x), static_cast<int>(p.y)};
     };
     if (heading) throw UsageError("--start with --cells is X,Y, without a heading");
-    route = planner.plan(to_cell({start.x, start.y}, "start"), to_cell(goal, "goal"), options);
+    route = planner.plan(to_cell({start.x, start.y}, "start"), to_cell(goal, "goal"), options, observers);
   } else if (heading) {
-    route = planner.plan(start, goal, options);
+    route = planner.plan(start, goal, options, observers);
   } else {
-    route = planner.plan(Point2{start.x, start.y}, goal, options);
+    route = planner.plan(Point2{start.x, start.y}, goal, options, observers);
+  }
+  if (publisher) {
+    const bool found = route.search.status == SearchStatus::Found;
+    publisher->log(found ? foxglove::LogLevel::Info : foxglove::LogLevel::Warning, std::string("plan: ") + to_string(route.search.status));
+    if (found) publisher->plan_result(route);
+    sink->finish();
+    write_file_atomically(*mcap_path, mcap.str());
   }
   out << codec::plan_result_text(route, params, map_params) << "\n";
   return route.search.status == SearchStatus::Found ? 0 : 3;
@@ -179,13 +201,14 @@ int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostre
   return run_command("plan", kUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"map", "start", "goal", "heuristic", "corner-rule", "width-term", "lambda", "radius",
-                     "footprint", "margin", "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation"},
+                     "footprint", "margin", "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation", "mcap"},
                     {"cells", "help"});
     if (a.has("help")) {
       out << kUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");
+    if (a.has("scen") && a.has("mcap")) throw UsageError("--mcap records one plan; it does not go with --scen");
     return a.has("scen") ? run_scenarios(a, out) : run_single(a, out);
   });
 }

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
@@ -14,6 +16,7 @@
 #include "server/cli/run_command.hpp"
 #include "server/codec/robot_json.hpp"
 #include "server/codec/sim_json.hpp"
+#include "server/foxglove/mcap_sink.hpp"
 
 namespace drift::cli {
 
@@ -23,7 +26,7 @@ using nlohmann::json;
 
 constexpr const char* kUsage =
     "usage: drift simulate --map FILE --start X,Y[,THETA] --goal X,Y [--obstacles FILE.json]\n"
-    "                      [--dwa classic|improved] [--predict on|off] [--frames OUT.jsonl]\n"
+    "                      [--dwa classic|improved] [--predict on|off] [--frames OUT.jsonl] [--mcap OUT.mcap]\n"
     "                      [--candidates] [--max-time S] [--prediction sensing|oracle]\n"
     "                      [--footprint rect:LxW|circle:R|poly:x1,y1;x2,y2;...] [--radius R] [--margin M]\n";
 constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
@@ -32,7 +35,7 @@ constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
 
 int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("simulate", kUsage, err, [&]() -> int {
-    const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "max-time", "radius", "footprint",
+    const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "mcap", "max-time", "radius", "footprint",
                      "margin", "prediction"},
                     {"candidates", "help"});
     if (a.has("help")) {
@@ -80,12 +83,29 @@ int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::o
     const auto frames_path = a.get("frames");
     std::string frames;
     const bool candidates = a.has("candidates");
+    // --mcap: the topics and schemas of the live Foxglove stream (docs/foxglove.md).
+    const auto mcap_path = a.get("mcap");
+    std::ostringstream mcap;
+    std::optional<foxglove::McapSink> sink;
+    std::optional<foxglove::RunPublisher> publisher;
+    if (mcap_path) {
+      sink.emplace(mcap, foxglove::session_prefix("cli"), foxglove::simulation_topics(candidates));
+      publisher.emplace(*sink);
+      publisher->map(map);
+      publisher->simulation_started(params.robot, sim.global_path(), sim.path_version());
+    }
     Frame last;
     do {
       last = sim.step();
       if (frames_path) frames += codec::to_json(last, candidates).dump() + "\n";
+      if (publisher) publisher->frame(last, sim.static_obstacles(), sim.global_path());
     } while (!sim.done());
     if (frames_path) write_file_atomically(*frames_path, frames);
+    if (publisher) {
+      publisher->simulation_ended(sim.metrics());
+      sink->finish();
+      write_file_atomically(*mcap_path, mcap.str());
+    }
     json j = codec::to_json(sim.metrics());
     j["path_length_m"] = 0.0;
     const auto& path = sim.global_path();

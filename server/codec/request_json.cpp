@@ -135,7 +135,7 @@ DemonstrationRequest demonstration_request_from(const JsonReader& body) {
 }
 
 SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget& budget) {
-  body.only({"map", "start", "goal", "obstacles", "options", "frames", "candidates"});
+  body.only({"map", "start", "goal", "obstacles", "options", "frames", "candidates", "record"});
   SimulateRequest r;
   r.map = map_id_from(body);
   r.scenario.start = pose_from(body, "start");
@@ -153,6 +153,9 @@ SimulateRequest simulate_request_from(const JsonReader& body, const EngineBudget
   if (body.has("obstacles")) obstacles_from(body.child("obstacles"), r.scenario, static_cast<std::size_t>(budget.max_obstacles));
   r.frames = body.boolean_or("frames", false);
   r.candidates = body.boolean_or("candidates", false);
+  const std::string record = body.string_or("record", "none", 16);
+  if (record != "none" && record != "mcap") invalid("record: must be none or mcap, got '" + record + "'");
+  r.record_mcap = record == "mcap";
   return r;
 }
 

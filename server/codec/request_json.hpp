@@ -44,6 +44,7 @@ struct SimulateRequest {
   SimulationParams params;
   bool frames = false;
   bool candidates = false;
+  bool record_mcap = false;  // "record": "mcap": keep the run as an MCAP file (REST only)
 };
 
 // Fits:     {"map": id, "pose": [x, y] or [x, y, theta], "robot": {...}}: may the footprint

@@ -41,7 +41,7 @@ struct HttpServer::Impl {
         pool(config.workers, config.max_jobs),
         jobs(store, pool),
         api(config, store, jobs, pool, metrics, [this] { return ws_sessions.load(); }),
-        ctx{config, store, pool, jobs, metrics, api, connections, ws_sessions, stopping},
+        ctx{config, store, pool, jobs, metrics, api, connections, ws_sessions, stopping, foxglove},
         ioc(static_cast<int>(config.io_threads)),
         acceptor(net::make_strand(ioc)),
         signals(ioc) {}
@@ -66,6 +66,7 @@ struct HttpServer::Impl {
   std::atomic<std::size_t> ws_sessions{0};
   std::atomic<bool> stopping{false};
   ConnectionList connections;
+  foxglove::FoxgloveHub foxglove;
   RestApi api;
   ServerContext ctx;
   net::io_context ioc;

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "server/app/api_error.hpp"
+#include "server/ws/foxglove_session.hpp"
 #include "server/ws/ws_session.hpp"
 
 namespace drift::http {
@@ -108,7 +109,7 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
     path_ = target_.path.substr(0, 256);
     route_ = route_pattern(method_, target_);
     const bool guarded = route_ != "static";
-    const bool is_ws = target_.path == "/api/v1/ws" && beast::websocket::is_upgrade(req);
+    const bool is_ws = (target_.path == "/api/v1/ws" || target_.path == "/api/v1/foxglove") && beast::websocket::is_upgrade(req);
     if (guarded && !ctx_.config.token.empty()) {
       std::string presented;
       const auto auth = req[bhttp::field::authorization];
@@ -264,9 +265,16 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
     if (ctx_.ws_sessions.load() >= ctx_.config.max_sessions) {
       return respond(error_response(503, "busy", "too many WebSocket sessions"), true);
     }
+    const bool foxglove = target_.path == "/api/v1/foxglove";
+    if (foxglove && !ws::offers_foxglove_subprotocol(std::string(req[bhttp::field::sec_websocket_protocol]))) {
+      return respond(error_response(400, "invalid_argument",
+                                    "/api/v1/foxglove speaks the subprotocol foxglove.websocket.v1: offer it in Sec-WebSocket-Protocol"),
+                     true);
+    }
     ctx_.metrics.record_request(route_, method_, 101, 0.0);
     log_line(ctx_, method_, path_, 101, 0, std::chrono::duration<double, std::milli>(Clock::now() - started_).count());
     stream_.expires_never();
+    if (foxglove) return ws::start_foxglove_session(stream_.release_socket(), header_->release(), std::move(buffer_), ctx_);
     ws::start_ws_session(stream_.release_socket(), header_->release(), std::move(buffer_), ctx_);
   }
 

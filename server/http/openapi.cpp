@@ -38,7 +38,13 @@ const std::vector<RouteSpec>& api_routes() {
        "The trainers' demonstrations placed on the route from start to goal: ore (half across the roadway), miner "
        "(walking the roadway towards the robot), vehicle (out of a side roadway at a junction, timed to meet it), "
        "blocked (wall to wall): the obstacles and agents to simulate with."},
+      {"GET", "/api/v1/runs/{id}.mcap",
+       "A run recorded by POST /api/v1/simulate with \"record\": \"mcap\": an MCAP file of the Foxglove topics "
+       "(docs/foxglove.md); the newest 32 runs are kept."},
       {"GET", "/api/v1/ws", "WebSocket upgrade: live planning and simulation (docs/ws_protocol.md)."},
+      {"GET", "/api/v1/foxglove",
+       "WebSocket upgrade, subprotocol foxglove.websocket.v1: every live plan and simulation as Foxglove channels "
+       "(docs/foxglove.md)."},
       {"GET", "/metrics", "Prometheus text format: requests by route and status, latency histograms, jobs, sessions."},
   };
   return routes;
@@ -162,7 +168,10 @@ std::string openapi_document() {
                                   {"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
     } else if (pattern == "/metrics") {
       resp["200"] = response("Prometheus metrics.", "text/plain", {{"type", "string"}});
-    } else if (pattern == "/api/v1/ws") {
+    } else if (pattern == "/api/v1/runs/{id}.mcap") {
+      resp["200"] = response("The MCAP file.", "application/octet-stream", {{"type", "string"}, {"format", "binary"}});
+      resp["404"] = error_response_ref("No such run (or no longer kept).");
+    } else if (pattern == "/api/v1/ws" || pattern == "/api/v1/foxglove") {
       resp["101"] = {{"description", "Switching protocols to a WebSocket session."}};
       resp["403"] = error_response_ref("The Origin is not this server's.");
       resp["426"] = error_response_ref("Not an Upgrade request.");

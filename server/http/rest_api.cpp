@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
@@ -16,10 +17,12 @@
 #include "server/app/planner_cache.hpp"
 #include "server/codec/bounded_json.hpp"
 #include "server/codec/engine_json.hpp"
+#include "server/codec/grid_bytes.hpp"
 #include "server/codec/json_text.hpp"
 #include "server/codec/request_json.hpp"
 #include "server/codec/robot_json.hpp"
 #include "server/codec/sim_json.hpp"
+#include "server/foxglove/mcap_sink.hpp"
 #include "server/http/static_files.hpp"
 
 namespace drift::http {
@@ -128,7 +131,8 @@ bool is_upload(const std::string& method, const HttpTarget& t) {
 
 RestApi::RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobRegistry& jobs, app::WorkerPool& pool,
                  app::ServerMetrics& metrics, std::function<std::size_t()> sessions)
-    : config_(config), store_(store), jobs_(jobs), pool_(pool), metrics_(metrics), sessions_(std::move(sessions)) {}
+    : config_(config), store_(store), jobs_(jobs), pool_(pool), metrics_(metrics), sessions_(std::move(sessions)),
+      runs_(std::filesystem::path(config.data_dir) / "runs") {}
 
 ApiResponse RestApi::health() const {
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -212,7 +216,9 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     if (p == "/api/v1/simulate") return simulate(req, reply);
     if (p == "/api/v1/fits") return fits(req, reply);
     if (p == "/api/v1/demonstration") return demonstration(req, reply);
-    if (p == "/api/v1/ws") throw ApiError(426, "upgrade_required", "/api/v1/ws is a WebSocket: send an Upgrade request");
+    if (p == "/api/v1/runs/{id}.mcap") return reply(recorded_run(id));
+    if (p == "/api/v1/ws" || p == "/api/v1/foxglove")
+      throw ApiError(426, "upgrade_required", p + " is a WebSocket: send an Upgrade request");
     throw ApiError(404, "not_found", "no route " + t.path.substr(0, 200));
   });
 }
@@ -234,26 +240,28 @@ ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) {
   if (format != "binary" && format != "width")
     throw ApiError(400, "invalid_argument", "format must be yaml, binary or width");
   // "DGRD" (the cells) or "DWID" (the roadway width), u32 version 1, u32 width, u32 height,
-  // f64 resolution, f64 origin x, f64 origin y, then one byte a cell, row 0 = the bottom
-  // (y = origin y). DGRD: 0 free, 100 occupied, 255 unknown. DWID: the roadway width W(n)
-  // in 5 cm steps (0-254, capped), 255 where the cell is not free.
+  // f64 resolution, f64 origin x, f64 origin y, then one byte a cell (codec/grid_bytes.hpp).
   const bool width = format == "width";
   r.content_type = "application/octet-stream";
   const std::uint32_t head[3] = {1u, static_cast<std::uint32_t>(g.width()), static_cast<std::uint32_t>(g.height())};
   const double geo[3] = {g.resolution(), g.origin().x, g.origin().y};
-  r.body.resize(4 + sizeof head + sizeof geo + static_cast<std::size_t>(g.cell_count()));
+  r.body.resize(4 + sizeof head + sizeof geo);
   std::memcpy(r.body.data(), width ? "DWID" : "DGRD", 4);
   std::memcpy(r.body.data() + 4, head, sizeof head);
   std::memcpy(r.body.data() + 16, geo, sizeof geo);
-  char* cells = r.body.data() + 16 + sizeof geo;
-  const std::vector<float>& widths = map->roadway_width().widths();
-  for (std::size_t i = 0; i < g.cells().size(); ++i) {
-    const CellState s = g.cells()[i];
-    if (width)
-      cells[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(widths[i] / 0.05f)) : 255);
-    else
-      cells[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
-  }
+  r.body += codec::grid_layer_bytes(*map, width ? codec::GridLayer::Width : codec::GridLayer::Cells);
+  return r;
+}
+
+ApiResponse RestApi::recorded_run(const std::string& file) const {
+  constexpr std::string_view kSuffix = ".mcap";
+  if (file.size() <= kSuffix.size() || !file.ends_with(kSuffix))
+    throw ApiError(404, "not_found", "runs are served as /api/v1/runs/{id}.mcap");
+  const std::string id = file.substr(0, file.size() - kSuffix.size());
+  ApiResponse r;
+  r.content_type = "application/octet-stream";
+  r.body = read_file(runs_.path(id, ".mcap").string(), config_.max_upload_bytes);
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"drift-run-" + id + ".mcap\"");
   return r;
 }
 
@@ -388,15 +396,34 @@ void RestApi::simulate(const ApiRequest& req, const Reply& reply) {
       const auto map = store_.planning_map(sr.map, PlanningMapParams::for_robot(sr.params.robot));
       Simulation sim(*map, sr.scenario, sr.params);
       json frames = json::array();
+      // A recording: the topics a live session streams, in an MCAP file served afterwards.
+      const std::string run_id = sr.record_mcap ? app::RunStore::new_id() : "";
+      std::ostringstream mcap;
+      std::optional<foxglove::McapSink> sink;
+      std::optional<foxglove::RunPublisher> publisher;
+      if (sr.record_mcap) {
+        sink.emplace(mcap, foxglove::session_prefix(run_id), foxglove::simulation_topics(sr.candidates));
+        publisher.emplace(*sink);
+        publisher->map(*map);
+        publisher->simulation_started(sr.params.robot, sim.global_path(), sim.path_version());
+      }
       do {
         const Frame f = sim.step();
         if (sr.frames) frames.push_back(codec::to_json(f, sr.candidates));
+        if (publisher) publisher->frame(f, sim.static_obstacles(), sim.global_path());
       } while (!sim.done());
       json out = {{"metrics", codec::to_json(sim.metrics())},
                   {"path", json::array()},
                   {"path_version", sim.path_version()}};
       for (const Point2& q : sim.global_path()) out["path"].push_back({q.x, q.y});
       if (sr.frames) out["frames"] = std::move(frames);
+      if (publisher) {
+        publisher->simulation_ended(sim.metrics());
+        sink->finish();
+        runs_.save(run_id, mcap.str(), ".mcap");
+        out["run"] = run_id;
+        out["mcap"] = "/api/v1/runs/" + run_id + ".mcap";
+      }
       reply(json_response(200, json_text(out)));
     });
   });

@@ -13,6 +13,7 @@
 
 #include "server/app/job_registry.hpp"
 #include "server/app/map_store.hpp"
+#include "server/app/run_store.hpp"
 #include "server/app/serve_config.hpp"
 #include "server/app/server_metrics.hpp"
 #include "server/app/worker_pool.hpp"
@@ -72,6 +73,7 @@ class RestApi {
   void fits(const ApiRequest& r, const Reply& reply);
   void demonstration(const ApiRequest& r, const Reply& reply);
   ApiResponse static_file(const ApiRequest& r) const;
+  ApiResponse recorded_run(const std::string& file) const;
 
   const app::ServeConfig& config_;
   app::MapStore& store_;
@@ -79,6 +81,7 @@ class RestApi {
   app::WorkerPool& pool_;
   app::ServerMetrics& metrics_;
   std::function<std::size_t()> sessions_;
+  app::RunStore runs_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

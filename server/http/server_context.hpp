@@ -11,6 +11,7 @@
 #include "server/app/serve_config.hpp"
 #include "server/app/server_metrics.hpp"
 #include "server/app/worker_pool.hpp"
+#include "server/foxglove/foxglove_hub.hpp"
 #include "server/http/rest_api.hpp"
 
 namespace drift::http {
@@ -53,6 +54,7 @@ struct ServerContext {
   ConnectionList& connections;
   std::atomic<std::size_t>& ws_sessions;
   std::atomic<bool>& stopping;
+  foxglove::FoxgloveHub& foxglove;  // live runs as Foxglove channels
 };
 
 // One structured log line (JSON) on stderr; never a query string, which may hold a token.

@@ -62,6 +62,9 @@ WsCommand decode_ws_command(std::string_view text, const codec::JsonLimits& limi
       c.speed = body.number_or("speed", 1.0, 0.01, kMaxSpeed);
       rest.erase("speed");
       c.simulate = codec::simulate_request_from(codec::JsonReader(rest, ""), budget);
+      if (c.simulate.record_mcap) {
+        throw EngineError(ErrorCode::InvalidArgument, "record: live sessions are not recorded; watch them on /api/v1/foxglove, or POST /api/v1/simulate with it");
+      }
       break;
     }
     case CommandType::SetSpeed:

@@ -17,7 +17,9 @@
 #include "server/codec/request_json.hpp"
 #include "server/codec/robot_json.hpp"
 #include "server/codec/sim_json.hpp"
+#include "server/foxglove/foxglove_hub.hpp"
 #include "server/ws/outgoing_queue.hpp"
+#include "server/ws/websocket_options.hpp"
 #include "server/ws/ws_command.hpp"
 
 namespace drift::ws {
@@ -67,23 +69,23 @@ struct SimRun {
   bool candidates = false;
   int path_version = 0;
   std::string ref;
+  // Its Foxglove channels, for as long as it runs (the publisher is used under m).
+  std::unique_ptr<foxglove::HubSink> channels;
+  std::unique_ptr<foxglove::RunPublisher> foxglove;
 };
 
 class WsSession : public http::Connection, public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(tcp::socket socket, http::ServerContext& ctx)
-      : ws_(std::move(socket)), ctx_(ctx), queue_(ctx.config.ws_queue_bytes), timer_(ws_.get_executor()) {}
+      : ws_(std::move(socket)),
+        ctx_(ctx),
+        queue_(ctx.config.ws_queue_bytes),
+        timer_(ws_.get_executor()),
+        session_id_(ctx.foxglove.next_session_id()) {}
 
   void run(beast::http::request<beast::http::empty_body> upgrade, beast::flat_buffer buffer) {
     buffer_ = std::move(buffer);
-    websocket::stream_base::timeout t = websocket::stream_base::timeout::suggested(beast::role_type::server);
-    // A client that neither reads nor answers pings is dropped after a minute.
-    t.idle_timeout = std::chrono::seconds(60);
-    t.keep_alive_pings = true;
-    ws_.set_option(t);
-    ws_.read_message_max(ctx_.config.max_ws_message_bytes);
-    ws_.set_option(websocket::stream_base::decorator(
-        [](websocket::response_type& res) { res.set(beast::http::field::server, "drift"); }));
+    set_server_options(ws_, ctx_.config.max_ws_message_bytes);
     ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
   }
 
@@ -109,6 +111,8 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     ctx_.connections.add(shared_from_this());
     send({{"type", "hello"},
           {"protocol", 1},
+          {"session", session_id_},
+          {"foxglove", {{"path", "/api/v1/foxglove"}, {"topics", foxglove::session_prefix(session_id_)}}},
           {"limits",
            {{"max_message_bytes", ctx_.config.max_ws_message_bytes},
             {"max_obstacles", ctx_.config.budget.max_obstacles},
@@ -282,30 +286,38 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   // --- plan ---------------------------------------------------------------------------------
   class SearchStream : public SearchObserver {
    public:
-    SearchStream(WsSession& s, int width) : s_(s), width_(width) {}
+    SearchStream(WsSession& s, int width, foxglove::RunPublisher& fox) : s_(s), width_(width), fox_(fox) {}
     void on_batch(std::span<const Cell> opened, std::span<const Cell> closed) override {
       if (s_.queue_.push_search(opened, closed, width_)) s_.kick();
+      fox_.on_batch(opened, closed);
     }
 
    private:
     WsSession& s_;
     int width_;
+    foxglove::RunPublisher& fox_;
   };
 
   class SmoothingStream : public SmoothingObserver {
    public:
-    explicit SmoothingStream(WsSession& s) : s_(s) {}
-    void on_raw(std::span<const Point2> raw) override { s_.send({{"type", "smoothing"}, {"phase", "raw"}, {"points", points_json(raw)}}); }
+    SmoothingStream(WsSession& s, foxglove::RunPublisher& fox) : s_(s), fox_(fox) {}
+    void on_raw(std::span<const Point2> raw) override {
+      s_.send({{"type", "smoothing"}, {"phase", "raw"}, {"points", points_json(raw)}});
+      fox_.on_raw(raw);
+    }
     void on_candidate(std::span<const Point2> curve, int degree, double s, bool within, bool free) override {
       s_.send({{"type", "smoothing"}, {"phase", "candidate"}, {"degree", degree}, {"s", s},
                {"within_deviation", within}, {"collision_free", free}, {"points", points_json(curve)}});
+      fox_.on_candidate(curve, degree, s, within, free);
     }
     void on_result(std::span<const Point2> path, bool smoothed) override {
       s_.send({{"type", "smoothing"}, {"phase", "result"}, {"smoothed", smoothed}, {"points", points_json(path)}});
+      fox_.on_result(path, smoothed);
     }
 
    private:
     WsSession& s_;
+    foxglove::RunPublisher& fox_;
   };
 
   void start_plan(const WsCommand& c) {
@@ -316,6 +328,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     ctx_.pool.submit_job([self = shared_from_this(), cancel, pr, ref] {
       json done = {{"type", "done"}, {"job", "plan"}};
       if (!ref.empty()) done["ref"] = ref;
+      // The plan's Foxglove channels live while it runs.
+      foxglove::HubSink channels(self->ctx_.foxglove, self->session_id_, foxglove::plan_topics());
+      foxglove::RunPublisher fox(channels);
       try {
         const PlanningMapParams mp = PlanningMapParams::for_robot(pr.robot);
         self->send({{"type", "progress"}, {"stage", "loading map"}, {"fraction", 0.0}});
@@ -323,12 +338,16 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         const OccupancyGrid& g = map->grid();
         self->send({{"type", "plan_started"}, {"map", pr.map}, {"width", g.width()}, {"height", g.height()},
                     {"resolution", g.resolution()}, {"origin", {g.origin().x, g.origin().y}}});
-        SearchStream search(*self, g.width());
-        SmoothingStream smoothing(*self);
+        fox.map(*map);
+        SearchStream search(*self, g.width(), fox);
+        SmoothingStream smoothing(*self, fox);
         const Route route = app::plan_request(map, pr, {&search, &smoothing}, cancel.get());
         done["status"] = to_string(route.search.status);
         done["counters"] = codec::to_json(route.search.counters);
+        fox.log(route.search.status == SearchStatus::Found ? foxglove::LogLevel::Info : foxglove::LogLevel::Warning,
+                std::string("plan: ") + to_string(route.search.status));
         if (route.search.status == SearchStatus::Found) {
+          fox.plan_result(route);
           self->send(with_ref({{"type", "plan_result"}, {"result", codec::plan_result_json(route, pr.options.search, mp)}}, ref));
         } else {
           self->send(error_message(ref, to_string(route.search.status),
@@ -357,6 +376,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     auto run = std::make_shared<SimRun>();
     run->candidates = c.simulate.candidates;
     run->ref = c.ref;
+    // Advertised now, before the set-up: a Foxglove client can subscribe before the first frame.
+    run->channels = std::make_unique<foxglove::HubSink>(ctx_.foxglove, session_id_, foxglove::simulation_topics());
+    run->foxglove = std::make_unique<foxglove::RunPublisher>(*run->channels);
     const codec::SimulateRequest sr = c.simulate;
     ctx_.pool.submit_job([self = shared_from_this(), run, sr] {
       try {
@@ -367,6 +389,8 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         run->sim = std::make_unique<Simulation>(*map, sr.scenario, sr.params);
         run->path_version = run->sim->path_version();
         if (run->cancelled) return;  // the client cancelled while it was set up
+        run->foxglove->map(*map);
+        run->foxglove->simulation_started(sr.params.robot, run->sim->global_path(), run->path_version);
         json m = {{"type", "simulation"},
                   {"map", sr.map},
                   {"dt", sr.params.robot.dt},
@@ -438,8 +462,12 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         json fj = codec::to_json(f, run->candidates);
         fj["type"] = "frame";
         if (self->queue_.push_frame(dump(fj))) self->kick();
+        if (run->foxglove) run->foxglove->frame(f, run->sim->static_obstacles(), run->sim->global_path());
         done = run->sim->done();
         if (done) {
+          if (run->foxglove) run->foxglove->simulation_ended(run->sim->metrics());
+          run->foxglove.reset();
+          run->channels.reset();  // the run's channels end with it
           json d = {{"type", "done"}, {"job", "simulate"}, {"status", to_string(run->sim->metrics().status)},
                     {"metrics", codec::to_json(run->sim->metrics())}};
           if (!run->ref.empty()) d["ref"] = run->ref;
@@ -533,6 +561,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
   int pending_steps_ = 0;
   double speed_ = 1.0, period_s_ = 0.1;
   Clock::time_point next_due_;
+  const std::string session_id_;  // its Foxglove topics: /session/<id>/...
 };
 
 }  // namespace
