@@ -15,6 +15,8 @@ ctest --test-dir build/release --output-on-failure -j 2
 echo "== browser tests (playwright-core, headless chromium)"
 npm ci --no-audit --no-fund
 npm run -s test:web
+echo "== Foxglove and MCAP tests (@foxglove/ws-protocol's client, @mcap/core's reader)"
+npm run -s test:foxglove
 
 echo "== soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
