@@ -1,8 +1,18 @@
 #include "server/app/serve_config.hpp"
 
+#include <algorithm>
+
 #include "engine/core/engine_error.hpp"
 
 namespace drift::app {
+
+bool origin_allowed(const ServeConfig& config, std::string_view origin, std::string_view host) {
+  if (origin.empty()) return true;
+  for (const char* scheme : {"http://", "https://"}) {
+    if (origin.starts_with(scheme) && origin.substr(std::string_view(scheme).size()) == host) return true;
+  }
+  return std::find(config.allowed_origins.begin(), config.allowed_origins.end(), origin) != config.allowed_origins.end();
+}
 
 bool is_loopback_host(const std::string& host) {
   return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
@@ -22,6 +32,14 @@ void ServeConfig::validate() const {
   if (max_jobs < 1) bad("max jobs must be at least 1");
   if (max_upload_bytes < 1024) bad("--max-upload-mb must be at least 1");
   if (max_ws_message_bytes < 1024) bad("the WebSocket message limit must be at least 1 KiB");
+  if (allowed_origins.size() > 16) bad("--allow-origin: at most 16 origins");
+  for (const std::string& o : allowed_origins) {
+    const std::size_t scheme = o.starts_with("https://") ? 8 : o.starts_with("http://") ? 7 : 0;
+    const bool plain = o.size() <= 200 && std::all_of(o.begin(), o.end(), [](char c) { return c > ' ' && c < 127; });
+    if (scheme == 0 || o.size() == scheme || o.find('/', scheme) != std::string::npos || !plain) {
+      bad("--allow-origin: '" + o.substr(0, 200) + "' is not an origin like https://app.foxglove.dev (scheme://host[:port], no path)");
+    }
+  }
 }
 
 }  // namespace drift::app

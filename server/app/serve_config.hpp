@@ -2,7 +2,9 @@
 // What `drift serve` runs with: network, folders, and the limits on what a client may ask.
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <string>
+#include <vector>
 
 #include "server/codec/bounded_json.hpp"
 #include "server/codec/request_json.hpp"
@@ -28,12 +30,19 @@ struct ServeConfig {
   double idle_timeout_s = 30.0;       // keep-alive connection with no request
   codec::EngineBudget budget;
   std::string token;                  // empty: no token; required beyond loopback
+  // Pages of other origins whose WebSocket upgrades are accepted besides this server's own
+  // ("https://app.foxglove.dev"): exact scheme://host[:port] strings.
+  std::vector<std::string> allowed_origins;
   bool log_requests = true;
 
   // Throws EngineError(InvalidArgument) for values out of range, and for a non-loopback
   // host without a token.
   void validate() const;
 };
+
+// Whether a WebSocket upgrade's Origin may drive this server: none (not a browser), the
+// server's own page (http(s)://<Host>), or one of allowed_origins.
+bool origin_allowed(const ServeConfig& config, std::string_view origin, std::string_view host);
 
 // 127.0.0.0/8, ::1 and "localhost".
 bool is_loopback_host(const std::string& host);

@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: drift serve [--host 127.0.0.1] [--port 8080] [--data-dir drift-data] [--maps-dir maps]\n"
     "                   [--web-dir web] [--threads N] [--workers N] [--max-jobs N] [--max-upload-mb N]\n"
-    "                   [--token T] [--quiet]\n"
+    "                   [--token T] [--allow-origin URL,...] [--quiet]\n"
     "  The token may also come from DRIFT_TOKEN. Binding beyond loopback needs one.\n";
 
 }  // namespace
@@ -24,7 +24,7 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
   return run_command("serve", kUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"host", "port", "data-dir", "maps-dir", "web-dir", "threads", "workers", "max-jobs",
-                     "max-upload-mb", "token"},
+                     "max-upload-mb", "token", "allow-origin"},
                     {"help", "quiet"});
     if (a.has("help")) {
       out << kUsage;
@@ -53,6 +53,15 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
     c.max_upload_bytes = static_cast<std::uint64_t>(upload) << 20;
     if (const char* env = std::getenv("DRIFT_TOKEN")) c.token = env;
     c.token = a.get_or("token", c.token);
+    // Pages elsewhere that may open the sockets, e.g. https://app.foxglove.dev.
+    if (const auto origins = a.get("allow-origin")) {
+      std::size_t from = 0;
+      while (from <= origins->size()) {
+        const std::size_t comma = std::min(origins->find(',', from), origins->size());
+        c.allowed_origins.push_back(origins->substr(from, comma - from));
+        from = comma + 1;
+      }
+    }
     c.log_requests = !a.has("quiet");
     http::HttpServer server(c);
     server.start();

@@ -256,10 +256,11 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
 
   void upgrade() {
     auto& req = header_->get();
-    const auto origin = req[bhttp::field::origin];
-    const auto host = req[bhttp::field::host];
-    if (!origin.empty() && origin != "http://" + std::string(host) && origin != "https://" + std::string(host)) {
-      return respond(error_response(403, "forbidden_origin", "WebSocket upgrades are only accepted from this server's own page"),
+    const std::string origin(req[bhttp::field::origin]), host(req[bhttp::field::host]);
+    if (!app::origin_allowed(ctx_.config, origin, host)) {
+      return respond(error_response(403, "forbidden_origin",
+                                    "WebSocket upgrades are only accepted from this server's own page, or an origin "
+                                    "given to drift serve --allow-origin"),
                      true);
     }
     if (ctx_.ws_sessions.load() >= ctx_.config.max_sessions) {

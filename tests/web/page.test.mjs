@@ -3,9 +3,10 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
+import { McapStreamReader } from '@mcap/core';
 import { startServer, chromiumPath, drift, artifacts } from './server.mjs';
 
 let server, browser, page;
@@ -122,6 +123,26 @@ test('the simulation runs to done', async () => {
   const frames = await page.evaluate(() => window.drift.app.frames.length);
   assert.ok(frames > 500, `${frames} frames`);
   await shot('06-run-done');
+});
+
+test('the page shows its Foxglove URL, and Export run (MCAP) downloads the run as MCAP', async () => {
+  assert.equal(await page.inputValue('#foxglove-url'), `ws://127.0.0.1:${server.port}/api/v1/foxglove`);
+  assert.match(await page.textContent('#foxglove-topics'), /^\/session\/\d+\/$/);
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60000 }), page.click('#btn-export-mcap')]);
+  assert.match(download.suggestedFilename(), /^drift-run-[0-9a-f]{16}\.mcap$/);
+  const bytes = readFileSync(await download.path());
+  const stream = new McapStreamReader({ validateCrcs: true });
+  stream.append(bytes);
+  const topics = new Map();
+  let robot = 0;
+  for (let r; (r = stream.nextRecord()); ) {
+    if (r.type === 'Channel') topics.set(r.id, r.topic);
+    if (r.type === 'Message' && topics.get(r.channelId).endsWith('/robot')) ++robot;
+  }
+  assert.ok(stream.done());
+  // The same inputs simulated again: a robot pose for every step of the page's run (the page
+  // itself may have seen fewer frames: the socket merges them for a slow reader).
+  assert.equal(robot, await page.evaluate(() => window.drift.app.frames.at(-1).step + 1));  // steps count from 0
 });
 
 test('a moving obstacle added during a run is avoided', async () => {

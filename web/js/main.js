@@ -1,7 +1,7 @@
 // The operator's page: wires the map view, the socket, the REST calls and the panels
 // together through one UI state (ui_state.js).
 import { showImportReport } from './import_report.js';
-import { getJson, postJson, getBytes, request, upload, setTokenPrompt } from './api.js';
+import { getJson, postJson, getBytes, request, upload, setTokenPrompt, currentToken } from './api.js';
 import { DriftSocket } from './socket.js';
 import { MapView } from './map_view.js';
 import { SearchPlayer, parseSearchBatch } from './search_player.js';
@@ -17,7 +17,7 @@ const fmt = (v, d = 2) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 let socket = null;  // the DriftSocket, made once the handlers exist
 const app = {
   maps: [], map: null, start: null, goal: null, statics: [], moving: [], agents: [], nextId: 1,
-  plan: null, tried: [], frames: [], run: null, widthCells: null, ref: 0, job: null,
+  plan: null, tried: [], frames: [], run: null, lastRun: null, widthCells: null, ref: 0, job: null,
 };
 
 // ---------- messages ----------
@@ -310,9 +310,11 @@ function simulate() {
     agentTrails: new Map(), safety: null });
   $('run-metrics').tBodies[0].innerHTML = '';
   const mode = $('sim-mode').value;
-  app.job = send({ type: 'simulate', map: app.map.id, start: app.start, goal: app.goal, speed, candidates: view.layers.candidates,
+  // Kept for Export run (MCAP), which simulates the same inputs again on the server.
+  app.lastRun = { map: app.map.id, start: app.start, goal: app.goal,
     obstacles: { static: app.statics, moving: app.moving, agents: app.agents },
-    options: { mode, predict: mode === 'improved', robot: robotOptions() } });
+    options: { mode, predict: mode === 'improved', robot: robotOptions() } };
+  app.job = send({ type: 'simulate', ...app.lastRun, speed, candidates: view.layers.candidates });
   if (app.job) { app.run = { statics: app.statics.slice(), moving: app.moving.slice(), agents: app.agents.slice() }; ui.go(States.Simulating); }
 }
 function onFrame(f) {
@@ -355,6 +357,7 @@ function endRun(msg) {
 // ---------- socket ----------
 function onMessage(msg) {
   switch (msg.type) {
+    case 'hello': showFoxglove(msg); break;
     case 'plan_started': view.clearSearch(); player.reset(); break;
     case 'smoothing':
       if (msg.phase === 'candidate') app.tried.push(msg.points);
@@ -451,6 +454,36 @@ async function uploadFiles(files) {
     say(`Upload rejected: ${e.message}`);
     ui.go(back === States.NoMap ? States.NoMap : States.Editing);
   }
+}
+
+// ---------- Foxglove ----------
+// The Foxglove WebSocket of this server, and the topics of this page's session on it.
+function showFoxglove(hello) {
+  if (!hello.foxglove) return;
+  const proto = location.protocol === 'https:' ? 'wss:' : 'ws:';
+  const t = currentToken();
+  $('foxglove-url').value = `${proto}//${location.host}${hello.foxglove.path}${t ? '?token=' + encodeURIComponent(t) : ''}`;
+  $('foxglove-topics').textContent = hello.foxglove.topics;
+}
+async function copyFoxgloveUrl() {
+  const url = $('foxglove-url').value;
+  try {
+    await navigator.clipboard.writeText(url);
+    say('Foxglove URL copied', 'info');
+  } catch {
+    $('foxglove-url').select();  // no clipboard (plain http beyond localhost): select it for Ctrl+C
+    say('Select and copy the URL (the browser gives this page no clipboard)', 'info');
+  }
+}
+async function exportMcap() {
+  if (!app.lastRun) return;
+  say('Recording the run as MCAP on the server…', 'info');
+  try {
+    const out = await postJson('/api/v1/simulate', { ...app.lastRun, candidates: view.layers.candidates, record: 'mcap' });
+    const file = await (await request(out.mcap)).blob();
+    download(`drift-run-${out.run}.mcap`, file);
+    say(`MCAP of the run: ${(file.size / 1e6).toFixed(1)} MB (${out.metrics.status})`, 'info');
+  } catch (e) { say(`Cannot record the run: ${e.message}`); }
 }
 
 // ---------- scenario files and exports ----------
@@ -551,6 +584,8 @@ function bind() {
     loadScenario(s);
   };
   $('btn-export').onclick = () => download('drift-run.json', new Blob([JSON.stringify({ scenario: scenarioJson(), frames: app.frames })], { type: 'application/json' }));
+  $('btn-export-mcap').onclick = exportMcap;
+  $('btn-foxglove-copy').onclick = copyFoxgloveUrl;
   $('btn-png').onclick = () => $('view').toBlob((b) => download('drift-view.png', b));
   document.addEventListener('keydown', (e) => {
     if (e.target.matches('input[type=number], input[type=password], select')) return;

@@ -37,6 +37,7 @@ const enabledIn = {
   'btn-save': { states: ['editing', 'planned'] },
   'load-input': { states: ['editing', 'planned', 'no_map'] },
   'btn-export': { states: ['planned', 'editing', 'paused'], run: true },
+  'btn-export-mcap': { states: ['planned', 'editing', 'paused'], run: true },
 };
 
 export class UiState {

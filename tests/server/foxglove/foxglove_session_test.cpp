@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "engine/core/engine_error.hpp"
 #include "tests/server/http/test_server.hpp"
 #include "tests/support/test_client.hpp"
 
@@ -71,6 +72,21 @@ TEST(FoxgloveSession, TheSameTokenAndOriginRulesAsDriftsSocket) {
   foreign.emplace_back("Origin", "http://evil.example");
   EXPECT_THROW(WsClient(s.port(), "/api/v1/foxglove", foreign), std::exception);
   EXPECT_NO_THROW(WsClient(s.port(), "/api/v1/foxglove?token=s3cret-token", kSubprotocol));
+}
+
+TEST(FoxgloveSession, AnAllowedOriginMayConnectAndNoOther) {
+  TestServer s([](app::ServeConfig& c) { c.allowed_origins = {"https://app.foxglove.dev"}; });
+  Headers web = kSubprotocol;
+  web.emplace_back("Origin", "https://app.foxglove.dev");
+  EXPECT_NO_THROW(WsClient(s.port(), "/api/v1/foxglove", web));
+  Headers other = kSubprotocol;
+  other.emplace_back("Origin", "https://app.foxglove.dev.evil.example");
+  EXPECT_THROW(WsClient(s.port(), "/api/v1/foxglove", other), std::exception);
+  app::ServeConfig bad;
+  for (const char* o : {"app.foxglove.dev", "https://app.foxglove.dev/", "https://", "ftp://x"}) {
+    bad.allowed_origins = {o};
+    EXPECT_THROW(bad.validate(), EngineError) << o;
+  }
 }
 
 TEST(FoxgloveSession, ARunsChannelsAreAdvertisedWhileItLivesAndUnadvertisedWhenItEnds) {
