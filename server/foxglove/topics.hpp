@@ -36,7 +36,7 @@ std::string session_prefix(const std::string& session_id);  // "/session/<id>/"
 
 // What each kind of run publishes.
 std::span<const Topic> plan_topics();
-// A simulation's sampled trajectories are many bytes a frame (about 80 % of a recording):
+// A simulation's sampled trajectories are many bytes a frame (about 90 % of a recording):
 // live they cost nothing until someone subscribes; a recording has them when asked.
 std::span<const Topic> simulation_topics(bool candidates = true);
 
