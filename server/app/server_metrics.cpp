@@ -55,6 +55,9 @@ std::string ServerMetrics::render(const Gauges& g) const {
   counter("drift_ws_search_batches_sent_total", "Search batches written to sockets.", batches_sent_.load());
   counter("drift_ws_search_batches_merged_total", "Search batches merged into a waiting one for a slow client.",
           batches_merged_.load());
+  counter("drift_foxglove_messages_sent_total", "Message data frames written to Foxglove clients.", foxglove_sent_.load());
+  counter("drift_foxglove_messages_dropped_total", "Message data frames dropped for Foxglove clients reading too slowly.",
+          foxglove_dropped_.load());
   return out.str();
 }
 

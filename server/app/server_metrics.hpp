@@ -19,6 +19,8 @@ class ServerMetrics {
   void search_batch_sent() { batches_sent_++; }
   void search_batch_merged() { batches_merged_++; }
   void session_opened() { sessions_total_++; }
+  void foxglove_messages_sent(std::uint64_t n) { foxglove_sent_ += n; }
+  void foxglove_messages_dropped(std::uint64_t n) { foxglove_dropped_ += n; }
 
   struct Gauges {
     std::size_t jobs_waiting = 0, jobs_limit = 0, import_jobs = 0, sessions = 0, maps = 0;
@@ -37,7 +39,7 @@ class ServerMetrics {
   std::map<std::tuple<std::string, std::string, int>, std::uint64_t> requests_;
   std::map<std::string, Histogram> latency_;
   std::atomic<std::uint64_t> frames_sent_{0}, frames_coalesced_{0}, batches_sent_{0}, batches_merged_{0},
-      sessions_total_{0};
+      sessions_total_{0}, foxglove_sent_{0}, foxglove_dropped_{0};
 };
 
 }  // namespace drift::app

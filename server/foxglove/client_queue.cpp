@@ -26,15 +26,14 @@ bool ClientQueue::push_control(std::string text) {
   return push({false, std::move(text)});
 }
 
-bool ClientQueue::push_message(std::string bytes) {
+ClientQueue::Pushed ClientQueue::push_message(std::string bytes) {
   std::lock_guard lock(mutex_);
-  if (closed_ || overflow_) return false;
+  if (closed_ || overflow_) return {};
   if (bytes_ + bytes.size() > max_bytes_) {
     ++dropped_;
-    ++dropped_total_;
-    return false;
+    return {false, true};
   }
-  return push({true, std::move(bytes)});
+  return {push({true, std::move(bytes)}), false};
 }
 
 std::optional<ClientQueue::Item> ClientQueue::pop() {
@@ -64,11 +63,6 @@ void ClientQueue::close() {
 std::uint64_t ClientQueue::take_dropped() {
   std::lock_guard lock(mutex_);
   return std::exchange(dropped_, 0);
-}
-
-std::uint64_t ClientQueue::dropped_total() const {
-  std::lock_guard lock(mutex_);
-  return dropped_total_;
 }
 
 }  // namespace drift::foxglove

@@ -21,16 +21,19 @@ class ClientQueue {
 
   explicit ClientQueue(std::size_t max_bytes) : max_bytes_(max_bytes) {}
 
-  // Each returns true when the caller must start the writer (it was idle).
+  // True when the caller must start the writer (it was idle).
   bool push_control(std::string text);
-  bool push_message(std::string bytes);
+  struct Pushed {
+    bool start_writer = false;
+    bool dropped = false;
+  };
+  Pushed push_message(std::string bytes);
 
   std::optional<Item> pop();  // nullopt (and the writer idle) when empty
   bool overflowed() const;
   void close();  // drops everything; later pushes are ignored
   // Messages dropped since the last call.
   std::uint64_t take_dropped();
-  std::uint64_t dropped_total() const;
 
  private:
   bool push(Item item);  // caller holds mutex_
@@ -39,7 +42,7 @@ class ClientQueue {
   mutable std::mutex mutex_;
   std::deque<Item> items_;
   std::size_t bytes_ = 0;
-  std::uint64_t dropped_ = 0, dropped_total_ = 0;
+  std::uint64_t dropped_ = 0;
   bool writing_ = false, overflow_ = false, closed_ = false;
 };
 

@@ -91,7 +91,9 @@ class FoxgloveSession : public http::Connection,
     if (queue_.push_control(std::move(text))) kick();
   }
   void send_binary(std::string bytes) override {
-    if (queue_.push_message(std::move(bytes))) kick();
+    const auto pushed = queue_.push_message(std::move(bytes));
+    if (pushed.dropped) ctx_.metrics.foxglove_messages_dropped(1);
+    if (pushed.start_writer) kick();
   }
 
  private:
@@ -204,8 +206,9 @@ class FoxgloveSession : public http::Connection,
     if (!m) return;
     writing_ = std::move(m->data);
     ws_.binary(m->binary);
-    ws_.async_write(net::buffer(writing_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    ws_.async_write(net::buffer(writing_), [self = shared_from_this(), binary = m->binary](beast::error_code ec, std::size_t) {
       if (ec) return self->on_closed();
+      if (binary) self->ctx_.metrics.foxglove_messages_sent(1);
       self->write_next();
     });
   }

@@ -198,7 +198,7 @@ TEST(FoxgloveSession, AClientThatNeverReadsCostsBoundedMemoryAndSlowsNobody) {
   // mine_b at speed 50 with every channel subscribed, then the client stops reading.
   WsClient fast(s.port());
   const std::string session = fast.read().json()["session"];
-  fast.send({{"type", "simulate"}, {"map", "mine_b"}, {"start", {5, 15}}, {"goal", {190, 100}}, {"speed", 50}});
+  fast.send({{"type", "simulate"}, {"map", "mine_b"}, {"start", {4.05, 12.55, 0}}, {"goal", {195.95, 82.05}}, {"speed", 50}});
   const auto channels = session_channels(read_op(stalled, "advertise"), session);
   json subscribe = {{"op", "subscribe"}, {"subscriptions", json::array()}};
   std::uint32_t n = 0;
@@ -221,6 +221,12 @@ TEST(FoxgloveSession, AClientThatNeverReadsCostsBoundedMemoryAndSlowsNobody) {
     peak = std::max(peak, resident_bytes());
   }
   EXPECT_EQ(gaps, 0);
+  // The stalled client lost messages instead of holding them.
+  const std::string metrics = http_get(s.port(), "/metrics").body;
+  const std::string sample = "\ndrift_foxglove_messages_dropped_total ";
+  const auto at = metrics.find(sample);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stoull(metrics.substr(at + sample.size())), 0u) << metrics.substr(at, 60);
   // The mine_b planning map (about 60 MB) plus bounded queues, not a backlog.
   EXPECT_LT(peak - std::min(peak, before), std::size_t{250} << 20) << "before " << before << " peak " << peak;
 }

@@ -190,7 +190,7 @@ TEST(WsSession, AStalledReaderCostsBoundedMemoryAndOthersKeepTheirFrames) {
   const std::size_t before = resident_bytes();
   // A fast simulation with candidates to a client that never reads, behind a tiny buffer.
   WsClient stalled(s.port(), "/api/v1/ws", {}, 4096);
-  stalled.send({{"type", "simulate"}, {"map", "mine_b"}, {"start", {5, 15}}, {"goal", {190, 100}}, {"speed", 50},
+  stalled.send({{"type", "simulate"}, {"map", "mine_b"}, {"start", {4.05, 12.55, 0}}, {"goal", {195.95, 82.05}}, {"speed", 50},
                 {"candidates", true}});
   // Meanwhile another session runs at 20 frames a second and reads everything.
   WsClient reader(s.port());
