@@ -1,6 +1,10 @@
 #include "engine/core/file_io.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <cstdio>
 #include <filesystem>
@@ -35,7 +39,7 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes) {
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   std::random_device rd;
-  const std::string tmp = path + ".tmp-" + std::to_string(rd());
+  const std::string tmp = path + ".tmp-" + writer_tag() + "-" + std::to_string(rd());
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (f == nullptr) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp + "'");
@@ -54,6 +58,46 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp + "' to '" + path + "': " +
                                               ec.message());
   }
+}
+
+namespace {
+
+std::string host_name() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) return "unknown";
+  std::string h(host);
+  for (char& c : h) {
+    if (c == '~' || c == '-' || c == '/' || c == '.') c = '_';  // the tag's separators stay unambiguous
+  }
+  return h.empty() ? "unknown" : h;
+}
+
+}  // namespace
+
+std::string writer_tag() {
+  static const std::string host = host_name();
+  return host + "~" + std::to_string(::getpid());
+}
+
+std::string writer_in_name(const std::string& name) {
+  std::size_t from = name.find(".tmp-");
+  from = from == std::string::npos ? 0 : from + 5;
+  const std::size_t tilde = name.find('~', from);
+  if (tilde == std::string::npos) return "";
+  const std::size_t end = name.find('-', tilde);
+  if (end == std::string::npos || end == tilde + 1) return "";
+  for (std::size_t i = tilde + 1; i < end; ++i) {
+    if (name[i] < '0' || name[i] > '9') return "";
+  }
+  return name.substr(from, end - from);
+}
+
+bool writer_gone(const std::string& tag) {
+  const std::size_t tilde = tag.find('~');
+  if (tilde == std::string::npos || tag.substr(0, tilde) != host_name()) return false;
+  const long pid = std::strtol(tag.c_str() + tilde + 1, nullptr, 10);
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
 }  // namespace drift

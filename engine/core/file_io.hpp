@@ -9,8 +9,17 @@ namespace drift {
 // Throws EngineError: NotFound when it cannot be opened, TooLarge above max_bytes.
 std::string read_file(const std::string& path, std::uint64_t max_bytes);
 
-// Writes bytes to path + ".tmp-<random>" in the same folder, flushes, then renames over path.
-// Throws EngineError(IoError) on failure and removes the temporary file.
+// Writes bytes to path + ".tmp-<writer tag>-<random>" in the same folder, flushes, then
+// renames over path. Throws EngineError(IoError) on failure and removes the temporary file.
 void write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Who writes a temporary file, as part of its name: "<host>~<pid>". A clean-up in a folder
+// several processes share can then tell a dead writer's leftovers from a live one's work.
+std::string writer_tag();
+// The tag in a file name holding ".tmp-<tag>-" or starting "<tag>-"; empty when none.
+std::string writer_in_name(const std::string& file_name);
+// True when the tag's process is known to have ended: it ran on this host and no process
+// has its pid now. A tag of another host is never known to be gone (only its age can tell).
+bool writer_gone(const std::string& tag);
 
 }  // namespace drift

@@ -1,7 +1,12 @@
 #include "server/app/job_registry.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
 #include "engine/cloud/cloud_import.hpp"
 #include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
 #include "server/app/api_error.hpp"
 #include "server/app/map_json.hpp"
 #include "server/codec/engine_json.hpp"
@@ -32,13 +37,80 @@ class JobProgress : public ImportObserver {
 
 json error_json(const std::string& code, const std::string& message) { return {{"code", code}, {"message", message}}; }
 
+bool finished(const std::string& state) { return state == "done" || state == "failed" || state == "cancelled"; }
+
+// "job-" and 16 hex digits: unique across replicas, and never a path.
+bool is_job_id(const std::string& id) {
+  if (id.size() != 20 || id.rfind("job-", 0) != 0) return false;
+  return std::all_of(id.begin() + 4, id.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+std::string new_job_id() {
+  static thread_local std::mt19937_64 random{std::random_device{}()};
+  char id[21];
+  std::snprintf(id, sizeof id, "job-%016llx", static_cast<unsigned long long>(random()));
+  return id;
+}
+
+std::int64_t unix_now() {
+  return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
 
-JobRegistry::~JobRegistry() { cancel_all(); }
+JobRegistry::JobRegistry(MapStore& store, WorkerPool& pool)
+    : store_(store), pool_(pool), dir_(store.data_dir() / "jobs") {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw EngineError(ErrorCode::IoError, "cannot create " + dir_.string() + ": " + ec.message());
+  heartbeat_ = std::thread([this] { heartbeat_loop(); });
+}
+
+JobRegistry::~JobRegistry() {
+  cancel_all();
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  heartbeat_.join();
+}
+
+json JobRegistry::job_json(const Job& j) const {
+  json out = {{"id", j.id}, {"kind", j.kind}, {"map", j.map}, {"state", j.state}, {"stage", j.stage},
+              {"progress", j.progress}};
+  if (!j.result.is_null()) out["result"] = j.result;
+  if (!j.error.is_null()) out["error"] = j.error;
+  return out;
+}
+
+void JobRegistry::save(const Job& j) const {
+  json file = job_json(j);
+  file["writer"] = writer_tag();
+  file["heartbeat"] = unix_now();
+  file["upload"] = j.upload.string();
+  try {
+    write_file_atomically(file_of(j.id).string(), file.dump());
+  } catch (const std::exception&) {
+    // The job goes on; only other replicas see it late.
+  }
+}
+
+void JobRegistry::heartbeat_loop() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, kHeartbeat);
+    if (stopping_) break;
+    for (const auto& [id, job] : jobs_) {
+      if (!finished(job->state)) save(*job);
+    }
+  }
+}
 
 std::string JobRegistry::start_import(const std::string& map_id, const fs::path& cloud, const ImportParams& params) {
   auto job = std::make_shared<Job>();
-  job->id = "job-" + std::to_string(next_.fetch_add(1));
+  job->id = new_job_id();
+  job->upload = cloud;
   job->kind = "import";
   job->map = map_id;
   {
@@ -46,9 +118,10 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
     // Forget the oldest finished jobs first.
     for (auto it = jobs_.begin(); jobs_.size() >= kKeptJobs && it != jobs_.end();) {
       const std::string& s = it->second->state;
-      it = (s == "done" || s == "failed" || s == "cancelled") ? jobs_.erase(it) : std::next(it);
+      it = finished(s) ? jobs_.erase(it) : std::next(it);
     }
     jobs_[job->id] = job;
+    save(*job);
   }
   try {
     pool_.submit_job([this, job, cloud, params] {
@@ -58,6 +131,7 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
           job->state = "running";
           job->stage = "starting";
         }
+        save(*job);
       }
       JobProgress progress(mutex_, job->stage, job->progress);
       json result, error;
@@ -92,6 +166,7 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
         job->progress = 1.0;
         job->stage = "done";
       }
+      save(*job);
     });
   } catch (...) {
     std::error_code ec;
@@ -99,21 +174,46 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
     store_.release(map_id);
     std::lock_guard lock(mutex_);
     jobs_.erase(job->id);
+    fs::remove(file_of(job->id), ec);
     throw;
   }
   return job->id;
 }
 
 std::optional<json> JobRegistry::view(const std::string& id) const {
-  std::lock_guard lock(mutex_);
-  const auto it = jobs_.find(id);
-  if (it == jobs_.end()) return std::nullopt;
-  const Job& j = *it->second;
-  json out = {{"id", j.id}, {"kind", j.kind}, {"map", j.map}, {"state", j.state}, {"stage", j.stage},
-              {"progress", j.progress}};
-  if (!j.result.is_null()) out["result"] = j.result;
-  if (!j.error.is_null()) out["error"] = j.error;
-  return out;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = jobs_.find(id);
+    if (it != jobs_.end()) return job_json(*it->second);
+  }
+  // Another replica's job, from its file.
+  if (!is_job_id(id)) return std::nullopt;
+  json file;
+  try {
+    file = json::parse(read_file(file_of(id).string(), 1 << 22));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!file.is_object() || !file.contains("state")) return std::nullopt;
+  const std::string state = file.value("state", "");
+  const std::string writer = file.value("writer", "");
+  const std::int64_t heartbeat = file.value("heartbeat", std::int64_t{0});
+  if (!finished(state) && (writer_gone(writer) || unix_now() - heartbeat > kLostAfter.count())) {
+    // Its replica is gone: the job failed, and what it had half written goes too.
+    std::error_code ec;
+    if (const std::string upload = file.value("upload", ""); !upload.empty() && fs::path(upload).parent_path() == store_.incoming_dir()) {
+      fs::remove(upload, ec);
+    }
+    file["state"] = "failed";
+    file["stage"] = "failed";
+    file["error"] = error_json("replica_lost", "replica lost: the server running this job stopped before it ended");
+    try {
+      write_file_atomically(file_of(id).string(), file.dump());
+    } catch (const std::exception&) {
+    }
+  }
+  for (const char* internal : {"writer", "heartbeat", "upload"}) file.erase(internal);
+  return file;
 }
 
 bool JobRegistry::cancel(const std::string& id) {

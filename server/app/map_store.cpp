@@ -1,6 +1,11 @@
 #include "server/app/map_store.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -57,23 +62,79 @@ MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_en
   fs::create_directories(data_dir_ / "maps", ec);
   if (!ec) fs::create_directories(incoming_dir(), ec);
   if (ec) throw EngineError(ErrorCode::IoError, "cannot create the data dir '" + data_dir_.string() + "': " + ec.message());
-  // Leftovers of a crash: half uploads, temporary files, and files of a map whose YAML was
-  // never renamed into place.
-  for (const auto& e : fs::directory_iterator(incoming_dir())) fs::remove_all(e.path(), ec);
-  std::set<std::string> committed;
-  for (const auto& e : fs::directory_iterator(data_dir_ / "maps")) {
-    if (e.path().extension() == ".yaml") committed.insert(e.path().stem().string());
-  }
-  for (const auto& e : fs::directory_iterator(data_dir_ / "maps")) {
-    const std::string name = e.path().filename().string();
-    const std::string stem = name.substr(0, name.find('.'));
-    if (name.find(".tmp-") != std::string::npos || !committed.count(stem)) fs::remove(e.path(), ec);
-  }
+  remove_leftovers();
   if (fs::is_directory(bundled_dir_)) scan(bundled_dir_, true);
+  dir_stamp_ = fs::last_write_time(data_dir_ / "maps", ec);
   scan(data_dir_ / "maps", false);
 }
 
-void MapStore::scan(const fs::path& dir, bool bundled) {
+// Leftovers of a crash: half uploads, temporary files, claims (.lock) and the files of a map
+// whose YAML was never renamed into place. Only a dead writer's (this host, its process
+// gone) or old ones: the rest may be another replica's work in progress.
+void MapStore::remove_leftovers() {
+  std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
+  auto leftover = [&](const fs::path& p, const std::string& writer) {
+    if (!writer.empty() && writer_gone(writer)) return true;
+    const auto t = fs::last_write_time(p, ec);
+    return !ec && now - t > kLeftoverAge;
+  };
+  for (const auto& e : fs::directory_iterator(incoming_dir(), ec)) {
+    if (leftover(e.path(), writer_in_name(e.path().filename().string()))) fs::remove_all(e.path(), ec);
+  }
+  const fs::path maps = data_dir_ / "maps";
+  std::set<std::string> committed;
+  std::map<std::string, std::string> claims;  // id -> the writer holding its .lock
+  for (const auto& e : fs::directory_iterator(maps, ec)) {
+    const fs::path& p = e.path();
+    if (p.extension() == ".yaml") committed.insert(p.stem().string());
+    if (p.extension() == ".lock") {
+      std::string writer;
+      try {
+        writer = read_file(p.string(), 256);
+      } catch (const std::exception&) {
+      }
+      claims[p.stem().string()] = writer;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(maps, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string stem = name.substr(0, name.find('.'));
+    if (name.find(".tmp-") != std::string::npos) {
+      if (leftover(e.path(), writer_in_name(name))) fs::remove(e.path(), ec);
+    } else if (e.path().extension() == ".lock" || !committed.count(stem)) {
+      const auto claim = claims.find(stem);
+      if (leftover(e.path(), claim == claims.end() ? "" : claim->second)) fs::remove(e.path(), ec);
+    }
+  }
+}
+
+void MapStore::refresh() const {
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_check_) return;
+  next_check_ = now + std::chrono::milliseconds(250);
+  std::error_code ec;
+  const fs::path dir = data_dir_ / "maps";
+  const auto stamp = fs::last_write_time(dir, ec);
+  if (ec || stamp == dir_stamp_) return;
+  dir_stamp_ = stamp;
+  std::set<std::string> on_disk;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() == ".yaml") on_disk.insert(e.path().stem().string());
+  }
+  for (auto it = maps_.begin(); it != maps_.end();) {
+    if (it->second.info.read_only || on_disk.count(it->first)) {
+      ++it;
+      continue;
+    }
+    // Deleted by another replica: plans holding its planning map finish on it.
+    cache_.remove_if([&](const CacheEntry& c) { return c.id == it->first; });
+    it = maps_.erase(it);
+  }
+  scan(dir, false, true);
+}
+
+void MapStore::scan(const fs::path& dir, bool bundled, bool quiet) const {
   std::vector<fs::path> yamls;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() == ".yaml" && valid_map_id(e.path().stem().string())) yamls.push_back(e.path());
@@ -82,7 +143,7 @@ void MapStore::scan(const fs::path& dir, bool bundled) {
   for (const fs::path& yaml : yamls) {
     const std::string id = yaml.stem().string();
     if (maps_.count(id)) {
-      std::cerr << "drift serve: map '" << id << "' in " << dir << " hides behind the bundled map of that name\n";
+      if (!quiet) std::cerr << "drift serve: map '" << id << "' in " << dir << " hides behind the bundled map of that name\n";
       continue;
     }
     try {
@@ -97,13 +158,14 @@ void MapStore::scan(const fs::path& dir, bool bundled) {
       }
       maps_.emplace(id, std::move(e));
     } catch (const std::exception& ex) {
-      std::cerr << "drift serve: skipping map " << yaml << ": " << ex.what() << "\n";
+      if (!quiet) std::cerr << "drift serve: skipping map " << yaml << ": " << ex.what() << "\n";
     }
   }
 }
 
 const MapStore::Entry& MapStore::entry(const std::string& id) const {
   if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map id must be 1-64 letters, digits, '_' or '-'");
+  refresh();
   const auto it = maps_.find(id);
   if (it == maps_.end()) throw ApiError(404, "not_found", "no map '" + id + "'");
   return it->second;
@@ -111,6 +173,7 @@ const MapStore::Entry& MapStore::entry(const std::string& id) const {
 
 std::vector<MapInfo> MapStore::list() const {
   std::lock_guard lock(mutex_);
+  refresh();
   std::vector<MapInfo> out;
   for (const auto& [id, e] : maps_) out.push_back(e.info);
   return out;
@@ -161,13 +224,52 @@ std::shared_ptr<const PlanningMap> MapStore::default_planning_map(const std::str
 void MapStore::reserve(const std::string& id) {
   std::lock_guard lock(mutex_);
   if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map name must be 1-64 letters, digits, '_' or '-'");
+  next_check_ = {};  // another replica may have just written it
+  refresh();
   if (maps_.count(id) || reserved_.count(id)) throw ApiError(409, "conflict", "a map named '" + id + "' already exists");
+  // The claim other replicas see: whoever creates <id>.lock first writes the map.
+  const fs::path claim = lock_path(id);
+  for (int attempt = 0;; ++attempt) {
+    const int fd = ::open(claim.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      const std::string me = writer_tag();
+      const bool written = ::write(fd, me.data(), me.size()) == static_cast<ssize_t>(me.size());
+      ::close(fd);
+      if (!written) {
+        ::unlink(claim.c_str());
+        throw ApiError(500, "io_error", "cannot write " + claim.string());
+      }
+      break;
+    }
+    if (errno != EEXIST) throw ApiError(500, "io_error", "cannot create " + claim.string() + ": " + std::strerror(errno));
+    // A claim whose writer died, or an old one, is a leftover: take it over once.
+    std::string holder;
+    std::error_code ec;
+    try {
+      holder = read_file(claim.string(), 256);
+    } catch (const std::exception&) {
+    }
+    const auto age = fs::file_time_type::clock::now() - fs::last_write_time(claim, ec);
+    if (attempt == 0 && (writer_gone(holder) || (!ec && age > kLeftoverAge))) {
+      fs::remove(claim, ec);
+      continue;
+    }
+    throw ApiError(409, "conflict", "a map named '" + id + "' is being written by another server");
+  }
+  std::error_code ec;
+  if (fs::exists(data_dir_ / "maps" / (id + ".yaml"), ec)) {  // committed by a replica meanwhile
+    fs::remove(claim, ec);
+    throw ApiError(409, "conflict", "a map named '" + id + "' already exists");
+  }
   reserved_.insert(id);
 }
 
 void MapStore::release(const std::string& id) {
   std::lock_guard lock(mutex_);
-  reserved_.erase(id);
+  if (reserved_.erase(id)) {
+    std::error_code ec;
+    fs::remove(lock_path(id), ec);
+  }
 }
 
 MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const std::string& source) {
@@ -179,6 +281,8 @@ MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const
   write_ros_map(grid, yaml.string(), ".png");  // the YAML last: the commit point
   std::lock_guard lock(mutex_);
   reserved_.erase(id);
+  std::error_code ec;
+  fs::remove(lock_path(id), ec);
   maps_[id] = e;
   return e.info;
 }

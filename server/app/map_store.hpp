@@ -4,6 +4,13 @@
 // YAML is renamed into place, after its metadata and image: a crash at any moment leaves
 // either the whole map or nothing visible, and the start-up scan removes the leftovers.
 // Loaded PlanningMaps are cached (a few, least recently used first out). Thread-safe.
+//
+// Several servers may share one data dir (replicas): each sees the others' maps within a
+// quarter of a second (the folder's change time is checked at most that often, on use),
+// a new id is claimed by creating <id>.lock exclusively (so of two writers of one id one
+// wins, the other gets 409), and the start-up clean-up leaves alone whatever is younger
+// than kLeftoverAge: it may be another replica's write in progress.
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <list>
@@ -58,26 +65,38 @@ class MapStore {
 
   // Where uploads are streamed before they become maps; emptied at start-up.
   std::filesystem::path incoming_dir() const { return data_dir_ / "incoming"; }
+  const std::filesystem::path& data_dir() const { return data_dir_; }
+
+  // A temporary file, a half upload or an uncommitted map file older than this is a
+  // leftover of a crash; a younger one may be another replica's write in progress.
+  static constexpr std::chrono::seconds kLeftoverAge{600};
 
  private:
   struct Entry {
     MapInfo info;
     std::filesystem::path yaml;
   };
-  void scan(const std::filesystem::path& dir, bool bundled);
-  const Entry& entry(const std::string& id) const;  // caller holds mutex_
+  void scan(const std::filesystem::path& dir, bool bundled, bool quiet = false) const;  // caller holds mutex_
+  void remove_leftovers();
+  // Picks up maps other replicas added or deleted; caller holds mutex_.
+  void refresh() const;
+  const Entry& entry(const std::string& id) const;  // caller holds mutex_; refreshes first
+  std::filesystem::path lock_path(const std::string& id) const { return data_dir_ / "maps" / (id + ".lock"); }
 
   std::filesystem::path bundled_dir_, data_dir_;
   std::size_t cache_entries_;
   mutable std::mutex mutex_;
-  std::map<std::string, Entry> maps_;
+  // Mutable: a refresh from the shared folder is a read of it.
+  mutable std::map<std::string, Entry> maps_;
+  mutable std::filesystem::file_time_type dir_stamp_{};
+  mutable std::chrono::steady_clock::time_point next_check_{};
   std::set<std::string> reserved_;
   // Planning maps by id, footprint and margin, most recently used first.
   struct CacheEntry {
     std::string id;
     std::shared_ptr<const PlanningMap> map;
   };
-  std::list<CacheEntry> cache_;
+  mutable std::list<CacheEntry> cache_;
 };
 
 }  // namespace drift::app

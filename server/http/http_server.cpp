@@ -40,7 +40,7 @@ struct HttpServer::Impl {
         store(config.maps_dir, config.data_dir),
         pool(config.workers, config.max_jobs),
         jobs(store, pool),
-        api(config, store, jobs, pool, metrics, [this] { return ws_sessions.load(); }),
+        api(config, store, jobs, pool, metrics, [this] { return ws_sessions.load(); }, [this] { return stopping.load(); }),
         ctx{config, store, pool, jobs, metrics, api, connections, ws_sessions, stopping, foxglove},
         ioc(static_cast<int>(config.io_threads)),
         acceptor(net::make_strand(ioc)),

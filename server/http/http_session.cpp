@@ -11,6 +11,7 @@
 #include <random>
 
 #include "server/app/api_error.hpp"
+#include "engine/core/file_io.hpp"
 #include "server/ws/foxglove_session.hpp"
 #include "server/ws/ws_session.hpp"
 
@@ -40,7 +41,8 @@ std::chrono::steady_clock::duration seconds(double s) {
 
 std::string upload_name() {
   thread_local std::mt19937_64 rng{std::random_device{}()};
-  return "upload-" + std::to_string(rng()) + ".part";
+  // Named by its writer: a replica's start-up clean-up leaves a live one's upload alone.
+  return writer_tag() + "-upload-" + std::to_string(rng()) + ".part";
 }
 
 class HttpSession : public Connection, public std::enable_shared_from_this<HttpSession> {

@@ -130,13 +130,17 @@ bool is_upload(const std::string& method, const HttpTarget& t) {
 }
 
 RestApi::RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobRegistry& jobs, app::WorkerPool& pool,
-                 app::ServerMetrics& metrics, std::function<std::size_t()> sessions)
+                 app::ServerMetrics& metrics, std::function<std::size_t()> sessions, std::function<bool()> draining)
     : config_(config), store_(store), jobs_(jobs), pool_(pool), metrics_(metrics), sessions_(std::move(sessions)),
+      draining_(std::move(draining)),
       runs_(std::filesystem::path(config.data_dir) / "runs") {}
 
 ApiResponse RestApi::health() const {
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  return json_response(200, json_text({{"status", "ok"},
+  // 503 while draining, so a load balancer stops sending here; the server listens only
+  // once its maps are loaded, so there is no "starting" to report.
+  const bool draining = draining_();
+  return json_response(draining ? 503 : 200, json_text({{"status", draining ? "draining" : "ok"},
                                       {"uptime_s", uptime},
                                       {"maps", store_.list().size()},
                                       {"jobs_waiting", pool_.jobs_waiting()},
@@ -266,6 +270,15 @@ ApiResponse RestApi::recorded_run(const std::string& file) const {
 }
 
 ApiResponse RestApi::upload_map(const ApiRequest& req) {
+  // The upload file is ours from here: it becomes the map or it goes, whatever is refused
+  // (a start-up clean-up no longer sweeps it: it may be a live replica's).
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!path.empty()) fs::remove(path, ec);
+    }
+  } cleanup{req.upload};
   const HttpTarget& t = req.target;
   const auto name = t.param("name");
   const auto format = t.param("format");
@@ -275,14 +288,6 @@ ApiResponse RestApi::upload_map(const ApiRequest& req) {
     throw ApiError(400, "invalid_argument", "format must be png or pgm (a ROS map image) or pcd or ply (a cloud)");
   }
   if (req.upload.empty() || req.upload_bytes == 0) throw ApiError(400, "invalid_argument", "the upload is empty");
-  // The upload file is ours from here: it becomes the map or it goes.
-  struct Cleanup {
-    fs::path path;
-    ~Cleanup() {
-      std::error_code ec;
-      if (!path.empty()) fs::remove(path, ec);
-    }
-  } cleanup{req.upload};
   store_.reserve(*name);
   try {
     if (*format == "pcd" || *format == "ply") {

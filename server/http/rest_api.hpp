@@ -60,7 +60,8 @@ ApiResponse error_response(int status, const std::string& code, const std::strin
 class RestApi {
  public:
   RestApi(const app::ServeConfig& config, app::MapStore& store, app::JobRegistry& jobs, app::WorkerPool& pool,
-          app::ServerMetrics& metrics, std::function<std::size_t()> sessions);
+          app::ServerMetrics& metrics, std::function<std::size_t()> sessions,
+          std::function<bool()> draining = [] { return false; });
 
   void handle(ApiRequest request, const Reply& reply);
 
@@ -81,6 +82,7 @@ class RestApi {
   app::WorkerPool& pool_;
   app::ServerMetrics& metrics_;
   std::function<std::size_t()> sessions_;
+  std::function<bool()> draining_;  // shutting down: health says so (503) to the load balancer
   app::RunStore runs_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };

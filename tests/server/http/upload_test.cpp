@@ -81,8 +81,8 @@ TEST(Upload, RosMapBecomesAMapThatPlansAndSurvivesARestart) {
   {
     TestServer s({}, data);
     EXPECT_EQ(http_get(s.port(), "/api/v1/maps/copy").status, 404);
-    EXPECT_TRUE(fs::is_empty(data / "maps"));
-    EXPECT_TRUE(fs::is_empty(data / "incoming"));
+    for (const auto& e : fs::directory_iterator(data / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
+    for (const auto& e : fs::directory_iterator(data / "incoming")) ADD_FAILURE() << "left in incoming/: " << e.path();
   }
   fs::remove_all(data);
 }
