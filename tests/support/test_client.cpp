@@ -151,4 +151,25 @@ std::size_t resident_bytes() {
   return 0;
 }
 
+KeptUp read_a_live_simulation(std::uint16_t port, int frames) {
+  WsClient reader(port);
+  reader.read();
+  reader.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 2}});
+  reader.read_until("simulation", [](const WsMessage& m) {
+    if (m.type() == "error") throw std::runtime_error("the simulation was refused: " + m.data);
+  });
+  KeptUp out;
+  int last = -1;
+  for (int seen = 0; seen < frames;) {
+    const WsMessage m = reader.read(std::chrono::seconds(5));
+    if (m.type() != "frame") continue;
+    const int step = m.json()["step"].get<int>();
+    out.gaps += last >= 0 && step != last + 1;
+    last = step;
+    ++seen;
+    out.peak_rss = std::max(out.peak_rss, resident_bytes());
+  }
+  return out;
+}
+
 }  // namespace drift::test

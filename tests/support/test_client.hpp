@@ -67,4 +67,13 @@ class WsClient {
 // Resident memory of this process [bytes], from /proc/self/status.
 std::size_t resident_bytes();
 
+// A client that keeps up: a new session runs demo at 20 frames a second (speed 2) and
+// reads `frames` frames. The steps it missed (0 when none was merged away) and the peak
+// resident memory meanwhile.
+struct KeptUp {
+  int gaps = 0;
+  std::size_t peak_rss = 0;
+};
+KeptUp read_a_live_simulation(std::uint16_t port, int frames = 100);
+
 }  // namespace drift::test

@@ -205,22 +205,9 @@ TEST(FoxgloveSession, AClientThatNeverReadsCostsBoundedMemoryAndSlowsNobody) {
   for (const auto& [topic, id] : channels) subscribe["subscriptions"].push_back({{"id", n++}, {"channelId", id}});
   stalled.send(subscribe);
   // Meanwhile another session at 20 frames a second reads everything.
-  WsClient reader(s.port());
-  reader.read();
-  reader.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 2}});
-  reader.read_until("simulation", [](const WsMessage& m) { ASSERT_NE(m.type(), "error") << m.data; });
-  int last = 0, gaps = 0, frames = 0;
-  std::size_t peak = 0;
-  while (frames < 100) {
-    const WsMessage m = reader.read(5s);
-    if (m.type() != "frame") continue;
-    const int step = m.json()["step"].get<int>();
-    gaps += step != last + 1 && last != 0;
-    last = step;
-    ++frames;
-    peak = std::max(peak, resident_bytes());
-  }
-  EXPECT_EQ(gaps, 0);
+  const KeptUp reader = read_a_live_simulation(s.port());
+  EXPECT_EQ(reader.gaps, 0);
+  const std::size_t peak = reader.peak_rss;
   // The stalled client lost messages instead of holding them.
   const std::string metrics = http_get(s.port(), "/metrics").body;
   const std::string sample = "\ndrift_foxglove_messages_dropped_total ";

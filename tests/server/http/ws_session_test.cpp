@@ -192,27 +192,16 @@ TEST(WsSession, AStalledReaderCostsBoundedMemoryAndOthersKeepTheirFrames) {
   WsClient stalled(s.port(), "/api/v1/ws", {}, 4096);
   stalled.send({{"type", "simulate"}, {"map", "mine_b"}, {"start", {4.05, 12.55, 0}}, {"goal", {195.95, 82.05}}, {"speed", 50},
                 {"candidates", true}});
-  // Meanwhile another session runs at 20 frames a second and reads everything.
-  WsClient reader(s.port());
-  reader.read();
-  reader.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 2}});
-  reader.read_until("simulation", [](const WsMessage& m) { ASSERT_NE(m.type(), "error") << m.data; });
-  int last = 0, gaps = 0, frames = 0;
-  std::size_t peak = 0;
-  while (frames < 100) {  // five seconds of simulated time at speed 2
-    const WsMessage m = reader.read(5s);
-    if (m.type() != "frame") continue;
-    const int step = m.json()["step"].get<int>();
-    gaps += step != last + 1 && last != 0;
-    last = step;
-    ++frames;
-    peak = std::max(peak, resident_bytes());
-  }
-  // The reader that keeps up gets every frame, in order, none merged away.
-  EXPECT_EQ(gaps, 0);
+  // Meanwhile another session runs at 20 frames a second (five simulated seconds) and reads
+  // everything: it gets every frame, in order, none merged away.
+  const KeptUp reader = read_a_live_simulation(s.port());
+  EXPECT_EQ(reader.gaps, 0);
+  const std::size_t peak = reader.peak_rss;
   // The stalled one made the server merge its frames instead of queueing them.
   const std::string metrics = http_get(s.port(), "/metrics").body;
-  EXPECT_NE(metrics.find("drift_ws_sessions 2"), std::string::npos);
+  const auto open = metrics.find("\ndrift_ws_sessions ");
+  ASSERT_NE(open, std::string::npos);
+  EXPECT_GE(std::stoi(metrics.substr(open + 19)), 1) << "the stalled session is still open";
   stalled.close();
   bool coalesced = false;
   for (int i = 0; i < 100 && !coalesced; ++i) {
