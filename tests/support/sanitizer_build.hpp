@@ -17,3 +17,22 @@
 #define DRIFT_UNDER_TSAN 1
 #endif
 #endif
+
+#include <cstddef>
+
+namespace drift::test {
+
+// A bound on resident-memory growth as it reads in this build: ThreadSanitizer's shadow
+// multiplies it (its lower figure, 5 x); AddressSanitizer's redzones about double the heap
+// and its quarantine keeps up to 256 MB of freed memory besides.
+constexpr std::size_t rss_allowance(std::size_t bound) {
+#if defined(DRIFT_UNDER_TSAN)
+  return 5 * bound;
+#elif defined(DRIFT_UNDER_ASAN)
+  return 2 * bound + (std::size_t{256} << 20);
+#else
+  return bound;
+#endif
+}
+
+}  // namespace drift::test

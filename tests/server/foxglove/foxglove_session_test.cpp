@@ -11,6 +11,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "tests/server/http/test_server.hpp"
+#include "tests/support/sanitizer_build.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -215,7 +216,7 @@ TEST(FoxgloveSession, AClientThatNeverReadsCostsBoundedMemoryAndSlowsNobody) {
   ASSERT_NE(at, std::string::npos);
   EXPECT_GT(std::stoull(metrics.substr(at + sample.size())), 0u) << metrics.substr(at, 60);
   // The mine_b planning map (about 60 MB) plus bounded queues, not a backlog.
-  EXPECT_LT(peak - std::min(peak, before), std::size_t{250} << 20) << "before " << before << " peak " << peak;
+  EXPECT_LT(peak - std::min(peak, before), rss_allowance(std::size_t{250} << 20)) << "before " << before << " peak " << peak;
 }
 
 TEST(FoxgloveSession, ASimulationRecordedOverRestIsServedAsMcap) {

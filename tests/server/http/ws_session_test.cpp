@@ -212,12 +212,7 @@ TEST(WsSession, AStalledReaderCostsBoundedMemoryAndOthersKeepTheirFrames) {
   }
   EXPECT_TRUE(coalesced);
   // Memory: the mine_b planning map (about 60 MB) plus bounded queues, not a backlog.
-#ifdef DRIFT_UNDER_TSAN
-  const std::size_t shadow = 5;  // TSan's shadow beside each byte (its lower figure)
-#else
-  const std::size_t shadow = 1;
-#endif
-  EXPECT_LT(peak - std::min(peak, before), shadow * (std::size_t{200} << 20)) << "before " << before << " peak " << peak;
+  EXPECT_LT(peak - std::min(peak, before), rss_allowance(std::size_t{200} << 20)) << "before " << before << " peak " << peak;
 }
 
 }  // namespace
