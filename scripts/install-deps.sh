@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the sanitizer build and libFuzzer
   chromium  # the browser tests drive it headless (playwright-core)
+  nginx     # the replicas test puts it in front of three servers
 )
 
 missing=()

@@ -17,6 +17,8 @@ npm ci --no-audit --no-fund
 npm run -s test:web
 echo "== Foxglove and MCAP tests (@foxglove/ws-protocol's client, @mcap/core's reader)"
 npm run -s test:foxglove
+echo "== replicas behind nginx (docs/deploy.md's configuration, 3 servers on one data dir)"
+npm run -s test:deploy
 
 echo "== soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
