@@ -1,9 +1,12 @@
 // Three `drift serve` replicas on one data folder behind real nginx, configured by the
 // block in docs/deploy.md: an upload through nginx plans on every replica; an import started
-// on one is followed on another; plans through nginx all succeed while a replica is killed
-// (SIGKILL) and restarted, and while one drains (SIGTERM); two replicas racing to write one
-// id give one 201 and one 409. Needs nginx (`apt-get install nginx`; installed here if
-// missing and running as root). Run: npm run test:deploy
+// on one is followed on another; two replicas racing to write one id give one 201 and one
+// 409; plans and simulations through nginx all succeed while the replica holding a sticky
+// WebSocket session is killed (SIGKILL: that session closes, a new one lands on another
+// replica, a session on a replica that lives goes on untouched) and restarted, and while
+// another drains (SIGTERM); afterwards every replica has every map whole. Needs nginx
+// (`apt-get install nginx`; installed here if missing and running as root).
+// Run: npm run test:deploy
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, execFileSync } from 'node:child_process';
@@ -128,42 +131,90 @@ test('two replicas racing to write one id: one 201, one 409, and the map is whol
   assert.equal(info.width, 800);
 });
 
-test('plans through nginx all succeed while a replica is killed and restarted, and while one drains', { timeout: 120000 }, async () => {
-  const ws = new WebSocket(front.replace('http', 'ws') + '/api/v1/ws');  // sticky: one replica keeps it
-  // Listening before the socket opens: the hello may come in the same turn as the open.
-  const hello = await new Promise((resolve, reject) => {
-    ws.once('message', (d) => resolve(JSON.parse(d.toString())));
-    ws.once('error', reject);
+// A Drift socket; the messages it got, and whether it has closed.
+function socket(url) {
+  const ws = new WebSocket(url);
+  const got = [];
+  const state = { ws, got, closed: false, frames: () => got.filter((m) => m.type === 'frame').length };
+  ws.on('message', (d, binary) => { if (!binary) got.push(JSON.parse(d.toString())); });
+  ws.on('close', () => { state.closed = true; });
+  ws.on('error', () => { state.closed = true; });
+  return state;
+}
+const simulation = { type: 'simulate', map: 'demo', start: [4, 11.5], goal: [76, 31.5], speed: 1 };
+async function sessionsOn(i) {
+  const m = /\ndrift_ws_sessions (\d+)/.exec(await (await fetch(direct(i) + '/metrics')).text());
+  return Number(m[1]);
+}
+
+test('plans and simulations through nginx all succeed while a replica is killed and restarted, and while one drains', { timeout: 120000 }, async () => {
+  // A WebSocket simulation through nginx (sticky: it lives on one replica, found by its
+  // sessions gauge), and one directly on another replica.
+  const sticky = socket(front.replace('http', 'ws') + '/api/v1/ws');
+  await until('hello through nginx', async () => sticky.got.some((m) => m.type === 'hello'));
+  sticky.ws.send(JSON.stringify(simulation));
+  let holder = -1;
+  await until('the sticky session\'s replica', async () => {
+    const counts = await Promise.all([0, 1, 2].map(sessionsOn));
+    holder = counts.findIndex((n) => n === 1);
+    return holder >= 0;
   });
-  assert.equal(hello.type, 'hello');
+  const other = (holder + 1) % 3, drained = (holder + 2) % 3;
+  const steady = socket(direct(other).replace('http', 'ws') + '/api/v1/ws');
+  await until('hello on the other replica', async () => steady.got.some((m) => m.type === 'hello'));
+  steady.ws.send(JSON.stringify(simulation));
+  await until('frames on both', async () => sticky.frames() > 0 && steady.frames() > 0);
+
   let done = false, ok = 0;
   const failures = [];
-  const load = async () => {
+  const load = async (route, body) => {
     while (!done) {
       try {
-        const r = await fetch(front + '/api/v1/plan', { method: 'POST', body: planBody('demo') });
-        if (r.status === 200) ++ok; else failures.push(r.status);
+        const r = await fetch(front + route, { method: 'POST', body });
+        if (r.status === 200) ++ok; else failures.push(`${route} ${r.status}`);
         await r.arrayBuffer();
-      } catch (e) { failures.push(String(e)); }
+      } catch (e) { failures.push(`${route} ${e}`); }
     }
   };
-  const loaders = [load(), load()];
+  const loaders = [load('/api/v1/plan', planBody('demo')), load('/api/v1/plan', planBody('via_nginx')),
+    load('/api/v1/simulate', JSON.stringify({ map: 'demo', start: [4, 11.5], goal: [76, 31.5] }))];
   const trace = (m) => process.env.DRIFT_TRACE && console.error(new Date().toISOString(), m, ok, failures.length);
   await sleep(1000);
-  trace('kill 2'); replicas[2].proc.kill('SIGKILL');
-  await exited(replicas[2].proc);
-  await sleep(1500);
-  trace('restart 2'); await startReplica(2); trace('restarted 2');
+  trace(`kill ${holder}`);
+  const before = steady.frames();
+  replicas[holder].proc.kill('SIGKILL');
+  await exited(replicas[holder].proc);
+  // Its session closes; the one on another replica goes on; a new socket lands elsewhere.
+  await until('the killed replica\'s session closes', async () => sticky.closed);
+  const again = socket(front.replace('http', 'ws') + '/api/v1/ws');
+  await until('a new session through nginx', async () => again.got.some((m) => m.type === 'hello'));
+  again.ws.close();
   await sleep(1000);
-  trace('term 1'); replicas[1].proc.kill('SIGTERM');  // drains: finishes what it has, then exits
-  await exited(replicas[1].proc);
-  assert.equal(replicas[1].proc.exitCode, 0, 'a drained replica exits cleanly');
+  trace(`restart ${holder}`);
+  await startReplica(holder);
+  await sleep(1000);
+  trace(`term ${drained}`);
+  replicas[drained].proc.kill('SIGTERM');  // drains: finishes what it has, then exits
+  await exited(replicas[drained].proc);
+  assert.equal(replicas[drained].proc.exitCode, 0, 'a drained replica exits cleanly');
   await sleep(500);
-  trace('restart 1'); await startReplica(1); trace('restarted 1');
+  await startReplica(drained);
   await sleep(500);
   done = true;
   await Promise.all(loaders);
-  ws.close();
-  assert.deepEqual(failures, [], `${ok} plans answered`);
-  assert.ok(ok > 50, `${ok} plans`);
+  trace('done');
+  assert.deepEqual(failures, [], `${ok} plans and simulations answered`);
+  assert.ok(ok > 50, `${ok} answered`);
+  assert.ok(!steady.closed, 'the session on a replica that lived is untouched');
+  assert.ok(steady.frames() > before + 20, `its frames went on: ${before} -> ${steady.frames()}`);
+  assert.ok(!steady.got.some((m) => m.type === 'error'), JSON.stringify(steady.got.filter((m) => m.type === 'error')));
+  steady.ws.close();
+  // No map lost or partial: every replica has each of them whole.
+  for (const id of ['via_nginx', 'imported', 'raced']) {
+    for (let i = 0; i < 3; ++i) {
+      await until(`replica ${i} has ${id}`, async () => (await fetch(direct(i) + '/api/v1/maps/' + id)).ok, 2000);
+      const image = await fetch(direct(i) + '/api/v1/maps/' + id + '/image');
+      assert.equal(image.status, 200, `${id} on replica ${i}`);
+    }
+  }
 });
