@@ -9,95 +9,21 @@
 // Run: npm run test:deploy
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
-import net from 'node:net';
-import { tmpdir } from 'node:os';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import WebSocket from 'ws';
-import { drift, repo } from '../web/server.mjs';
+import { startCluster, sleep, exited, until, repo } from './cluster.mjs';
 
-function nginxBinary() {
-  for (const p of ['/usr/sbin/nginx', '/usr/bin/nginx']) {
-    try { execFileSync(p, ['-v'], { stdio: 'ignore' }); return p; } catch { /* next */ }
-  }
-  if (process.getuid?.() === 0) {
-    execFileSync('apt-get', ['install', '-y', '-q', '--no-install-recommends', 'nginx'], { stdio: 'ignore', env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' } });
-    return '/usr/sbin/nginx';
-  }
-  throw new Error('nginx is missing: apt-get install nginx');
-}
-
-const freePort = () => new Promise((resolve) => {
-  const s = net.createServer().listen(0, '127.0.0.1', () => { const p = s.address().port; s.close(() => resolve(p)); });
-});
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-const dir = mkdtempSync(path.join(tmpdir(), 'drift-deploy-'));
-const dataDir = path.join(dir, 'data');
-const replicas = [];  // { port, proc }
-let nginx, front;
-
-function startReplica(i) {
-  const port = replicas[i].port;
-  const proc = spawn(drift, ['serve', '--port', String(port), '--data-dir', dataDir, '--maps-dir', path.join(repo, 'maps'),
-    '--web-dir', path.join(repo, 'web'), '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] });
-  replicas[i].proc = proc;
-  let log = '';
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error('replica did not start: ' + log)), 20000);
-    proc.stderr.on('data', (d) => { log += d; if (/listening on/.test(log)) { clearTimeout(timer); resolve(); } });
-    proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`replica exited (${code}): ${log}`)); });
-  }).catch((e) => { throw e; });
-}
-const exited = (proc) => new Promise((r) => (proc.exitCode !== null || proc.signalCode !== null ? r() : proc.once('exit', r)));
-
-// The nginx block of docs/deploy.md with this test's ports, in a minimal main configuration.
-function nginxConf(listen) {
-  const doc = readFileSync(path.join(repo, 'docs/deploy.md'), 'utf8');
-  let block = /```nginx\n([\s\S]*?)```/.exec(doc)[1];
-  [8081, 8082, 8083].forEach((p, i) => { block = block.replaceAll(`127.0.0.1:${p}`, `127.0.0.1:${replicas[i].port}`); });
-  block = block.replace('listen 8080;', `listen 127.0.0.1:${listen};`);
-  const t = path.join(dir, 'nginx');
-  mkdirSync(t, { recursive: true });
-  return `daemon off;\nworker_processes 1;\nerror_log ${t}/error.log warn;\npid ${t}/nginx.pid;\n` +
-    `${process.getuid?.() === 0 ? 'user root;\n' : ''}events { worker_connections 512; }\nhttp {\n  access_log off;\n` +
-    `  client_body_temp_path ${t}/body;\n  proxy_temp_path ${t}/proxy;\n  fastcgi_temp_path ${t}/fastcgi;\n` +
-    `  uwsgi_temp_path ${t}/uwsgi;\n  scgi_temp_path ${t}/scgi;\n${block}\n}\n`;
-}
-
+let cluster, replicas, front;
 before(async () => {
-  const bin = nginxBinary();
-  for (let i = 0; i < 3; ++i) replicas.push({ port: await freePort() });
-  await Promise.all(replicas.map((_, i) => startReplica(i)));
-  const port = await freePort();
-  const conf = path.join(dir, 'nginx.conf');
-  writeFileSync(conf, nginxConf(port));
-  nginx = spawn(bin, ['-p', path.join(dir, 'nginx'), '-c', conf], { stdio: ['ignore', 'ignore', 'pipe'] });
-  front = `http://127.0.0.1:${port}`;
-  for (let i = 0; ; ++i) {
-    try { if ((await fetch(front + '/api/v1/health')).ok) break; } catch { /* not yet */ }
-    if (i > 200) throw new Error('nginx did not come up');
-    await sleep(25);
-  }
+  cluster = await startCluster({ count: 3 });
+  ({ replicas, front } = cluster);
 });
-after(async () => {
-  nginx?.kill('SIGTERM');
-  for (const r of replicas) r.proc?.kill('SIGTERM');
-  await Promise.all([nginx, ...replicas.map((r) => r.proc)].filter(Boolean).map(exited));
-  rmSync(dir, { recursive: true, force: true });
-});
+after(async () => { await cluster?.stop(); });
+const startReplica = (i) => cluster.start(i);
 
 const direct = (i) => `http://127.0.0.1:${replicas[i].port}`;
 const planBody = (map) => JSON.stringify({ map, start: [4, 11.5], goal: [76, 31.5] });
-async function until(what, fn, ms = 5000) {
-  const end = Date.now() + ms;
-  for (;;) {
-    if (await fn()) return;
-    if (Date.now() > end) throw new Error('timed out: ' + what);
-    await sleep(20);
-  }
-}
 
 test('an upload through nginx is planned through each replica directly', { timeout: 60000 }, async () => {
   const png = readFileSync(path.join(repo, 'maps/demo.png'));
