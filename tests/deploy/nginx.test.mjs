@@ -59,7 +59,8 @@ test('two replicas racing to write one id: one 201, one 409, and the map is whol
 
 // A Drift socket; the messages it got, and whether it has closed.
 function socket(url) {
-  const ws = new WebSocket(url);
+  // With the Origin a browser sends: the upgrade must pass Drift's Origin rule behind nginx.
+  const ws = new WebSocket(url, { origin: new URL(url).origin.replace('ws', 'http') });
   const got = [];
   const state = { ws, got, closed: false, frames: () => got.filter((m) => m.type === 'frame').length };
   ws.on('message', (d, binary) => { if (!binary) got.push(JSON.parse(d.toString())); });
