@@ -31,6 +31,24 @@ std::string iso_of(const fs::file_time_type& ft) {
 
 fs::path meta_path(const fs::path& yaml) { return fs::path(yaml).replace_extension(".meta.json"); }
 
+// The one rule for what is left over, not work in progress: its writer is known to be gone
+// (this host, its process ended), or it is older than kLeftoverAge.
+bool is_leftover(const fs::path& p, const std::string& writer, std::chrono::seconds max_age) {
+  if (!writer.empty() && writer_gone(writer)) return true;
+  std::error_code ec;
+  const auto t = fs::last_write_time(p, ec);
+  return !ec && fs::file_time_type::clock::now() - t > max_age;
+}
+
+// Who holds a claim (<id>.lock): its writer tag, or empty when it cannot be read.
+std::string claim_holder(const fs::path& lock) {
+  try {
+    return read_file(lock.string(), 256);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 MapInfo describe(const std::string& id, const OccupancyGrid& g) {
   MapInfo m;
   m.id = id;
@@ -73,12 +91,7 @@ MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_en
 // gone) or old ones: the rest may be another replica's work in progress.
 void MapStore::remove_leftovers() {
   std::error_code ec;
-  const auto now = fs::file_time_type::clock::now();
-  auto leftover = [&](const fs::path& p, const std::string& writer) {
-    if (!writer.empty() && writer_gone(writer)) return true;
-    const auto t = fs::last_write_time(p, ec);
-    return !ec && now - t > kLeftoverAge;
-  };
+  auto leftover = [](const fs::path& p, const std::string& writer) { return is_leftover(p, writer, kLeftoverAge); };
   for (const auto& e : fs::directory_iterator(incoming_dir(), ec)) {
     if (leftover(e.path(), writer_in_name(e.path().filename().string()))) fs::remove_all(e.path(), ec);
   }
@@ -88,14 +101,7 @@ void MapStore::remove_leftovers() {
   for (const auto& e : fs::directory_iterator(maps, ec)) {
     const fs::path& p = e.path();
     if (p.extension() == ".yaml") committed.insert(p.stem().string());
-    if (p.extension() == ".lock") {
-      std::string writer;
-      try {
-        writer = read_file(p.string(), 256);
-      } catch (const std::exception&) {
-      }
-      claims[p.stem().string()] = writer;
-    }
+    if (p.extension() == ".lock") claims[p.stem().string()] = claim_holder(p);
   }
   for (const auto& e : fs::directory_iterator(maps, ec)) {
     const std::string name = e.path().filename().string();
@@ -243,14 +249,8 @@ void MapStore::reserve(const std::string& id) {
     }
     if (errno != EEXIST) throw ApiError(500, "io_error", "cannot create " + claim.string() + ": " + std::strerror(errno));
     // A claim whose writer died, or an old one, is a leftover: take it over once.
-    std::string holder;
-    std::error_code ec;
-    try {
-      holder = read_file(claim.string(), 256);
-    } catch (const std::exception&) {
-    }
-    const auto age = fs::file_time_type::clock::now() - fs::last_write_time(claim, ec);
-    if (attempt == 0 && (writer_gone(holder) || (!ec && age > kLeftoverAge))) {
+    if (attempt == 0 && is_leftover(claim, claim_holder(claim), kLeftoverAge)) {
+      std::error_code ec;
       fs::remove(claim, ec);
       continue;
     }

@@ -63,7 +63,7 @@ class MapStore {
   MapInfo commit(const std::string& id, const OccupancyGrid& grid, const std::string& source);
   void remove(const std::string& id);  // 403 for a bundled map
 
-  // Where uploads are streamed before they become maps; emptied at start-up.
+  // Where uploads are streamed before they become maps; leftovers go at start-up.
   std::filesystem::path incoming_dir() const { return data_dir_ / "incoming"; }
   const std::filesystem::path& data_dir() const { return data_dir_; }
 
