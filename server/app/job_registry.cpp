@@ -1,14 +1,13 @@
 #include "server/app/job_registry.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <random>
 
 #include "engine/cloud/cloud_import.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "server/app/api_error.hpp"
 #include "server/app/map_json.hpp"
+#include "server/app/random_id.hpp"
 #include "server/codec/engine_json.hpp"
 
 namespace drift::app {
@@ -40,17 +39,9 @@ json error_json(const std::string& code, const std::string& message) { return {{
 bool finished(const std::string& state) { return state == "done" || state == "failed" || state == "cancelled"; }
 
 // "job-" and 16 hex digits: unique across replicas, and never a path.
-bool is_job_id(const std::string& id) {
-  if (id.size() != 20 || id.rfind("job-", 0) != 0) return false;
-  return std::all_of(id.begin() + 4, id.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
-}
+bool is_job_id(const std::string& id) { return id.rfind("job-", 0) == 0 && is_hex_id(std::string_view(id).substr(4)); }
 
-std::string new_job_id() {
-  static thread_local std::mt19937_64 random{std::random_device{}()};
-  char id[21];
-  std::snprintf(id, sizeof id, "job-%016llx", static_cast<unsigned long long>(random()));
-  return id;
-}
+std::string new_job_id() { return "job-" + random_hex_id(); }
 
 std::int64_t unix_now() {
   return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();

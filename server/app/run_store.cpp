@@ -1,13 +1,12 @@
 #include "server/app/run_store.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <random>
 #include <vector>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "server/app/api_error.hpp"
+#include "server/app/random_id.hpp"
 
 namespace drift::app {
 
@@ -15,20 +14,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool is_run_id(const std::string& id) {
-  return id.size() == 16 && std::all_of(id.begin(), id.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
-}
+bool is_run_id(const std::string& id) { return is_hex_id(id); }
 
 }  // namespace
 
 RunStore::RunStore(fs::path dir, std::size_t keep) : dir_(std::move(dir)), keep_(std::max<std::size_t>(keep, 1)) {}
 
-std::string RunStore::new_id() {
-  static thread_local std::mt19937_64 random{std::random_device{}()};
-  char id[17];
-  std::snprintf(id, sizeof id, "%016llx", static_cast<unsigned long long>(random()));
-  return id;
-}
+std::string RunStore::new_id() { return random_hex_id(); }
 
 void RunStore::save(const std::string& id, const std::string& bytes, const std::string& extension) {
   if (!is_run_id(id)) throw EngineError(ErrorCode::InvalidArgument, "not a run id: " + id.substr(0, 64));

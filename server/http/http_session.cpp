@@ -8,10 +8,10 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
-#include <random>
 
 #include "server/app/api_error.hpp"
 #include "engine/core/file_io.hpp"
+#include "server/app/random_id.hpp"
 #include "server/ws/foxglove_session.hpp"
 #include "server/ws/ws_session.hpp"
 
@@ -40,9 +40,8 @@ std::chrono::steady_clock::duration seconds(double s) {
 }
 
 std::string upload_name() {
-  thread_local std::mt19937_64 rng{std::random_device{}()};
   // Named by its writer: a replica's start-up clean-up leaves a live one's upload alone.
-  return writer_tag() + "-upload-" + std::to_string(rng()) + ".part";
+  return writer_tag() + "-upload-" + app::random_hex_id() + ".part";
 }
 
 class HttpSession : public Connection, public std::enable_shared_from_this<HttpSession> {
