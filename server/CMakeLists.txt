@@ -28,6 +28,7 @@ add_library(drift_server STATIC
   app/server_metrics.cpp
   app/planner_cache.cpp
   app/run_store.cpp
+  app/random_id.cpp
   http/http_target.cpp
   http/rest_api.cpp
   http/static_files.cpp
@@ -45,6 +46,7 @@ add_library(drift_server STATIC
   foxglove/topic_messages.cpp
   foxglove/run_publisher.cpp
   foxglove/mcap_sink.cpp
+  foxglove/simulation_recording.cpp
   foxglove/foxglove_hub.cpp
   foxglove/client_queue.cpp
 )

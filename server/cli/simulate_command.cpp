@@ -4,7 +4,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
@@ -16,7 +15,7 @@
 #include "server/cli/run_command.hpp"
 #include "server/codec/robot_json.hpp"
 #include "server/codec/sim_json.hpp"
-#include "server/foxglove/mcap_sink.hpp"
+#include "server/foxglove/simulation_recording.hpp"
 
 namespace drift::cli {
 
@@ -85,27 +84,16 @@ int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::o
     const bool candidates = a.has("candidates");
     // --mcap: the topics and schemas of the live Foxglove stream (docs/foxglove.md).
     const auto mcap_path = a.get("mcap");
-    std::ostringstream mcap;
-    std::optional<foxglove::McapSink> sink;
-    std::optional<foxglove::RunPublisher> publisher;
-    if (mcap_path) {
-      sink.emplace(mcap, foxglove::session_prefix("cli"), foxglove::simulation_topics(candidates));
-      publisher.emplace(*sink);
-      publisher->map(map);
-      publisher->simulation_started(params.robot, sim.global_path(), sim.path_version());
-    }
+    std::optional<foxglove::SimulationRecording> recording;
+    if (mcap_path) recording.emplace("cli", map, params.robot, sim, candidates);
     Frame last;
     do {
       last = sim.step();
       if (frames_path) frames += codec::to_json(last, candidates).dump() + "\n";
-      if (publisher) publisher->frame(last, sim.static_obstacles(), sim.global_path());
+      if (recording) recording->frame(last);
     } while (!sim.done());
     if (frames_path) write_file_atomically(*frames_path, frames);
-    if (publisher) {
-      publisher->simulation_ended(sim.metrics());
-      sink->finish();
-      write_file_atomically(*mcap_path, mcap.str());
-    }
+    if (recording) write_file_atomically(*mcap_path, recording->finish());
     json j = codec::to_json(sim.metrics());
     j["path_length_m"] = 0.0;
     const auto& path = sim.global_path();

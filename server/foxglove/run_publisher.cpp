@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "server/codec/json_text.hpp"
+
 namespace drift::foxglove {
 
 using nlohmann::json;
@@ -9,7 +11,7 @@ using nlohmann::json;
 TimeNs RunPublisher::tick() { return now_ += 1'000'000; }
 
 void RunPublisher::send(Topic topic, TimeNs t, const json& message) {
-  sink_.publish(topic, t, message.dump(-1, ' ', false, json::error_handler_t::replace));
+  sink_.publish(topic, t, codec::json_text(message));
 }
 
 template <class Encode>
@@ -55,20 +57,20 @@ void RunPublisher::plan_result(const Route& route) {
                                               t));
 }
 
-void RunPublisher::simulation_started(const RobotParams& robot, std::span<const Point2> route, int path_version) {
-  path_version_ = path_version;
+void RunPublisher::simulation_started(const RobotParams& robot, const Simulation& sim) {
+  path_version_ = sim.path_version();
   send(Topic::RobotFootprint, now_, footprint_message(robot.footprint, now_));
-  send(Topic::RouteSmoothed, now_, poses_message(route, now_));
+  send(Topic::RouteSmoothed, now_, poses_message(sim.global_path(), now_));
 }
 
-void RunPublisher::frame(const Frame& f, std::span<const StaticObstacle> statics, std::span<const Point2> route) {
+void RunPublisher::frame(const Frame& f, const Simulation& sim) {
   const TimeNs t = now_ = time_ns(f.t);
   if (f.path_version != path_version_) {
     path_version_ = f.path_version;
-    send(Topic::RouteSmoothed, t, poses_message(route, t));
+    send(Topic::RouteSmoothed, t, poses_message(sim.global_path(), t));
   }
   send_if_wanted(Topic::Robot, t, [&] { return robot_transform(f.pose, t); });
-  send_if_wanted(Topic::Agents, t, [&] { return agents_message(f, statics, t); });
+  send_if_wanted(Topic::Agents, t, [&] { return agents_message(f, sim.static_obstacles(), t); });
   send_if_wanted(Topic::DwaCandidates, t, [&] { return trajectories_message(f.candidates, "dwa/candidates", t); });
   send_if_wanted(Topic::DwaChosen, t,
                  [&] { return trajectories_message(std::span<const Trajectory>(&f.chosen, 1), "dwa/chosen", t); });

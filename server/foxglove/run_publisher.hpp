@@ -9,6 +9,7 @@
 #include "engine/global/search_observer.hpp"
 #include "engine/nav/frame.hpp"
 #include "engine/nav/route_planner.hpp"
+#include "engine/nav/simulation.hpp"
 #include "engine/robot/robot_params.hpp"
 #include "engine/smooth/smoothing_observer.hpp"
 #include "server/foxglove/topic_messages.hpp"
@@ -41,8 +42,8 @@ class RunPublisher : public SearchObserver, public SmoothingObserver {
   void plan_result(const Route& route);
 
   // A simulation: the robot, then each frame; the route again whenever it is replanned.
-  void simulation_started(const RobotParams& robot, std::span<const Point2> route, int path_version);
-  void frame(const Frame& f, std::span<const StaticObstacle> statics, std::span<const Point2> route);
+  void simulation_started(const RobotParams& robot, const Simulation& sim);
+  void frame(const Frame& f, const Simulation& sim);  // the route and obstacles from sim as they are now
   void simulation_ended(const RunMetrics& metrics);  // the outcome, on the log
 
  private:

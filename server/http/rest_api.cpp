@@ -22,7 +22,7 @@
 #include "server/codec/request_json.hpp"
 #include "server/codec/robot_json.hpp"
 #include "server/codec/sim_json.hpp"
-#include "server/foxglove/mcap_sink.hpp"
+#include "server/foxglove/simulation_recording.hpp"
 #include "server/http/static_files.hpp"
 
 namespace drift::http {
@@ -403,29 +403,20 @@ void RestApi::simulate(const ApiRequest& req, const Reply& reply) {
       json frames = json::array();
       // A recording: the topics a live session streams, in an MCAP file served afterwards.
       const std::string run_id = sr.record_mcap ? app::RunStore::new_id() : "";
-      std::ostringstream mcap;
-      std::optional<foxglove::McapSink> sink;
-      std::optional<foxglove::RunPublisher> publisher;
-      if (sr.record_mcap) {
-        sink.emplace(mcap, foxglove::session_prefix(run_id), foxglove::simulation_topics(sr.candidates));
-        publisher.emplace(*sink);
-        publisher->map(*map);
-        publisher->simulation_started(sr.params.robot, sim.global_path(), sim.path_version());
-      }
+      std::optional<foxglove::SimulationRecording> recording;
+      if (sr.record_mcap) recording.emplace(run_id, *map, sr.params.robot, sim, sr.candidates);
       do {
         const Frame f = sim.step();
         if (sr.frames) frames.push_back(codec::to_json(f, sr.candidates));
-        if (publisher) publisher->frame(f, sim.static_obstacles(), sim.global_path());
+        if (recording) recording->frame(f);
       } while (!sim.done());
       json out = {{"metrics", codec::to_json(sim.metrics())},
                   {"path", json::array()},
                   {"path_version", sim.path_version()}};
       for (const Point2& q : sim.global_path()) out["path"].push_back({q.x, q.y});
       if (sr.frames) out["frames"] = std::move(frames);
-      if (publisher) {
-        publisher->simulation_ended(sim.metrics());
-        sink->finish();
-        runs_.save(run_id, mcap.str(), ".mcap");
+      if (recording) {
+        runs_.save(run_id, recording->finish(), ".mcap");
         out["run"] = run_id;
         out["mcap"] = "/api/v1/runs/" + run_id + ".mcap";
       }

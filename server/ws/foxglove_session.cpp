@@ -9,6 +9,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "server/codec/bounded_json.hpp"
+#include "server/codec/json_text.hpp"
 #include "server/foxglove/client_queue.hpp"
 #include "server/foxglove/foxglove_hub.hpp"
 #include "server/ws/websocket_options.hpp"
@@ -135,8 +136,7 @@ class FoxgloveSession : public http::Connection,
   }
 
   void status(StatusLevel level, const std::string& message) {
-    send_text(json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}
-                  .dump(-1, ' ', false, json::error_handler_t::replace));
+    send_text(codec::json_text({{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}));
   }
 
   void handle(const std::string& text) {

@@ -390,7 +390,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         run->path_version = run->sim->path_version();
         if (run->cancelled) return;  // the client cancelled while it was set up
         run->foxglove->map(*map);
-        run->foxglove->simulation_started(sr.params.robot, run->sim->global_path(), run->path_version);
+        run->foxglove->simulation_started(sr.params.robot, *run->sim);
         json m = {{"type", "simulation"},
                   {"map", sr.map},
                   {"dt", sr.params.robot.dt},
@@ -462,7 +462,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         json fj = codec::to_json(f, run->candidates);
         fj["type"] = "frame";
         if (self->queue_.push_frame(dump(fj))) self->kick();
-        if (run->foxglove) run->foxglove->frame(f, run->sim->static_obstacles(), run->sim->global_path());
+        if (run->foxglove) run->foxglove->frame(f, *run->sim);
         done = run->sim->done();
         if (done) {
           if (run->foxglove) run->foxglove->simulation_ended(run->sim->metrics());
