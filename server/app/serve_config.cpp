@@ -31,6 +31,7 @@ void ServeConfig::validate() const {
   if (workers < 1 || workers > 64) bad("workers must be 1-64");
   if (max_jobs < 1) bad("max jobs must be at least 1");
   if (max_upload_bytes < 1024) bad("--max-upload-mb must be at least 1");
+  if (!(drain_delay_s >= 0 && drain_delay_s <= 600)) bad("--drain-seconds must be 0-600");
   if (max_ws_message_bytes < 1024) bad("the WebSocket message limit must be at least 1 KiB");
   if (allowed_origins.size() > 16) bad("--allow-origin: at most 16 origins");
   for (const std::string& o : allowed_origins) {

@@ -28,6 +28,9 @@ struct ServeConfig {
   double header_timeout_s = 10.0;     // to read a request's headers (slow clients are cut off)
   double body_timeout_s = 60.0;       // between two chunks of a body
   double idle_timeout_s = 30.0;       // keep-alive connection with no request
+  // After SIGTERM: how long health answers 503 while the server still accepts and serves,
+  // so a load balancer that polls health moves away before the listener closes.
+  double drain_delay_s = 0.0;
   codec::EngineBudget budget;
   std::string token;                  // empty: no token; required beyond loopback
   // Pages of other origins whose WebSocket upgrades are accepted besides this server's own

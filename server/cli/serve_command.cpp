@@ -15,8 +15,10 @@ namespace {
 constexpr const char* kUsage =
     "usage: drift serve [--host 127.0.0.1] [--port 8080] [--data-dir drift-data] [--maps-dir maps]\n"
     "                   [--web-dir web] [--threads N] [--workers N] [--max-jobs N] [--max-upload-mb N]\n"
-    "                   [--token T] [--allow-origin URL,...] [--quiet]\n"
-    "  The token may also come from DRIFT_TOKEN. Binding beyond loopback needs one.\n";
+    "                   [--token T] [--allow-origin URL,...] [--drain-seconds S] [--quiet]\n"
+    "  The token may also come from DRIFT_TOKEN. Binding beyond loopback needs one.\n"
+    "  On SIGTERM, health answers 503 for --drain-seconds (default 0) while requests are still\n"
+    "  served; then the listener closes and requests in flight finish.\n";
 
 }  // namespace
 
@@ -24,7 +26,7 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
   return run_command("serve", kUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"host", "port", "data-dir", "maps-dir", "web-dir", "threads", "workers", "max-jobs",
-                     "max-upload-mb", "token", "allow-origin"},
+                     "max-upload-mb", "token", "allow-origin", "drain-seconds"},
                     {"help", "quiet"});
     if (a.has("help")) {
       out << kUsage;
@@ -62,6 +64,7 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
         from = comma + 1;
       }
     }
+    c.drain_delay_s = a.number("drain-seconds", c.drain_delay_s);
     c.log_requests = !a.has("quiet");
     http::HttpServer server(c);
     server.start();

@@ -143,6 +143,9 @@ void HttpServer::shutdown() {
       return;
     }
   }
+  // Draining: health answers 503 (stopping is set) while everything else is still served, so
+  // a load balancer polling health moves away before the listener closes.
+  if (s.config.drain_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(s.config.drain_delay_s));
   // No new connections; every live one finishes what it does and closes. The close runs on
   // the acceptor's strand, after any accept already completing there has registered its
   // connection: wait for it, or a connection accepted just then would miss the list below.

@@ -46,7 +46,7 @@ export async function startCluster({ count = 3, upstreams = count } = {}) {
 
   const start = (i) => {
     const proc = spawn(drift, ['serve', '--port', String(replicas[i].port), '--data-dir', dataDir,
-      '--maps-dir', path.join(repo, 'maps'), '--web-dir', path.join(repo, 'web'), '--quiet'],
+      '--maps-dir', path.join(repo, 'maps'), '--web-dir', path.join(repo, 'web'), '--drain-seconds', '1', '--quiet'],
     { stdio: ['ignore', 'ignore', 'pipe'] });
     replicas[i].proc = proc;
     let log = '';

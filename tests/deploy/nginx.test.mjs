@@ -4,7 +4,9 @@
 // 409; plans and simulations through nginx all succeed while the replica holding a sticky
 // WebSocket session is killed (SIGKILL: that session closes, a new one lands on another
 // replica, a session on a replica that lives goes on untouched) and restarted, and while
-// another drains (SIGTERM); afterwards every replica has every map whole. Needs nginx
+// another drains (SIGTERM); afterwards every replica has every map whole; the page, when its
+// replica is killed, reconnects through nginx to another, says so, and keeps its map and
+// route. Needs nginx
 // (`apt-get install nginx`; installed here if missing and running as root).
 // Run: npm run test:deploy
 import { test, before, after } from 'node:test';
@@ -12,6 +14,8 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import WebSocket from 'ws';
+import { chromium } from 'playwright-core';
+import { chromiumPath } from '../web/server.mjs';
 import { startCluster, sleep, exited, until, repo } from './cluster.mjs';
 
 let cluster, replicas, front;
@@ -24,6 +28,7 @@ const startReplica = (i) => cluster.start(i);
 
 const direct = (i) => `http://127.0.0.1:${replicas[i].port}`;
 const planBody = (map) => JSON.stringify({ map, start: [4, 11.5], goal: [76, 31.5] });
+const simulateBody = JSON.stringify({ map: 'demo', start: [4, 11.5], goal: [76, 31.5] });
 
 test('an upload through nginx is planned through each replica directly', { timeout: 60000 }, async () => {
   const png = readFileSync(path.join(repo, 'maps/demo.png'));
@@ -104,7 +109,7 @@ test('plans and simulations through nginx all succeed while a replica is killed 
     }
   };
   const loaders = [load('/api/v1/plan', planBody('demo')), load('/api/v1/plan', planBody('via_nginx')),
-    load('/api/v1/simulate', JSON.stringify({ map: 'demo', start: [4, 11.5], goal: [76, 31.5] }))];
+    load('/api/v1/simulate', simulateBody)];
   const trace = (m) => process.env.DRIFT_TRACE && console.error(new Date().toISOString(), m, ok, failures.length);
   await sleep(1000);
   trace(`kill ${holder}`);
@@ -121,9 +126,22 @@ test('plans and simulations through nginx all succeed while a replica is killed 
   await startReplica(holder);
   await sleep(1000);
   trace(`term ${drained}`);
-  replicas[drained].proc.kill('SIGTERM');  // drains: finishes what it has, then exits
+  // A drain: health turns 503 at once, a request in flight is answered, the replica exits.
+  const inFlight = fetch(direct(drained) + '/api/v1/simulate', { method: 'POST', body: simulateBody });
+  await sleep(30);
+  replicas[drained].proc.kill('SIGTERM');
+  let health;
+  await until('health says draining', async () => {
+    health = await fetch(direct(drained) + '/api/v1/health');
+    return health.status === 503;
+  }, 900);
+  assert.equal((await health.json()).status, 'draining');
+  const answered = await inFlight;
+  assert.equal(answered.status, 200, 'the request in flight when SIGTERM came is answered');
+  assert.equal((await answered.json()).metrics.status, 'reached', 'with its simulation');
   await exited(replicas[drained].proc);
   assert.equal(replicas[drained].proc.exitCode, 0, 'a drained replica exits cleanly');
+  trace(`drained ${drained}`);
   await sleep(500);
   await startReplica(drained);
   await sleep(500);
@@ -143,5 +161,51 @@ test('plans and simulations through nginx all succeed while a replica is killed 
       const image = await fetch(direct(i) + '/api/v1/maps/' + id + '/image');
       assert.equal(image.status, 200, `${id} on replica ${i}`);
     }
+  }
+});
+
+test('the page survives its replica dying: it reconnects through nginx to another, says so, and keeps its map and route', { timeout: 120000 }, async () => {
+  const browser = await chromium.launch({ executablePath: chromiumPath(), args: ['--no-sandbox'] });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    await page.goto(front + '/');
+    await page.waitForFunction(() => window.drift?.app.map && window.drift.ui.state === 'editing' && window.drift.socket.up);
+    // Opening a map clears the route: choose demo only if the page did not open it itself.
+    if (await page.evaluate(() => window.drift.app.map.id) !== 'demo') {
+      await page.selectOption('#map-select', 'demo');
+      await page.waitForFunction(() => window.drift.app.map?.id === 'demo' && window.drift.ui.state === 'editing');
+    }
+    // Start, then goal: each click waits for the page to take the one before.
+    for (const [key, [x, y]] of [['start', [4, 11.5]], ['goal', [76, 31.5]]]) {
+      const [cx, cy] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), [x, y]);
+      await page.mouse.click(cx, cy);
+      await page.waitForFunction((key) => window.drift.app[key], key);
+    }
+    await page.waitForFunction(() => !document.querySelector('#btn-plan').disabled);
+    await page.click('#btn-plan');
+    await page.waitForFunction(() => window.drift.app.plan, null, { timeout: 60000 });
+    await page.click('#btn-anim-skip');  // the search's animation is not what this is about
+    await page.waitForFunction(() => window.drift.ui.state === 'planned', null, { timeout: 30000 });
+    const route = await page.evaluate(() => window.drift.app.plan.path.length);
+
+    // The replica holding the page's socket dies.
+    let holder = -1;
+    await until('the page\'s replica', async () => {
+      holder = (await Promise.all([0, 1, 2].map(sessionsOn))).findIndex((n) => n === 1);
+      return holder >= 0;
+    });
+    replicas[holder].proc.kill('SIGKILL');
+    await exited(replicas[holder].proc);
+    await page.waitForFunction(() => /lost|unreachable/.test(document.querySelector('#conn-status').textContent));
+    await page.waitForFunction(() => document.querySelector('#conn-status').textContent === 'connected', null, { timeout: 30000 });
+    assert.match(await page.textContent('#message'), /Reconnected/);
+    // On another replica now, with the map and the route it had.
+    const after = await Promise.all([0, 1, 2].filter((i) => i !== holder).map(sessionsOn));
+    assert.equal(after.reduce((a, b) => a + b, 0), 1, 'the new socket is on a live replica');
+    assert.deepEqual(await page.evaluate(() => [window.drift.app.map.id, window.drift.app.plan?.path.length, window.drift.ui.state]),
+      ['demo', route, 'planned']);
+    await startReplica(holder);
+  } finally {
+    await browser.close();
   }
 });

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "engine/core/engine_error.hpp"
 #include "server/cli/commands.hpp"
@@ -370,6 +371,28 @@ TEST(RestApi, RefusesAnOpenBindWithoutAToken) {
   } catch (const EngineError& e) {
     EXPECT_NE(std::string(e.what()).find("token"), std::string::npos);
   }
+}
+
+TEST(RestApi, DrainingAnswersHealth503AndStillServesUntilTheListenerCloses) {
+  TestServer s([](app::ServeConfig& c) { c.drain_delay_s = 2; });
+  std::thread stopping([&] { s.stop(); });
+  HttpReply health;
+  for (int i = 0; i < 200; ++i) {  // the drain starts at once; poll until health says so
+    health = http_get(s.port(), "/api/v1/health");
+    if (health.status == 503) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(health.status, 503);
+  EXPECT_EQ(json::parse(health.body)["status"], "draining");
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", kDemoPlan).status, 200);  // still served
+  stopping.join();
+  EXPECT_THROW(http_get(s.port(), "/api/v1/health"), std::exception);  // then the listener closes
+
+  app::ServeConfig bad;
+  bad.drain_delay_s = -1;
+  EXPECT_THROW(bad.validate(), EngineError);
+  bad.drain_delay_s = std::nan("");
+  EXPECT_THROW(bad.validate(), EngineError);
 }
 
 TEST(RestApi, StaticFiles) {
