@@ -89,11 +89,17 @@ void JobRegistry::save(const Job& j) const {
 
 void JobRegistry::heartbeat_loop() {
   std::unique_lock lock(mutex_);
+  auto saved = std::chrono::steady_clock::now();
   while (!stopping_) {
-    wake_.wait_for(lock, kHeartbeat);
+    wake_.wait_for(lock, kCancelPoll);
     if (stopping_) break;
+    const bool beat = std::chrono::steady_clock::now() - saved >= kHeartbeat;
+    if (beat) saved = std::chrono::steady_clock::now();
     for (const auto& [id, job] : jobs_) {
-      if (!finished(job->state)) save(*job);
+      if (finished(job->state)) continue;
+      std::error_code ec;
+      if (fs::exists(cancel_request_of(id), ec)) job->cancel.cancel();  // asked through another replica
+      if (beat) save(*job);
     }
   }
 }
@@ -158,6 +164,7 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
         job->stage = "done";
       }
       save(*job);
+      fs::remove(cancel_request_of(job->id), ec);
     });
   } catch (...) {
     std::error_code ec;
@@ -195,6 +202,7 @@ std::optional<json> JobRegistry::view(const std::string& id) const {
     if (const std::string upload = file.value("upload", ""); !upload.empty() && fs::path(upload).parent_path() == store_.incoming_dir()) {
       fs::remove(upload, ec);
     }
+    fs::remove(cancel_request_of(id), ec);
     file["state"] = "failed";
     file["stage"] = "failed";
     file["error"] = error_json("replica_lost", "replica lost: the server running this job stopped before it ended");
@@ -208,10 +216,23 @@ std::optional<json> JobRegistry::view(const std::string& id) const {
 }
 
 bool JobRegistry::cancel(const std::string& id) {
-  std::lock_guard lock(mutex_);
-  const auto it = jobs_.find(id);
-  if (it == jobs_.end()) return false;
-  it->second->cancel.cancel();
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = jobs_.find(id);
+    if (it != jobs_.end()) {
+      it->second->cancel.cancel();
+      return true;
+    }
+  }
+  const std::optional<json> other = view(id);  // another replica's, or a lost one (now failed)
+  if (!other) return false;
+  if (!finished(other->value("state", ""))) {
+    try {
+      write_file_atomically(cancel_request_of(id).string(), "");
+    } catch (const std::exception& e) {
+      throw ApiError(500, "io_error", std::string("cannot ask the job's replica to cancel it: ") + e.what());
+    }
+  }
   return true;
 }
 

@@ -34,6 +34,8 @@ class JobRegistry {
 
   // A running job's file is rewritten at least this often; one silent for kLostAfter is lost.
   static constexpr std::chrono::seconds kHeartbeat{2}, kLostAfter{15};
+  // How often a running job looks for a cancel request from another replica.
+  static constexpr std::chrono::milliseconds kCancelPoll{200};
 
   // Imports the cloud file (moved into the job; deleted when it ends) as map `map_id`,
   // which the caller has reserved in the store. Returns the job id. Throws ApiError(503)
@@ -42,8 +44,9 @@ class JobRegistry {
   // {"id", "kind", "map", "state", "stage", "progress", "result" | "error"}; nullopt if unknown
   // here and in the jobs folder.
   std::optional<nlohmann::json> view(const std::string& id) const;
-  // False for an id unknown here (another replica's job is cancelled by that replica); a
-  // finished job stays as it was.
+  // False for an id unknown here and in the jobs folder; a finished job stays as it was.
+  // Another replica's running job gets a request file, <id>.cancel, which its replica acts
+  // on at its next heartbeat.
   bool cancel(const std::string& id);
   void cancel_all();
   std::size_t running() const;
@@ -59,6 +62,7 @@ class JobRegistry {
   nlohmann::json job_json(const Job& j) const;    // caller holds mutex_
   void save(const Job& j) const;                  // caller holds mutex_; best effort
   std::filesystem::path file_of(const std::string& id) const { return dir_ / (id + ".json"); }
+  std::filesystem::path cancel_request_of(const std::string& id) const { return dir_ / (id + ".cancel"); }
   void heartbeat_loop();
 
   MapStore& store_;

@@ -148,6 +148,30 @@ TEST(SharedStore, AnImportStartedOnOneServerIsFollowedOnAnother) {
   fs::remove_all(data);
 }
 
+TEST(SharedStore, AnImportIsCancelledThroughAnotherServer) {
+  const fs::path data = fresh_dir("shared_cancel");
+  TestServer a({}, data), b({}, data);
+  const std::string cloud = read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26);
+  const HttpReply up = http_request(a.port(), "POST", "/api/v1/maps?name=unwanted&format=pcd", cloud, kBinary);
+  ASSERT_EQ(up.status, 202) << up.body;
+  const std::string id = up.json()["job"]["id"];
+  const HttpReply del = http_request(b.port(), "DELETE", "/api/v1/jobs/" + id);
+  EXPECT_EQ(del.status, 200) << del.body;
+  nlohmann::json job;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  do {
+    job = http_get(b.port(), "/api/v1/jobs/" + id).json();
+    std::this_thread::sleep_for(50ms);
+  } while (job["state"] != "cancelled" && job["state"] != "done" && std::chrono::steady_clock::now() < deadline);
+  EXPECT_EQ(job["state"], "cancelled");
+  EXPECT_EQ(http_get(a.port(), "/api/v1/maps/unwanted").status, 404);
+  EXPECT_FALSE(fs::exists(data / "jobs" / (id + ".cancel")));  // the request goes with the job
+  EXPECT_EQ(http_request(b.port(), "DELETE", "/api/v1/jobs/" + id).status, 200);  // ended: stays as it was
+  EXPECT_EQ(http_get(b.port(), "/api/v1/jobs/" + id).json()["state"], "cancelled");
+  EXPECT_EQ(http_request(b.port(), "DELETE", "/api/v1/jobs/job-0123456789abcdef").status, 404);
+  fs::remove_all(data);
+}
+
 TEST(SharedStore, AJobWhoseReplicaIsGoneIsMarkedFailedAndItsUploadRemoved) {
   const fs::path data = fresh_dir("shared_lost");
   fs::create_directories(data / "jobs");
