@@ -209,12 +209,20 @@ TEST(FoxgloveSession, AClientThatNeverReadsCostsBoundedMemoryAndSlowsNobody) {
   const KeptUp reader = read_a_live_simulation(s.port());
   EXPECT_EQ(reader.gaps, 0);
   const std::size_t peak = reader.peak_rss;
-  // The stalled client lost messages instead of holding them.
-  const std::string metrics = http_get(s.port(), "/metrics").body;
+  // The stalled client loses messages instead of holding them (on a slow machine, or under
+  // the sanitizers, its queue may fill only after the reader is done: wait for it).
   const std::string sample = "\ndrift_foxglove_messages_dropped_total ";
-  const auto at = metrics.find(sample);
-  ASSERT_NE(at, std::string::npos);
-  EXPECT_GT(std::stoull(metrics.substr(at + sample.size())), 0u) << metrics.substr(at, 60);
+  std::string metrics;
+  std::size_t at = std::string::npos;
+  std::uint64_t dropped = 0;
+  for (const auto deadline = std::chrono::steady_clock::now() + 60s; dropped == 0 && std::chrono::steady_clock::now() < deadline;) {
+    metrics = http_get(s.port(), "/metrics").body;
+    at = metrics.find(sample);
+    ASSERT_NE(at, std::string::npos);
+    dropped = std::stoull(metrics.substr(at + sample.size()));
+    if (dropped == 0) std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_GT(dropped, 0u) << metrics.substr(at, 60);
   // The mine_b planning map (about 60 MB) plus bounded queues, not a backlog.
   EXPECT_LT(peak - std::min(peak, before), rss_allowance(std::size_t{250} << 20)) << "before " << before << " peak " << peak;
 }
