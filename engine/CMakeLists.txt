@@ -13,6 +13,8 @@ add_library(drift_engine STATIC
   grid/map_file.cpp
   grid/roadway_layout.cpp
   grid/roadway_generator.cpp
+  grid/free_space_skeleton.cpp
+  grid/roadway_graph.cpp
   global/heuristic.cpp
   global/search_params.cpp
   global/astar.cpp

@@ -21,6 +21,7 @@ add_executable(drift_engine_tests
   engine/grid/ros_map_io_test.cpp
   engine/grid/movingai_io_test.cpp
   engine/grid/roadway_generator_test.cpp
+  engine/grid/roadway_graph_test.cpp
   engine/robot/footprint_test.cpp
   engine/robot/footprint_checker_test.cpp
   engine/robot/heading_masks_test.cpp
@@ -48,7 +49,9 @@ add_executable(drift_engine_tests
   engine/cloud/cloud_terrain_test.cpp
   engine/cloud/real_scan_test.cpp
 )
-target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json opencv_ximgproc)
+# OpenCV's thinning is the peer the skeleton is held to.
+target_include_directories(drift_engine_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 include(GoogleTest)
 gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)

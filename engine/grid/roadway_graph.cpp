@@ -1,0 +1,460 @@
+#include "engine/grid/roadway_graph.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <utility>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/polyline.hpp"
+#include "engine/grid/free_space_skeleton.hpp"
+
+namespace drift {
+
+void RoadwayGraphParams::validate() const {
+  auto bad = [](const std::string& m) { throw EngineError(ErrorCode::InvalidArgument, m); };
+  if (!(spur_share >= 0 && spur_share <= 4)) bad("roadway graph: spur_share must be 0-4");
+  if (!(min_piece_m >= 0 && min_piece_m <= 1000)) bad("roadway graph: min_piece_m must be 0-1000");
+  if (!(profile_step_m >= 0.05 && profile_step_m <= 1000)) bad("roadway graph: profile_step_m must be 0.05-1000");
+}
+
+const char* to_string(RoadwayNodeKind k) { return k == RoadwayNodeKind::Junction ? "junction" : "dead_end"; }
+
+std::size_t RoadwayGraph::count(RoadwayNodeKind k) const {
+  return static_cast<std::size_t>(std::count_if(nodes.begin(), nodes.end(), [k](const RoadwayNode& n) { return n.kind == k; }));
+}
+
+namespace {
+
+using Index = std::ptrdiff_t;
+
+// The skeleton as pixels with their 8 neighbours in circular order (north first).
+class Skeleton {
+ public:
+  Skeleton(const OccupancyGrid& grid, const DistanceField& clearance)
+      : w_(grid.width()), h_(grid.height()), res_(grid.resolution()), on_(free_space_skeleton(grid)),
+        clearance_(clearance.values()) {}
+
+  bool on(Index i) const { return on_[static_cast<std::size_t>(i)] != 0; }
+  void clear(Index i) { on_[static_cast<std::size_t>(i)] = 0; }
+  std::size_t size() const { return on_.size(); }
+  Cell cell(Index i) const { return {static_cast<int>(i % w_), static_cast<int>(i / w_)}; }
+  Index index(Cell c) const { return static_cast<Index>(c.y) * w_ + c.x; }
+  double clearance(Index i) const { return clearance_[static_cast<std::size_t>(i)]; }
+  double resolution() const { return res_; }
+
+  // The skeleton's neighbours of i, in circular order; -1 where there is none.
+  std::array<Index, 8> around(Index i) const {
+    static constexpr std::array<int, 8> dx{0, 1, 1, 1, 0, -1, -1, -1}, dy{-1, -1, 0, 1, 1, 1, 0, -1};
+    const Cell c = cell(i);
+    std::array<Index, 8> out;
+    for (int k = 0; k < 8; ++k) {
+      const int x = c.x + dx[k], y = c.y + dy[k];
+      const bool inside = x >= 0 && y >= 0 && x < w_ && y < h_;
+      out[k] = inside && on(static_cast<Index>(y) * w_ + x) ? static_cast<Index>(y) * w_ + x : -1;
+    }
+    return out;
+  }
+  static bool orthogonal(int k) { return k % 2 == 0; }
+  // Runs of skeleton neighbours around i: 1 at an end, 2 along a line, 3 or more at a junction.
+  int crossings(Index i) const {
+    const auto n = around(i);
+    int runs = 0;
+    for (int k = 0; k < 8; ++k) runs += n[k] < 0 && n[(k + 1) % 8] >= 0;
+    return runs;
+  }
+  bool branches(Index i) const { return crossings(i) >= 3; }  // three branches meet here
+  // Whether i can go without splitting its neighbours (they form one 8-connected piece) and
+  // is no end.
+  bool redundant(Index i) const {
+    const auto n = around(i);
+    std::array<int, 8> piece;
+    int count = 0;
+    for (int k = 0; k < 8; ++k) {
+      piece[k] = k;
+      count += n[k] >= 0;
+    }
+    if (count < 2) return false;
+    auto root = [&](int k) {
+      while (piece[k] != k) k = piece[k];
+      return k;
+    };
+    for (int k = 0; k < 8; ++k) {
+      if (n[k] < 0) continue;
+      // Ring neighbours touch; so do two orthogonal ones with a diagonal between them.
+      for (const int j : {(k + 1) % 8, orthogonal(k) ? (k + 2) % 8 : -1}) {
+        if (j >= 0 && n[j] >= 0) piece[root(j)] = root(k);
+      }
+    }
+    int pieces = 0;
+    for (int k = 0; k < 8; ++k) pieces += n[k] >= 0 && root(k) == k;
+    return pieces == 1;
+  }
+  double step_m(Index a, Index b) const {
+    const Cell p = cell(a), q = cell(b);
+    return (p.x != q.x && p.y != q.y ? std::sqrt(2.0) : 1.0) * res_;
+  }
+
+ private:
+  int w_, h_;
+  double res_;
+  std::vector<std::uint8_t> on_;
+  const std::vector<float>& clearance_;
+};
+
+// The next pixel of a walk from `cur`: orthogonal neighbours before diagonal ones, none that
+// `taken` refuses; -1 when there is none.
+template <class Taken>
+Index next_pixel(const Skeleton& s, Index cur, Taken taken) {
+  const auto n = s.around(cur);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int k = 0; k < 8; ++k) {
+      if (n[k] >= 0 && Skeleton::orthogonal(k) == (pass == 0) && !taken(n[k])) return n[k];
+    }
+  }
+  return -1;
+}
+
+// Zhang-Suen leaves staircase corners and small blobs two pixels thick, where walks go
+// astray and junctions hide: remove, one at a time, every pixel that is no end and whose
+// neighbours stay one piece without it, until none is left. The topology is kept.
+void make_minimal(Skeleton& s) {
+  for (bool removed = true; removed;) {
+    removed = false;
+    for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
+      if (s.on(i) && s.redundant(i)) {
+        s.clear(i);
+        removed = true;
+      }
+    }
+  }
+}
+
+// Removes spurs (branches from the centre line into a bump of the wall) and specks, until
+// none is left: a removed spur can leave its junction a plain line with another spur.
+void prune(Skeleton& s, const RoadwayGraphParams& p) {
+  std::vector<int> stamp(s.size(), -1);
+  int walk = 0;
+  for (int round = 0; round < 16; ++round) {
+    bool changed = false;
+    for (Index e = 0; e < static_cast<Index>(s.size()); ++e) {
+      if (!s.on(e)) continue;
+      const int runs = s.crossings(e);
+      if (runs == 0) {  // a lone pixel
+        s.clear(e);
+        changed = true;
+        continue;
+      }
+      if (runs != 1) continue;
+      ++walk;
+      std::vector<Index> path{e};
+      stamp[static_cast<std::size_t>(e)] = walk;
+      double length = 0;
+      Index junction = -1;
+      for (Index cur = e;;) {
+        const Index next = next_pixel(s, cur, [&](Index n) { return stamp[static_cast<std::size_t>(n)] == walk; });
+        if (next < 0) break;  // the other end of a piece with no junction
+        length += s.step_m(cur, next);
+        if (s.branches(next)) {
+          junction = next;
+          break;
+        }
+        stamp[static_cast<std::size_t>(next)] = walk;
+        path.push_back(next);
+        cur = next;
+      }
+      const bool spur = junction >= 0 && length <= s.clearance(junction) - s.clearance(e) + p.spur_share * s.clearance(junction);
+      const bool speck = junction < 0 && length < p.min_piece_m;
+      if (spur || speck) {
+        for (const Index i : path) s.clear(i);
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+}
+
+struct RawEdge {
+  int from, to;
+  std::vector<Index> pixels;  // between the two nodes' pixels
+  double length_m;
+};
+
+struct Nodes {
+  std::vector<int> of;        // node id of each pixel, -1 for none
+  std::vector<Index> pixel;   // each node's pixel
+  std::vector<RoadwayNodeKind> kind;
+  int add(Index i, RoadwayNodeKind k) {
+    pixel.push_back(i);
+    kind.push_back(k);
+    of[static_cast<std::size_t>(i)] = static_cast<int>(pixel.size()) - 1;
+    return static_cast<int>(pixel.size()) - 1;
+  }
+};
+
+// Ends are dead ends; touching junction pixels are one junction, at its widest pixel.
+Nodes find_nodes(const Skeleton& s) {
+  Nodes n;
+  n.of.assign(s.size(), -1);
+  std::vector<std::uint8_t> junction(s.size(), 0);
+  for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
+    if (!s.on(i)) continue;
+    const int runs = s.crossings(i);
+    if (s.branches(i)) junction[static_cast<std::size_t>(i)] = 1;
+    else if (runs == 1) n.add(i, RoadwayNodeKind::DeadEnd);
+  }
+  // The corner pixels of a staircase right beside a junction belong to it: else a walk from
+  // the junction could take the corner and cut the roadway running past it.
+  std::vector<std::uint8_t> member = junction;
+  for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
+    if (!s.on(i) || junction[static_cast<std::size_t>(i)]) continue;
+    const auto around = s.around(i);
+    const auto count = std::count_if(around.begin(), around.end(), [](Index q) { return q >= 0; });
+    const bool beside = std::any_of(around.begin(), around.end(), [&](Index q) { return q >= 0 && junction[static_cast<std::size_t>(q)]; });
+    if (count >= 3 && beside) member[static_cast<std::size_t>(i)] = 1;
+  }
+  junction = std::move(member);
+  for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
+    if (!junction[static_cast<std::size_t>(i)] || n.of[static_cast<std::size_t>(i)] >= 0) continue;
+    std::vector<Index> cluster{i}, todo{i};
+    const int id = n.add(i, RoadwayNodeKind::Junction);
+    while (!todo.empty()) {
+      const Index c = todo.back();
+      todo.pop_back();
+      for (const Index q : s.around(c)) {
+        if (q < 0 || !junction[static_cast<std::size_t>(q)] || n.of[static_cast<std::size_t>(q)] >= 0) continue;
+        n.of[static_cast<std::size_t>(q)] = id;
+        cluster.push_back(q);
+        todo.push_back(q);
+      }
+    }
+    n.pixel[static_cast<std::size_t>(id)] =
+        *std::max_element(cluster.begin(), cluster.end(), [&](Index a, Index b) { return s.clearance(a) < s.clearance(b); });
+  }
+  return n;
+}
+
+// Every skeleton path between two nodes (or from a node back to itself) is an edge.
+std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
+  std::vector<RawEdge> edges;
+  std::vector<std::uint8_t> visited(s.size(), 0);
+  std::set<std::pair<int, int>> direct;
+  for (int id = 0; id < static_cast<int>(nodes.pixel.size()); ++id) {
+    // Every pixel of this node: a junction's cluster is found again around its pixel.
+    std::vector<Index> members{nodes.pixel[static_cast<std::size_t>(id)]};
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      for (const Index q : s.around(members[m])) {
+        if (q >= 0 && nodes.of[static_cast<std::size_t>(q)] == id && std::find(members.begin(), members.end(), q) == members.end()) {
+          members.push_back(q);
+        }
+      }
+    }
+    for (const Index m : members) {
+      for (const Index q : s.around(m)) {
+        if (q < 0) continue;
+        const int other = nodes.of[static_cast<std::size_t>(q)];
+        if (other == id) continue;
+        if (other >= 0) {  // two nodes side by side
+          if (direct.insert({std::min(id, other), std::max(id, other)}).second) {
+            edges.push_back({id, other, {}, s.step_m(m, q)});
+          }
+          continue;
+        }
+        if (visited[static_cast<std::size_t>(q)]) continue;
+        RawEdge e{id, -1, {q}, s.step_m(m, q)};
+        visited[static_cast<std::size_t>(q)] = 1;
+        for (Index cur = q;;) {
+          // A node next to us ends the edge (our own node only once we have left it).
+          Index end = -1;
+          for (const Index n : s.around(cur)) {
+            const int at = n < 0 ? -1 : nodes.of[static_cast<std::size_t>(n)];
+            if (at >= 0 && (at != id || e.pixels.size() > 2)) end = n;
+          }
+          if (end >= 0) {
+            e.to = nodes.of[static_cast<std::size_t>(end)];
+            e.length_m += s.step_m(cur, end);
+            break;
+          }
+          const Index next = next_pixel(s, cur, [&](Index n) {
+            return visited[static_cast<std::size_t>(n)] || nodes.of[static_cast<std::size_t>(n)] >= 0;
+          });
+          if (next < 0) {
+            // A corner pixel of a staircase beside its own node is no roadway; anything
+            // else that runs out without a node ends there.
+            if (e.pixels.size() <= 2) {
+              e.to = -1;
+              for (const Index i : e.pixels) visited[static_cast<std::size_t>(i)] = 0;  // free for the roadway past it
+            } else {
+              e.pixels.pop_back();
+              if (std::getenv("GDBG")) std::fprintf(stderr, "ran out at %d,%d after %zu from node %d at %d,%d\n", s.cell(cur).x, s.cell(cur).y, e.pixels.size(), id, s.cell(m).x, s.cell(m).y);
+              e.to = nodes.add(cur, RoadwayNodeKind::DeadEnd);
+            }
+            break;
+          }
+          e.length_m += s.step_m(cur, next);
+          visited[static_cast<std::size_t>(next)] = 1;
+          e.pixels.push_back(next);
+          cur = next;
+        }
+        if (e.to >= 0) edges.push_back(std::move(e));
+      }
+    }
+  }
+  return edges;
+}
+
+int find_root(std::vector<int>& parent, int a) {
+  while (parent[static_cast<std::size_t>(a)] != a) a = parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
+  return a;
+}
+
+// One crossing of wide roadways thins to several junctions (two Y's where roadways cross at
+// a slant, a roadway's width apart) joined by edges shorter than kMergeReach times its
+// clearance: they become one, at the widest. Junctions left with two edges are no
+// junctions (their edges join); with one, a dead end.
+constexpr double kMergeReach = 1.5;
+void merge_and_join(const Skeleton& s, Nodes& nodes, std::vector<RawEdge>& edges) {
+  const int n = static_cast<int>(nodes.pixel.size());
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::uint8_t> internal(edges.size(), 0);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const RawEdge& e = edges[k];
+    const auto a = static_cast<std::size_t>(e.from), b = static_cast<std::size_t>(e.to);
+    if (e.from == e.to || nodes.kind[a] != RoadwayNodeKind::Junction || nodes.kind[b] != RoadwayNodeKind::Junction) continue;
+    if (e.length_m < kMergeReach * std::max(s.clearance(nodes.pixel[a]), s.clearance(nodes.pixel[b]))) {
+      internal[k] = 1;
+      const int ra = find_root(parent, e.from), rb = find_root(parent, e.to);
+      if (ra == rb) continue;
+      const bool a_wider = s.clearance(nodes.pixel[static_cast<std::size_t>(ra)]) >= s.clearance(nodes.pixel[static_cast<std::size_t>(rb)]);
+      parent[static_cast<std::size_t>(a_wider ? rb : ra)] = a_wider ? ra : rb;
+    }
+  }
+  std::vector<RawEdge> kept;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    if (internal[k]) continue;
+    RawEdge e = std::move(edges[k]);
+    const bool was_loop = e.from == e.to;
+    e.from = find_root(parent, e.from);
+    e.to = find_root(parent, e.to);
+    // A short way round between junctions now one is a thinning artefact, not a roadway
+    // around a pillar.
+    const double reach = kMergeReach * s.clearance(nodes.pixel[static_cast<std::size_t>(e.from)]);
+    if (!was_loop && e.from == e.to && e.length_m < 2 * reach) continue;
+    kept.push_back(std::move(e));
+  }
+  edges = std::move(kept);
+
+  // Join through junctions of degree two, until there is none.
+  for (bool joined = true; joined;) {
+    joined = false;
+    std::vector<std::vector<std::size_t>> at(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      at[static_cast<std::size_t>(edges[k].from)].push_back(k);
+      at[static_cast<std::size_t>(edges[k].to)].push_back(k);
+    }
+    for (int v = 0; v < n && !joined; ++v) {
+      const auto& mine = at[static_cast<std::size_t>(v)];
+      if (nodes.kind[static_cast<std::size_t>(v)] != RoadwayNodeKind::Junction || mine.size() != 2 || mine[0] == mine[1]) continue;
+      RawEdge a = edges[mine[0]], b = edges[mine[1]];
+      if (a.to != v) {
+        std::reverse(a.pixels.begin(), a.pixels.end());
+        std::swap(a.from, a.to);
+      }
+      if (b.from != v) {
+        std::reverse(b.pixels.begin(), b.pixels.end());
+        std::swap(b.from, b.to);
+      }
+      RawEdge c{a.from, b.to, std::move(a.pixels), a.length_m + b.length_m};
+      c.pixels.push_back(nodes.pixel[static_cast<std::size_t>(v)]);
+      c.pixels.insert(c.pixels.end(), b.pixels.begin(), b.pixels.end());
+      const std::size_t hi = std::max(mine[0], mine[1]), lo = std::min(mine[0], mine[1]);
+      edges.erase(edges.begin() + static_cast<std::ptrdiff_t>(hi));
+      edges.erase(edges.begin() + static_cast<std::ptrdiff_t>(lo));
+      edges.push_back(std::move(c));
+      nodes.kind[static_cast<std::size_t>(v)] = RoadwayNodeKind::DeadEnd;  // now unused; dropped below
+      joined = true;
+    }
+  }
+}
+
+RoadwayEdge finish_edge(const Skeleton& s, const OccupancyGrid& grid, const std::vector<Index>& chain, int from, int to,
+                        const RoadwayGraphParams& p) {
+  RoadwayEdge e;
+  e.from = from;
+  e.to = to;
+  std::vector<Point2> points;
+  points.reserve(chain.size());
+  double sum = 0, least = 1e300, walked = 0, next_sample = 0;
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    points.push_back(grid.centre_of(s.cell(chain[i])));
+    const double c = s.clearance(chain[i]);
+    sum += c;
+    least = std::min(least, c);
+    if (i > 0) walked += s.step_m(chain[i - 1], chain[i]);
+    while (walked >= next_sample) {
+      e.width_profile_m.push_back(static_cast<float>(2 * c));
+      next_sample += p.profile_step_m;
+    }
+  }
+  for (std::size_t i = 1; i + 1 < chain.size(); ++i) e.cells.push_back(s.cell(chain[i]));
+  // Within a cell and a half of the pixels: the staircase of the skeleton is not the roadway.
+  e.line = simplify_polyline(points, 1.5 * grid.resolution());
+  e.length_m = route_length(e.line);
+  e.min_clearance_m = least;
+  e.min_width_m = 2 * least;
+  e.mean_width_m = 2 * sum / static_cast<double>(chain.size());
+  return e;
+}
+
+}  // namespace
+
+RoadwayGraph extract_roadway_graph(const OccupancyGrid& grid, const DistanceField& clearance, const RoadwayGraphParams& params) {
+  params.validate();
+  if (clearance.width() != grid.width() || clearance.height() != grid.height()) {
+    throw EngineError(ErrorCode::InvalidArgument, "roadway graph: the distance field is not the grid's size");
+  }
+  Skeleton s(grid, clearance);
+  make_minimal(s);
+  prune(s, params);
+  Nodes nodes = find_nodes(s);
+  std::vector<RawEdge> raw = trace_edges(s, nodes);
+  merge_and_join(s, nodes, raw);
+
+  // Number the nodes that are left (merged ones and joined-through ones are not).
+  std::vector<int> used(nodes.pixel.size(), 0);
+  for (const RawEdge& e : raw) used[static_cast<std::size_t>(e.from)] = used[static_cast<std::size_t>(e.to)] = 1;
+  RoadwayGraph g;
+  std::vector<int> id(nodes.pixel.size(), -1);
+  std::vector<int> degree(nodes.pixel.size(), 0);
+  for (const RawEdge& e : raw) {
+    ++degree[static_cast<std::size_t>(e.from)];
+    ++degree[static_cast<std::size_t>(e.to)];
+  }
+  for (std::size_t v = 0; v < nodes.pixel.size(); ++v) {
+    if (!used[v]) continue;
+    id[v] = static_cast<int>(g.nodes.size());
+    RoadwayNode n;
+    n.kind = degree[v] == 1 ? RoadwayNodeKind::DeadEnd : RoadwayNodeKind::Junction;
+    n.cell = s.cell(nodes.pixel[v]);
+    n.at = grid.centre_of(n.cell);
+    n.clearance_m = s.clearance(nodes.pixel[v]);
+    g.nodes.push_back(n);
+  }
+  for (const RawEdge& e : raw) {
+    std::vector<Index> chain{nodes.pixel[static_cast<std::size_t>(e.from)]};
+    chain.insert(chain.end(), e.pixels.begin(), e.pixels.end());
+    chain.push_back(nodes.pixel[static_cast<std::size_t>(e.to)]);
+    const int a = id[static_cast<std::size_t>(e.from)], b = id[static_cast<std::size_t>(e.to)];
+    g.edges.push_back(finish_edge(s, grid, chain, a, b, params));
+    g.nodes[static_cast<std::size_t>(a)].edges.push_back(static_cast<int>(g.edges.size()) - 1);
+    g.nodes[static_cast<std::size_t>(b)].edges.push_back(static_cast<int>(g.edges.size()) - 1);
+  }
+  return g;
+}
+
+}  // namespace drift
