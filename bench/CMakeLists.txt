@@ -12,6 +12,10 @@ target_link_libraries(drift_dwa_bench PRIVATE drift_test_support benchmark::benc
 add_executable(drift_import_bench import_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::benchmark)
 
+add_executable(drift_graph_bench graph_bench.cpp ratio_reporter.cpp)
+target_link_libraries(drift_graph_bench PRIVATE drift_test_support benchmark::benchmark opencv_ximgproc)
+target_include_directories(drift_graph_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 # A load client for a running `drift serve` (REST latency and overhead, WebSocket frame timing).
 add_executable(drift_load load_client.cpp)
 target_link_libraries(drift_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

@@ -3,7 +3,7 @@
 // for thinning digital patterns", CACM 1984), the same rule as OpenCV's
 // cv::ximgproc::thinning(THINNING_ZHANGSUEN), which a test holds it to. Each pass visits
 // only the pixels next to what the last pass removed instead of the whole image, so the
-// work grows with the free area, not the map's (about 10x faster on mine_b).
+// work grows with the free area, not the map's (32x faster on mine_b: bench/graph_bench.cpp).
 #include <cstdint>
 #include <vector>
 
