@@ -18,6 +18,7 @@ add_library(drift_server STATIC
   codec/request_json.cpp
   codec/base64.cpp
   codec/grid_bytes.cpp
+  codec/graph_json.cpp
   app/utc_time.cpp
   app/api_error.cpp
   app/serve_config.cpp

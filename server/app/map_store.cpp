@@ -227,6 +227,33 @@ std::shared_ptr<const PlanningMap> MapStore::default_planning_map(const std::str
   return planning_map(id, PlanningMapParams{});
 }
 
+void MapStore::require_ready(const std::string& id) const {
+  std::lock_guard lock(mutex_);
+  refresh();
+  std::error_code ec;
+  if (valid_map_id(id) && !maps_.count(id) && (reserved_.count(id) || fs::exists(lock_path(id), ec))) {
+    throw ApiError(409, "conflict", "map '" + id + "' is still being prepared (an import is writing it): ask again when its job is done");
+  }
+  entry(id);
+}
+
+std::shared_ptr<const RoadwayGraph> MapStore::roadway_graph(const std::string& id) {
+  require_ready(id);
+  const auto map = default_planning_map(id);
+  {
+    std::lock_guard lock(mutex_);
+    graphs_.remove_if([](const GraphEntry& g) { return g.from.expired(); });
+    for (const GraphEntry& g : graphs_) {
+      if (g.from.lock() == map) return g.graph;
+    }
+  }
+  // Built outside the lock, as planning maps are.
+  auto graph = std::make_shared<const RoadwayGraph>(extract_roadway_graph(map->grid(), map->clearance()));
+  std::lock_guard lock(mutex_);
+  graphs_.push_back({map, graph});
+  return graph;
+}
+
 void MapStore::reserve(const std::string& id) {
   std::lock_guard lock(mutex_);
   if (!valid_map_id(id)) throw ApiError(400, "invalid_argument", "map name must be 1-64 letters, digits, '_' or '-'");

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/global/planning_map.hpp"
+#include "engine/grid/roadway_graph.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 
 namespace drift::app {
@@ -55,6 +56,12 @@ class MapStore {
   std::shared_ptr<const PlanningMap> default_planning_map(const std::string& id);
   // The planning map for a footprint and margin (a few are cached, least recently used out).
   std::shared_ptr<const PlanningMap> planning_map(const std::string& id, const PlanningMapParams& params);
+  // The map's roadway graph, from its default planning map's grid and clearance, kept while
+  // that planning map is. Throws as require_ready does.
+  std::shared_ptr<const RoadwayGraph> roadway_graph(const std::string& id);
+  // Throws ApiError 409 while an import (here or on another replica) is still writing the
+  // map, else 400 or 404 as info() does.
+  void require_ready(const std::string& id) const;
 
   // Reserves a new id (409 when taken or being written) until commit or release.
   void reserve(const std::string& id);
@@ -97,6 +104,11 @@ class MapStore {
     std::shared_ptr<const PlanningMap> map;
   };
   mutable std::list<CacheEntry> cache_;
+  struct GraphEntry {
+    std::weak_ptr<const PlanningMap> from;
+    std::shared_ptr<const RoadwayGraph> graph;
+  };
+  std::list<GraphEntry> graphs_;
 };
 
 }  // namespace drift::app

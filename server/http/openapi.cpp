@@ -26,6 +26,11 @@ const std::vector<RouteSpec>& api_routes() {
        "u32 height, f64 resolution, f64 origin x, f64 origin y (little-endian), then a byte a cell from the "
        "bottom row up: 0 free, 100 occupied, 255 unknown; ?format=width: the same with 'DWID' and a byte a "
        "cell holding the roadway width in 5 cm steps (0-254), 255 where the cell is not free."},
+      {"GET", "/api/v1/maps/{id}/graph",
+       "The roadway graph: a GeoJSON-like FeatureCollection in the map's frame [m], a Point per junction and dead "
+       "end (kind, clearance_m, edges) and a LineString per roadway segment between them (from, to, length_m, "
+       "min_width_m, mean_width_m, min_clearance_m, width_profile_m every profile_step_m). 409 while an import is "
+       "still writing the map."},
       {"GET", "/api/v1/jobs/{id}", "An import job: state (queued, running, done, failed, cancelled), stage, progress 0-1, "
                                    "and its result or error."},
       {"DELETE", "/api/v1/jobs/{id}", "Cancel a job; nothing of its map is kept."},

@@ -17,6 +17,7 @@
 #include "server/app/planner_cache.hpp"
 #include "server/codec/bounded_json.hpp"
 #include "server/codec/engine_json.hpp"
+#include "server/codec/graph_json.hpp"
 #include "server/codec/grid_bytes.hpp"
 #include "server/codec/json_text.hpp"
 #include "server/codec/request_json.hpp"
@@ -210,6 +211,13 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
       return reply(std::move(r));
     }
     if (p == "/api/v1/maps/{id}/grid") return reply(map_grid(id, t));
+    if (p == "/api/v1/maps/{id}/graph") {
+      store_.require_ready(id);  // a 404 or 409 now, not from a worker
+      pool_.submit_job([this, id, reply] {
+        guarded(reply, [&] { reply(json_response(200, json_text(codec::to_json(*store_.roadway_graph(id), {})))); });
+      });
+      return;
+    }
     if (p == "/api/v1/jobs/{id}") {
       if (m == "DELETE" && !jobs_.cancel(id)) throw ApiError(404, "not_found", "no job '" + id.substr(0, 64) + "'");
       const auto view = jobs_.view(id);

@@ -112,6 +112,45 @@ TEST(Upload, CloudImportJobReachesDoneAndTheMapPlansAndSurvivesARestart) {
   fs::remove_all(data);
 }
 
+TEST(Upload, TheRoadwayGraphIsServedOnceTheImportHasWrittenTheMap) {
+  TestServer s;
+  const HttpReply demo = http_get(s.port(), "/api/v1/maps/demo/graph");
+  ASSERT_EQ(demo.status, 200) << demo.body;
+  const json g = demo.json();
+  EXPECT_EQ(g["type"], "FeatureCollection");
+  std::vector<json> nodes;
+  for (const json& f : g["features"]) {
+    if (f["geometry"]["type"] == "Point") nodes.push_back(f);
+  }
+  EXPECT_EQ(nodes.size(), g["junctions"].get<std::size_t>() + g["dead_ends"].get<std::size_t>());
+  std::size_t lines = 0;
+  for (const json& f : g["features"]) {
+    if (f["geometry"]["type"] != "LineString") continue;
+    ++lines;
+    const json& p = f["properties"];
+    // A segment runs from its `from` node's point to its `to` node's.
+    ASSERT_LT(p["from"].get<std::size_t>(), nodes.size());
+    ASSERT_LT(p["to"].get<std::size_t>(), nodes.size());
+    EXPECT_EQ(f["geometry"]["coordinates"].front(), nodes[p["from"].get<std::size_t>()]["geometry"]["coordinates"]);
+    EXPECT_EQ(f["geometry"]["coordinates"].back(), nodes[p["to"].get<std::size_t>()]["geometry"]["coordinates"]);
+    EXPECT_GT(p["length_m"].get<double>(), 0);
+    EXPECT_LE(p["min_width_m"].get<double>(), p["mean_width_m"].get<double>());
+  }
+  EXPECT_EQ(lines, g["edges"].get<std::size_t>());
+  EXPECT_GT(lines, 10u);
+
+  // While an import is writing a map, its graph is a 409 that says so; then it is served.
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
+  ASSERT_EQ(up.status, 202) << up.body;
+  const HttpReply early = http_get(s.port(), "/api/v1/maps/scanned/graph");
+  EXPECT_EQ(early.status, 409) << early.body;
+  EXPECT_NE(early.body.find("being prepared"), std::string::npos) << early.body;
+  EXPECT_EQ(wait_for_job(s.port(), up.json()["job"]["id"])["state"], "done");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/scanned/graph").status, 200);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/nothing/graph").status, 404);
+  EXPECT_EQ(http_request(s.port(), "POST", "/api/v1/maps/demo/graph", "{}").status, 405);
+}
+
 TEST(Upload, CorruptCloudFailsItsJobAndLeavesNoMap) {
   TestServer s;
   const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=junk&format=pcd",
