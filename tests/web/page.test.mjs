@@ -112,6 +112,23 @@ test('the comparison table shows classic and improved A* side by side', async ()
   await shot('04-comparison');
 });
 
+test('the roadway graph layer draws the server\'s junctions, dead ends and segments', async () => {
+  await page.click('#layers summary');
+  await page.check('#layers input[data-layer="graph"]');
+  await page.waitForFunction(() => window.drift.view.scene.graph);
+  const shown = await page.evaluate(() => {
+    const g = window.drift.view.scene.graph;
+    return { junctions: g.junctions, dead_ends: g.dead_ends, edges: g.edges, features: g.features.length };
+  });
+  const served = await rest('/api/v1/maps/demo/graph');
+  assert.deepEqual(shown, { junctions: served.junctions, dead_ends: served.dead_ends, edges: served.edges, features: served.features.length });
+  assert.ok(served.junctions >= 5 && served.dead_ends >= 5, JSON.stringify(shown));
+  assert.match(await page.textContent('#message'), /Roadway graph: \d+ junctions, \d+ dead ends, \d+ segments/);
+  await shot('04b-roadway-graph');
+  await page.uncheck('#layers input[data-layer="graph"]');
+  await page.click('#layers summary');  // closed again: the panels below stay where the other tests find them
+});
+
 test('the simulation runs to done', async () => {
   await page.fill('#sim-speed', '50');
   await page.click('#btn-sim');

@@ -12,7 +12,7 @@ export const legend = [
   ['#c77dff', 'robot trail'], ['#ffd23f', 'sub-goal'], ['#e0a060', 'static obstacle'], ['#ff9bff', 'moving obstacle'],
   ['#ff8c1a', 'miner and trail'], ['#f2e94e', 'vehicle and trail'],
   ['rgba(95,209,122,0.9)', 'safety zone: clear'], ['#ffd23f', 'safety zone: approach'], ['#ff9f1c', 'safety zone: slow'],
-  ['#ff3b30', 'safety zone: stop'],
+  ['#ff3b30', 'safety zone: stop'], ['rgba(120,220,255,0.9)', 'roadway graph: junction (disc), dead end (ring)'],
 ];
 // The safety layer's action, as the zone round the chassis is drawn.
 export const safetyColour = { none: 'rgba(95,209,122,0.9)', approach: '#ffd23f', slow: '#ff9f1c', stop: '#ff3b30' };

@@ -184,6 +184,8 @@ async function openMap(id) {
   $('map-info').textContent = `${info.width}×${info.height} cells`;
   updateRouteText();
   if (view.layers.width) await showWidth();
+  view.scene.graph = null;
+  if (view.layers.graph) await showGraph().catch((e) => say(e.message));
   if (!ui.is(States.Editing)) ui.go(States.Editing);
   scene();
 }
@@ -196,6 +198,15 @@ async function widthCells() {
   return app.widthCells;
 }
 async function showWidth() { view.setWidthLayer(await widthCells()); }
+// The roadway graph of the open map, fetched once per map.
+async function showGraph() {
+  const id = app.map.id;
+  const graph = await getJson(`/api/v1/maps/${encodeURIComponent(id)}/graph`);
+  if (app.map?.id !== id) return;
+  view.scene.graph = graph;
+  say(`Roadway graph: ${graph.junctions} junctions, ${graph.dead_ends} dead ends, ${graph.edges} segments`, 'info');
+  view.redraw();
+}
 
 // ---------- planning ----------
 function planOptions() {
@@ -571,6 +582,7 @@ function bind() {
     el.onchange = async () => {
       view.layers[el.dataset.layer] = el.checked;
       if (el.dataset.layer === 'width' && el.checked && app.map) await showWidth().catch((e) => say(e.message));
+      if (el.dataset.layer === 'graph' && el.checked && app.map && !view.scene.graph) await showGraph().catch((e) => say(e.message));
       view.redraw();
     };
   });

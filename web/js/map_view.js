@@ -11,7 +11,7 @@ export class MapView {
     this.onPointer = onPointer;  // (phase 'down'|'move'|'up'|'dbl', world, event) -> claimed?
     this.onCursor = onCursor;
     this.map = null;
-    this.layers = { grid: false, width: false, search: true, raw: true, smoothed: true, subgoals: true, trail: true,
+    this.layers = { grid: false, width: false, graph: false, search: true, raw: true, smoothed: true, subgoals: true, trail: true,
                     candidates: true, obstacles: true, follow: false };
     this.scene = {};
     this.cx = 0; this.cy = 0; this.scale = 10;  // view centre [m], pixels per metre
@@ -259,6 +259,7 @@ export class MapView {
 
   drawScene() {
     const s = this.scene, L = this.layers;
+    if (L.graph && s.graph) this.drawGraph(s.graph);
     if (L.raw) this.polyline(s.raw, '#ff5a4e', 1.5);
     for (const c of s.tried || []) this.polyline(c, 'rgba(255,220,90,0.7)', 1.5, [4, 4]);
     if (s.compare) {
@@ -290,6 +291,20 @@ export class MapView {
       this.chassis({ x: s.start[0], y: s.start[1], theta: th }, s.footprint, 'rgba(95,209,122,0.6)', '#ffffff');
     }
     if (s.goal) this.circle(s.goal[0], s.goal[1], 0.6, '#ff5a4e', '#ffffff');
+  }
+
+  // The roadway graph (GET /api/v1/maps/{id}/graph): segments as lines, junctions as filled
+  // discs, dead ends as rings.
+  drawGraph(g) {
+    for (const f of g.features) {
+      if (f.geometry.type === 'LineString') this.polyline(f.geometry.coordinates, 'rgba(120,220,255,0.55)', 2, [6, 3]);
+    }
+    for (const f of g.features) {
+      if (f.geometry.type !== 'Point') continue;
+      const [x, y] = f.geometry.coordinates;
+      if (f.properties.kind === 'junction') this.circle(x, y, 0.8, 'rgba(120,220,255,0.9)', '#ffffff', 4);
+      else this.circle(x, y, 0.6, null, 'rgba(120,220,255,0.9)', 4);
+    }
   }
 
   // Agents: their planned routes (before a run), their trails, and where they are now; miners
