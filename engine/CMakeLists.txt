@@ -20,6 +20,7 @@ add_library(drift_engine STATIC
   global/astar.cpp
   global/width_penalty.cpp
   global/planning_map.cpp
+  global/corridor_search.cpp
   nav/route_planner.cpp
   metrics/path_metrics.cpp
   metrics/path_shape.cpp

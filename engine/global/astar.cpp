@@ -92,23 +92,36 @@ std::size_t AStar::state_bytes() const { return nodes_.capacity() * sizeof(Node)
 
 SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params,
                            SearchObserver* observer, const CancelToken* cancel) {
+  return dispatch(start, goal, params, observer, cancel, {});
+}
+
+SearchResult AStar::search_within(std::span<const std::int64_t> region, Cell start, Cell goal,
+                                  const SearchParams& params, SearchObserver* observer, const CancelToken* cancel) {
+  for (const std::int64_t i : region) {
+    if (i < 0 || i >= grid_->cell_count()) throw EngineError(ErrorCode::InvalidArgument, "a search region cell is outside the grid");
+  }
+  return dispatch(start, goal, params, observer, cancel, region);
+}
+
+SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
+                             const CancelToken* cancel, std::span<const std::int64_t> region) {
   params.validate();
   if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
   }
   const double res = grid_->resolution();
   switch (params.heuristic) {
-    case Heuristic::Octile: return run(start, goal, params, OctileH{res}, observer, cancel);
-    case Heuristic::Euclidean: return run(start, goal, params, EuclideanH{res}, observer, cancel);
-    case Heuristic::Manhattan: return run(start, goal, params, ManhattanH{res}, observer, cancel);
-    case Heuristic::Chebyshev: return run(start, goal, params, ChebyshevH{res}, observer, cancel);
+    case Heuristic::Octile: return run(start, goal, params, OctileH{res}, observer, cancel, region);
+    case Heuristic::Euclidean: return run(start, goal, params, EuclideanH{res}, observer, cancel, region);
+    case Heuristic::Manhattan: return run(start, goal, params, ManhattanH{res}, observer, cancel, region);
+    case Heuristic::Chebyshev: return run(start, goal, params, ChebyshevH{res}, observer, cancel, region);
   }
   return {};
 }
 
 template <class HeuristicFn>
 SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
-                        SearchObserver* observer, const CancelToken* cancel) {
+                        SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
   auto finish = [&](SearchStatus status) {
@@ -123,14 +136,19 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   if (!nodes_[padded(goal)].passable) return finish(SearchStatus::GoalBlocked);
   if (cancel && cancel->cancelled()) return finish(SearchStatus::Cancelled);
 
-  // A new generation invalidates every cell's state without touching it.
-  if (generation_ >= 0x7ffffffe) {
+  // A new generation invalidates every cell's state without touching it. A region search
+  // skips one more, so that no cell is left at 2*generation-1 (the last search's "closed"),
+  // and marks its region with that stamp: every cell below it is outside.
+  if (generation_ >= 0x7ffffffc) {
     for (Node& node : nodes_) node.stamp = 0;
     generation_ = 0;
   }
-  ++generation_;
+  generation_ += region.empty() ? 1 : 2;
   const std::uint32_t seen = 2 * generation_;
   const std::uint32_t closed = seen + 1;
+  const std::uint32_t inside = region.empty() ? 0 : seen - 1;
+  for (const std::int64_t i : region) nodes_[padded(grid_->cell_of_index(i))].stamp = inside;
+  if (nodes_[padded(start)].stamp < inside || nodes_[padded(goal)].stamp < inside) return finish(SearchStatus::NoPath);
 
   const double res = grid_->resolution();
   const bool in_g = params.width_term == WidthTerm::InCost && params.lambda > 0.0;
@@ -204,7 +222,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
       const std::size_t q = p + offset[d];
       Node& nq = nodes_[q];
       // The footprint must fit on q facing the step's heading.
-      if (!((nq.passable >> d) & 1u) || nq.stamp == closed) continue;
+      if (!((nq.passable >> d) & 1u) || nq.stamp == closed || nq.stamp < inside) continue;
       // paper 2.2: a diagonal step needs both orthogonal neighbours free.
       if (d >= 4 && params.corner_rule &&
           (!nodes_[p + kDx[d]].passable || !nodes_[p + offset[d] - kDx[d]].passable)) {

@@ -60,6 +60,11 @@ class AStar {
 
   SearchResult search(Cell start, Cell goal, const SearchParams& params,
                       SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+  // The same search kept inside `region` (grid indices, row-major): cells outside it are
+  // blocked for this search only (the corner rule still sees them as they are). NoPath when
+  // the start or the goal is outside it.
+  SearchResult search_within(std::span<const std::int64_t> region, Cell start, Cell goal, const SearchParams& params,
+                             SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
 
   // Bytes of search state held now: the per-cell nodes and the open list.
   std::size_t state_bytes() const;
@@ -67,7 +72,9 @@ class AStar {
  private:
   template <class HeuristicFn>
   SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
-                   SearchObserver* observer, const CancelToken* cancel);
+                   SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region);
+  SearchResult dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
+                        const CancelToken* cancel, std::span<const std::int64_t> region);
   std::size_t padded(Cell c) const {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }
@@ -75,7 +82,8 @@ class AStar {
   // Everything a search touches for one cell, together in 16 bytes.
   struct Node {
     double g;
-    std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; older: untouched
+    std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; 2*generation-1: in the
+                             // region of a search_within; older: untouched
     std::uint16_t penalty;   // P(n) in steps of kPenaltyStep
     std::uint8_t parent;     // direction of the step into the cell
     std::uint8_t passable;   // the heading mask: bit d set when entering by step d is allowed

@@ -1,0 +1,92 @@
+#pragma once
+// Hierarchical routing: a search on the roadway graph picks the corridor (the roadways from
+// the start's to the goal's, cheapest by centre-line length plus the width term along it),
+// with the next cheapest way that avoids its inner roadways when that costs at most
+// kAlternative times as much (the A* cuts bends, so near ties on the centre lines are not
+// ties on the route); the improved A* refines the route inside that corridor (its
+// roadways' free space plus a margin). If the refinement fails the corridor widens (a
+// larger margin and the roadways next to it); only if that fails too does the full search
+// run. The route also names the roadways it uses.
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/core/cancel_token.hpp"
+#include "engine/global/astar.hpp"
+#include "engine/grid/distance_field.hpp"
+#include "engine/grid/roadway_graph.hpp"
+
+namespace drift {
+
+struct CorridorParams {
+  double margin_m = 1.0;        // free space kept beyond a roadway's walls' reach [m]
+  int max_widenings = 2;        // each doubles the margin and adds the next roadways
+  double attach_m = 30.0;       // how far from a roadway's centre line a start or goal may be [m]
+  void validate() const;        // throws EngineError(InvalidArgument)
+};
+
+// A roadway segment the route uses and how much of it [m] (part of the first and last).
+struct RoadwayLeg {
+  int edge = 0;
+  double length_m = 0;
+};
+
+struct CorridorRoute {
+  SearchResult search;
+  std::vector<RoadwayLeg> roadways;  // start to goal; empty after the full search
+  int widenings = 0;
+  bool full_search = false;          // the corridor failed; the route is the full search's
+  std::size_t corridor_cells = 0;    // of the last corridor tried
+};
+
+// Which edge or node each skeleton cell of a graph is: built once per graph.
+class RoadwayIndex {
+ public:
+  RoadwayIndex(const RoadwayGraph& graph, const OccupancyGrid& grid);
+  struct Owner {
+    int edge = -1;  // -1: a node's cell
+    int node = -1;
+    int position = 0;  // along the edge's cells
+  };
+  const Owner* find(std::int64_t cell) const;
+
+ private:
+  std::unordered_map<std::int64_t, Owner> owners_;
+};
+
+class CorridorSearch {
+ public:
+  // free_space: the map as loaded (the corridor is its free cells); astar: over the cells the
+  // robot's centre may take (PlanningMap::traversable), reused between searches.
+  // penalty: the width penalty of every cell (PlanningMap::penalty), for the graph's costs
+  // to carry the width term as the search's do; empty for none.
+  CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
+                 std::span<const float> penalty = {});
+  static constexpr double kAlternative = 1.25;
+  CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},
+                       const CancelToken* cancel = nullptr) const;
+
+ private:
+  struct Attachment {
+    int edge = -1, node = -1;
+    double to_from_m = 0, to_to_m = 0;  // along the edge to its `from` and `to` nodes
+    bool found = false;
+  };
+  Attachment attach(Cell c, double reach_m) const;
+  // Edges of the cheapest way on the graph between the attachments, start to goal, with how
+  // much of each is used (empty when there is none), and its cost; `avoid` marks edges not
+  // to take.
+  std::vector<RoadwayLeg> corridor_edges(const Attachment& a, const Attachment& b, double lambda,
+                                         const std::vector<std::uint8_t>& avoid, double* cost) const;
+  std::vector<std::int64_t> corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
+                                           bool with_neighbours) const;
+
+  const OccupancyGrid& grid_;
+  const DistanceField& clearance_;
+  const RoadwayGraph& graph_;
+  RoadwayIndex index_;
+  std::vector<double> penalty_along_;  // each edge's width penalty integrated along it [m]
+};
+
+}  // namespace drift
