@@ -5,18 +5,22 @@
 
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace drift::bench {
 
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   RatioReporter(std::string ours_prefix, std::string peer_prefix)
-      : ours_(std::move(ours_prefix)), peer_(std::move(peer_prefix)) {}
+      : pairs_{{std::move(ours_prefix), std::move(peer_prefix)}} {}
+  // Several (ours, peer) prefix pairs, one ratio table.
+  explicit RatioReporter(std::vector<std::pair<std::string, std::string>> pairs) : pairs_(std::move(pairs)) {}
   void ReportRuns(const std::vector<Run>& runs) override;
   void Finalize() override;
 
  private:
-  std::string ours_, peer_;
+  std::vector<std::pair<std::string, std::string>> pairs_;
   std::map<std::string, double> seconds_;  // benchmark name -> real time per iteration [s]
 };
 

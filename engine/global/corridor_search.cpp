@@ -56,6 +56,30 @@ namespace {
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
+// A spread's budget per cell, kept between searches on this thread and invalidated by a new
+// generation instead of cleared: a search touches its corridor, not the whole map.
+struct Budgets {
+  std::vector<std::uint32_t> stamp;
+  std::vector<std::int16_t> value;
+  std::uint32_t generation = 0;
+  void begin(std::size_t cells) {
+    if (stamp.size() != cells || generation == 0xffffffffu) {
+      stamp.assign(cells, 0);
+      value.assign(cells, 0);
+      generation = 0;
+    }
+    ++generation;
+  }
+  int get(std::int64_t i) const {
+    return stamp[static_cast<std::size_t>(i)] == generation ? value[static_cast<std::size_t>(i)] : -1;
+  }
+  void set(std::int64_t i, int v) {
+    stamp[static_cast<std::size_t>(i)] = generation;
+    value[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
+  }
+};
+thread_local Budgets budgets;
+
 }  // namespace
 
 // The nearest skeleton cell through free space (breadth first, 8-connected).
@@ -166,14 +190,14 @@ std::vector<RoadwayLeg> CorridorSearch::corridor_edges(const Attachment& a, cons
 std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal,
                                                          double margin_m, bool with_neighbours) const {
   const double res = grid_.resolution();
-  std::vector<std::int16_t> budget(static_cast<std::size_t>(grid_.cell_count()), -1);
+  budgets.begin(static_cast<std::size_t>(grid_.cell_count()));
   std::vector<std::vector<std::int64_t>> buckets;
   auto seed = [&](Cell c, double reach_m) {
     if (!grid_.is_free(c)) return;
     const int b = std::min(30000, static_cast<int>(std::ceil(reach_m / res)));
     const std::int64_t i = grid_.index(c);
-    if (budget[static_cast<std::size_t>(i)] >= b) return;
-    budget[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(b);
+    if (budgets.get(i) >= b) return;
+    budgets.set(i, b);
     if (buckets.size() <= static_cast<std::size_t>(b)) buckets.resize(static_cast<std::size_t>(b) + 1);
     buckets[static_cast<std::size_t>(b)].push_back(i);
   };
@@ -202,7 +226,7 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
   for (std::size_t b = buckets.size(); b-- > 0;) {
     for (std::size_t k = 0; k < buckets[b].size(); ++k) {
       const std::int64_t i = buckets[b][k];
-      if (budget[static_cast<std::size_t>(i)] != static_cast<std::int16_t>(b)) continue;  // reached with more since
+      if (budgets.get(i) != static_cast<int>(b)) continue;  // reached with more since
       cells.push_back(i);
       if (b == 0) continue;
       const Cell c = grid_.cell_of_index(i);
@@ -210,8 +234,8 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
         const Cell n{c.x + kDx[d], c.y + kDy[d]};
         if (!grid_.is_free(n)) continue;
         const std::int64_t j = grid_.index(n);
-        if (budget[static_cast<std::size_t>(j)] >= static_cast<std::int16_t>(b - 1)) continue;
-        budget[static_cast<std::size_t>(j)] = static_cast<std::int16_t>(b - 1);
+        if (budgets.get(j) >= static_cast<int>(b - 1)) continue;
+        budgets.set(j, static_cast<int>(b - 1));
         buckets[b - 1].push_back(j);
       }
     }
@@ -254,12 +278,10 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
       if (r.search.status != SearchStatus::Found) r.roadways.clear();
       // Which of the two ways the route took: the one whose corridor holds all of it.
       if (r.search.status == SearchStatus::Found && !other.empty()) {
-        std::vector<std::uint8_t> in_first(static_cast<std::size_t>(grid_.cell_count()), 0);
-        for (const std::int64_t i : corridor_cells(r.roadways, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0)) {
-          in_first[static_cast<std::size_t>(i)] = 1;
-        }
+        // The spread's budgets of the first way's corridor mark its cells until the next spread.
+        corridor_cells(r.roadways, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
         const bool first = std::all_of(r.search.path.begin(), r.search.path.end(),
-                                       [&](Cell c) { return in_first[static_cast<std::size_t>(grid_.index(c))] != 0; });
+                                       [&](Cell c) { return budgets.get(grid_.index(c)) >= 0; });
         if (!first) r.roadways = other;
       }
       return r;
