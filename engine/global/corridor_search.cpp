@@ -244,11 +244,11 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
 }
 
 CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const SearchParams& params,
-                                     const CorridorParams& corridor, const CancelToken* cancel) const {
+                                     const CorridorParams& corridor, const CancelToken* cancel, SearchObserver* observer) const {
   corridor.validate();
   CorridorRoute r;
   auto full = [&] {
-    r.search = astar.search(start, goal, params, nullptr, cancel);
+    r.search = astar.search(start, goal, params, observer, cancel);
     r.full_search = true;
     r.roadways.clear();
     return r;
@@ -273,7 +273,7 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
     const std::vector<std::int64_t> cells =
         corridor_cells(both, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
     r.corridor_cells = cells.size();
-    r.search = astar.search_within(cells, start, goal, params, nullptr, cancel);
+    r.search = astar.search_within(cells, start, goal, params, observer, cancel);
     if (r.search.status != SearchStatus::NoPath) {
       if (r.search.status != SearchStatus::Found) r.roadways.clear();
       // Which of the two ways the route took: the one whose corridor holds all of it.

@@ -65,7 +65,7 @@ class CorridorSearch {
                  std::span<const float> penalty = {});
   static constexpr double kAlternative = 1.25;
   CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},
-                       const CancelToken* cancel = nullptr) const;
+                       const CancelToken* cancel = nullptr, SearchObserver* observer = nullptr) const;
 
  private:
   struct Attachment {

@@ -31,7 +31,13 @@ Route RoutePlanner::plan(Cell start, Cell goal, const RouteOptions& options, Rou
                          const CancelToken* cancel) {
   options.smoothing.validate();
   Route route;
-  route.search = astar_.search(start, goal, options.search, observers.search, cancel);
+  if (options.corridor) {
+    route.hierarchical = true;
+    route.corridor = options.corridor->search(astar_, start, goal, options.search, options.corridor_params, cancel, observers.search);
+    route.search = std::move(route.corridor.search);  // kept once, in route.search
+  } else {
+    route.search = astar_.search(start, goal, options.search, observers.search, cancel);
+  }
   const OccupancyGrid& grid = map_->grid();
   route.path_m.reserve(route.search.path.size());
   for (const Cell c : route.search.path) route.path_m.push_back(grid.centre_of(c));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/global/astar.hpp"
+#include "engine/global/corridor_search.hpp"
 #include "engine/global/planning_map.hpp"
 #include "engine/metrics/path_metrics.hpp"
 #include "engine/metrics/path_shape.hpp"
@@ -17,6 +18,10 @@ namespace drift {
 struct RouteOptions {
   SearchParams search = improved_search_params();
   SmoothingParams smoothing;  // Auto by default; mode Off skips it
+  // Hierarchical routing (corridor_search.hpp) on this planner's map when set; the full
+  // search when null.
+  const CorridorSearch* corridor = nullptr;
+  CorridorParams corridor_params;
 };
 
 struct RouteObservers {
@@ -33,6 +38,8 @@ struct Route {
   PathShape smoothed_shape;    // of smoothed.points
   bool has_start_heading = false;
   StartManoeuvreReport start_manoeuvre;  // when the start came with a heading and a path was found
+  bool hierarchical = false;             // the options asked for the corridor
+  CorridorRoute corridor;                // then: the roadways used, widenings, whether it fell back
 };
 
 class RoutePlanner {

@@ -41,7 +41,9 @@ void require_on_map(const OccupancyGrid& grid, const MovingObstacle& o) {
 // Where a run's route comes from: improved A* plus smoothing on a planning map.
 std::vector<Point2> plan_route(RoutePlanner& planner, const PlanningMap& map, Point2 from, Point2 to,
                                const SimulationParams& p) {
-  RouteOptions options{p.search, p.smoothing};
+  RouteOptions options;
+  options.search = p.search;
+  options.smoothing = p.smoothing;
   // A robot stopped close to an obstacle may stand on a cell the footprint does not fit:
   // start from the nearest open cell within a metre.
   const OccupancyGrid& t = map.traversable();

@@ -227,6 +227,29 @@ std::shared_ptr<const PlanningMap> MapStore::default_planning_map(const std::str
   return planning_map(id, PlanningMapParams{});
 }
 
+std::shared_ptr<const CorridorSearch> MapStore::corridor_search(const std::string& id,
+                                                               const std::shared_ptr<const PlanningMap>& map) {
+  const auto graph = roadway_graph(id);
+  {
+    std::lock_guard lock(mutex_);
+    corridors_.remove_if([](const CorridorEntry& c) { return c.from.expired(); });
+    for (const CorridorEntry& c : corridors_) {
+      if (c.from.lock() == map) return c.search;
+    }
+  }
+  // The search refers to the graph, which it holds, and to the planning map, which its
+  // caller holds (this cache only weakly: an entry whose map is gone is dropped).
+  struct Held {
+    std::shared_ptr<const RoadwayGraph> graph;
+    CorridorSearch search;
+  };
+  auto held = std::make_shared<const Held>(Held{graph, CorridorSearch(map->grid(), map->clearance(), *graph, map->penalty())});
+  std::shared_ptr<const CorridorSearch> search(held, &held->search);
+  std::lock_guard lock(mutex_);
+  corridors_.push_back({map, search});
+  return search;
+}
+
 void MapStore::require_ready(const std::string& id) const {
   std::lock_guard lock(mutex_);
   refresh();

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/global/planning_map.hpp"
+#include "engine/global/corridor_search.hpp"
 #include "engine/grid/roadway_graph.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 
@@ -59,6 +60,9 @@ class MapStore {
   // The map's roadway graph, from its default planning map's grid and clearance, kept while
   // that planning map is. Throws as require_ready does.
   std::shared_ptr<const RoadwayGraph> roadway_graph(const std::string& id);
+  // Hierarchical routing on a planning map of this map (its graph, its grid, clearance and
+  // width penalty), kept while that planning map is; valid while the caller holds `map`.
+  std::shared_ptr<const CorridorSearch> corridor_search(const std::string& id, const std::shared_ptr<const PlanningMap>& map);
   // Throws ApiError 409 while an import (here or on another replica) is still writing the
   // map, else 400 or 404 as info() does.
   void require_ready(const std::string& id) const;
@@ -109,6 +113,11 @@ class MapStore {
     std::shared_ptr<const RoadwayGraph> graph;
   };
   std::list<GraphEntry> graphs_;
+  struct CorridorEntry {
+    std::weak_ptr<const PlanningMap> from;
+    std::shared_ptr<const CorridorSearch> search;
+  };
+  std::list<CorridorEntry> corridors_;
 };
 
 }  // namespace drift::app

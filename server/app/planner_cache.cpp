@@ -14,11 +14,17 @@ RoutePlanner& thread_planner_for(const std::shared_ptr<const PlanningMap>& map) 
   return *planner;
 }
 
-Route plan_request(const std::shared_ptr<const PlanningMap>& map, const codec::PlanRequest& request,
+Route plan_request(MapStore& store, const std::shared_ptr<const PlanningMap>& map, const codec::PlanRequest& request,
                    RouteObservers observers, const CancelToken* cancel) {
   RoutePlanner& planner = thread_planner_for(map);
-  if (request.start_has_heading) return planner.plan(request.start, request.goal, request.options, observers, cancel);
-  return planner.plan(Point2{request.start.x, request.start.y}, request.goal, request.options, observers, cancel);
+  RouteOptions options = request.options;
+  std::shared_ptr<const CorridorSearch> corridor;  // held while planning
+  if (codec::hierarchical(request.search, map->grid().cell_count())) {
+    corridor = store.corridor_search(request.map, map);
+    options.corridor = corridor.get();
+  }
+  if (request.start_has_heading) return planner.plan(request.start, request.goal, options, observers, cancel);
+  return planner.plan(Point2{request.start.x, request.start.y}, request.goal, options, observers, cancel);
 }
 
 }  // namespace drift::app

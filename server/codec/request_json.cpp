@@ -49,9 +49,21 @@ SmoothingParams smoothing_from(const JsonReader& o) {
 
 std::string map_id_from(const JsonReader& r) { return r.string("map", 128); }
 
+namespace {
+
+SearchMode search_mode_from(const JsonReader& o) {
+  const std::string name = o.string_or("search", "auto", 32);
+  if (name == "auto") return SearchMode::Auto;
+  if (name == "hierarchical") return SearchMode::Hierarchical;
+  if (name == "flat") return SearchMode::Flat;
+  invalid("options.search: must be auto, hierarchical or flat, got '" + name + "'");
+}
+
+}  // namespace
+
 RouteOptions route_options_from(const JsonReader& o, const EngineBudget& budget) {
   o.only({"heuristic", "corner_rule", "width_term", "lambda", "smoothing", "max_deviation", "max_expansions",
-          "max_time_ms"});
+          "max_time_ms", "search"});
   RouteOptions options;
   SearchParams& p = options.search;
   if (o.has("heuristic")) {
@@ -85,10 +97,15 @@ PlanRequest plan_request_from(const JsonReader& body, const EngineBudget& budget
   if (body.has("robot")) robot_from(body.child("robot"), r.robot);
   if (body.has("options")) {
     r.options = route_options_from(body.child("options"), budget);
+    r.search = search_mode_from(body.child("options"));
   } else {
     r.options = route_options_from(JsonReader(json::object(), "options"), budget);
   }
   return r;
+}
+
+bool hierarchical(SearchMode mode, std::int64_t map_cells) {
+  return mode == SearchMode::Hierarchical || (mode == SearchMode::Auto && map_cells >= kHierarchicalFromCells);
 }
 
 Pose2 pose_from(const JsonReader& r, const char* key) {
@@ -164,7 +181,19 @@ namespace {
 // What the plan result says besides the route: the options, the footprint and margin, and
 // the start's manoeuvre when the start came with a heading.
 json plan_extras(const Route& route, const SearchParams& params, const PlanningMapParams& map) {
-  json j = {{"options", to_json(params)}, {"footprint", to_json(map.footprint)}, {"margin_m", map.margin}};
+  json j = {{"options", to_json(params)}, {"footprint", to_json(map.footprint)}, {"margin_m", map.margin},
+            {"search_mode", route.hierarchical ? "hierarchical" : "flat"}};
+  if (route.hierarchical) {
+    json roadways = json::array();
+    for (const RoadwayLeg& l : route.corridor.roadways) {
+      roadways.push_back({{"edge", l.edge}, {"length_m", std::round(l.length_m * 100.0) / 100.0}});
+    }
+    // The edge ids are those of GET /api/v1/maps/{id}/graph.
+    j["roadways"] = roadways;
+    j["corridor"] = {{"cells", route.corridor.corridor_cells},
+                     {"widenings", route.corridor.widenings},
+                     {"full_search", route.corridor.full_search}};
+  }
   if (route.has_start_heading && route.search.status == SearchStatus::Found) {
     j["start_manoeuvre"] = {{"kind", to_string(route.start_manoeuvre.manoeuvre)},
                             {"turn_rad", route.start_manoeuvre.turn_rad}};

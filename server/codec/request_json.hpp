@@ -29,8 +29,16 @@ struct EngineBudget {
   int max_obstacles = 64;
 };
 
+// options.search: "hierarchical" (the corridor of the roadway graph, corridor_search.hpp),
+// "flat" (the full improved A*), or "auto": hierarchical on maps of kHierarchicalFromCells
+// cells or more.
+enum class SearchMode { Auto, Hierarchical, Flat };
+inline constexpr std::int64_t kHierarchicalFromCells = 4'000'000;
+bool hierarchical(SearchMode mode, std::int64_t map_cells);
+
 struct PlanRequest {
   std::string map;
+  SearchMode search = SearchMode::Auto;
   Pose2 start;
   bool start_has_heading = false;  // [x, y, theta] given
   Point2 goal;

@@ -370,7 +370,7 @@ void RestApi::plan(const ApiRequest& req, const Reply& reply) {
       const PlanningMapParams mp = PlanningMapParams::for_robot(pr.robot);
       const auto map = store_.planning_map(pr.map, mp);
       const auto t0 = std::chrono::steady_clock::now();
-      const Route route = app::plan_request(map, pr);
+      const Route route = app::plan_request(store_, map, pr);
       const double engine_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       // Server-Timing lets a client tell engine time from the server's own overhead.
 

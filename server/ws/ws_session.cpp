@@ -341,7 +341,7 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         fox.map(*map);
         SearchStream search(*self, g.width(), fox);
         SmoothingStream smoothing(*self, fox);
-        const Route route = app::plan_request(map, pr, {&search, &smoothing}, cancel.get());
+        const Route route = app::plan_request(self->ctx_.store, map, pr, {&search, &smoothing}, cancel.get());
         done["status"] = to_string(route.search.status);
         done["counters"] = codec::to_json(route.search.counters);
         fox.log(route.search.status == SearchStatus::Found ? foxglove::LogLevel::Info : foxglove::LogLevel::Warning,

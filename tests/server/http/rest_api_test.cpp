@@ -395,6 +395,38 @@ TEST(RestApi, DrainingAnswersHealth503AndStillServesUntilTheListenerCloses) {
   EXPECT_THROW(bad.validate(), EngineError);
 }
 
+TEST(RestApi, AHierarchicalPlanNamesTheRoadwaysOfTheGraphAndCostsWhatTheFlatOneDoes) {
+  TestServer s;
+  const json body = {{"map", "mine_b"}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}};
+  json hier = body, flat = body;
+  hier["options"] = {{"search", "hierarchical"}, {"smoothing", "off"}};
+  flat["options"] = {{"search", "flat"}, {"smoothing", "off"}};
+  const json h = http_post_json(s.port(), "/api/v1/plan", hier).json();
+  const json f = http_post_json(s.port(), "/api/v1/plan", flat).json();
+  ASSERT_EQ(h["status"], "found") << h.dump().substr(0, 300);
+  EXPECT_EQ(h["search_mode"], "hierarchical");
+  EXPECT_EQ(f["search_mode"], "flat");
+  EXPECT_EQ(h["corridor"]["full_search"], false);
+  EXPECT_LT(h["counters"]["closed"].get<double>(), f["counters"]["closed"].get<double>());
+  EXPECT_NEAR(h["cost"].get<double>(), f["cost"].get<double>(), 0.01 * f["cost"].get<double>());
+  // The roadways are the graph's segments, and run about as far as the route.
+  const json graph = http_get(s.port(), "/api/v1/maps/mine_b/graph").json();
+  double along = 0;
+  ASSERT_GT(h["roadways"].size(), 3u);
+  for (const json& leg : h["roadways"]) {
+    EXPECT_LT(leg["edge"].get<std::size_t>(), graph["edges"].get<std::size_t>());
+    along += leg["length_m"].get<double>();
+  }
+  EXPECT_NEAR(along, h["length_m"].get<double>(), 0.25 * h["length_m"].get<double>());
+  // mine_b (2.4 M cells) is below the size where "auto" goes hierarchical.
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/plan", body).json()["search_mode"], "flat");
+  json bad = body;
+  bad["options"] = {{"search", "sideways"}};
+  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", bad);
+  EXPECT_EQ(r.status, 400);
+  EXPECT_NE(r.body.find("options.search"), std::string::npos);
+}
+
 TEST(RestApi, StaticFiles) {
   TestServer s;
   const HttpReply index = http_get(s.port(), "/");
