@@ -13,6 +13,7 @@ add_library(drift_engine STATIC
   grid/map_file.cpp
   grid/roadway_layout.cpp
   grid/roadway_generator.cpp
+  grid/mine_level_generator.cpp
   grid/free_space_skeleton.cpp
   grid/roadway_graph.cpp
   global/heuristic.cpp

@@ -6,6 +6,7 @@
 #include "engine/cloud/cloud_file.hpp"
 #include "engine/cloud/roadway_cloud.hpp"
 #include "engine/core/engine_error.hpp"
+#include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/cli_args.hpp"
@@ -20,21 +21,24 @@ using nlohmann::json;
 
 constexpr const char* kUsage =
     "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
-    "                      [--image pgm|png]\n"
+    "                      [--image pgm|png] [--mine-level]\n"
     "       drift generate --cloud OUT.pcd|OUT.ply [-o TRUTH.yaml] [--size WxH] [--seed N]\n"
     "                      [--density D] [--tilt X,Y] [--grade DEG] [--levels N]\n"
     "                      [--encoding binary_compressed|binary|ascii]\n"
     "                      [--no-clutter]\n"
     "  --size        map extent in metres (default 60x40)\n"
     "  --resolution  [m/cell] (default 0.1)\n"
-    "  --cloud       a lidar-like cloud of the layout; -o then writes the scanned ground truth\n";
+    "  --cloud       a lidar-like cloud of the layout; -o then writes the scanned ground truth\n"
+    "  --mine-level  a whole mine level (haulage drifts, room-and-pillar panels, sublevel\n"
+    "                drifts, a ramp, ventilation connections; --size at least 200x100)\n"
+    "                instead of a working face\n";
 
 }  // namespace
 
 int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("generate", kUsage, err, [&]() -> int {
     const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding", "grade", "levels"},
-                    {"help", "no-clutter"});
+                    {"help", "no-clutter", "mine-level"});
     if (a.has("help")) {
       out << kUsage;
       return 0;
@@ -62,7 +66,16 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
     const std::string image = a.get_or("image", "pgm");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
 
-    const RoadwayLayout layout = generate_roadway_layout(params);
+    RoadwayLayout layout;
+    if (a.has("mine-level")) {
+      MineLevelParams level;
+      level.extent_x_m = params.extent_x_m;
+      level.extent_y_m = params.extent_y_m;
+      level.seed = params.seed;
+      layout = generate_mine_level(level);
+    } else {
+      layout = generate_roadway_layout(params);
+    }
     if (cloud_path) {
       RoadwayCloudParams cp;
       cp.seed = params.seed;

@@ -214,6 +214,7 @@ function planOptions() {
   const lambda = Number($('opt-lambda').value);
   return {
     heuristic: $('opt-heuristic').value, corner_rule: $('opt-corner').checked, width_term: $('opt-width').value,
+    search: $('opt-search').value,
     lambda: Number.isFinite(lambda) ? lambda : 2,
     smoothing: smooth === 'manual' ? { k: Number($('opt-k').value), s: Number($('opt-s').value) } : smooth,
   };
@@ -521,6 +522,7 @@ async function loadScenario(s) {
   if (p) {
     $('opt-heuristic').value = p.heuristic; $('opt-corner').checked = p.corner_rule; $('opt-width').value = p.width_term;
     $('opt-lambda').value = p.lambda; $('opt-smooth').value = typeof p.smoothing === 'object' ? 'manual' : p.smoothing;
+    $('opt-search').value = p.search || 'auto';
   }
   if (s.options?.dwa) $('sim-mode').value = s.options.dwa;
   if (s.options?.speed) $('sim-speed').value = s.options.speed;

@@ -1,5 +1,5 @@
-// Hierarchical routing against the full improved A*: over seeded pairs on the bundled maps
-// and on generated mine levels, the corridor's route costs what the full search's does
+// Hierarchical routing against the full improved A*: over seeded pairs on the bundled maps,
+// generated working faces and generated mine levels, the corridor's route costs what the full search's does
 // (within 1 % on average and at the 95th percentile); it keeps to the clearance rule, as
 // every A* route does (its cells are the traversable ones); it widens, then falls back.
 #include "engine/global/corridor_search.hpp"
@@ -12,6 +12,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/global/planning_map.hpp"
+#include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/nav/random_pairs.hpp"
@@ -68,9 +69,17 @@ TEST(CorridorSearch, CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLeve
     p.extent_y_m = 140;
     p.seed = seed;
     const PlanningMap map(rasterize_layout(generate_roadway_layout(p), 0.1), PlanningMapParams{});
-    compare(map, 20, seed, a, "level " + std::to_string(seed));
+    compare(map, 20, seed, a, "face " + std::to_string(seed));
   }
-  ASSERT_GE(a.excess.size(), 200u);
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    MineLevelParams p;
+    p.extent_x_m = 400;
+    p.extent_y_m = 200;
+    p.seed = seed;
+    const PlanningMap map(rasterize_layout(generate_mine_level(p), 0.1), PlanningMapParams{});
+    compare(map, 20, seed, a, "mine level " + std::to_string(seed));
+  }
+  ASSERT_GE(a.excess.size(), 240u);
   std::vector<double> e = a.excess;
   std::sort(e.begin(), e.end());
   double mean = 0;

@@ -15,6 +15,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/free_space_skeleton.hpp"
+#include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
 
@@ -327,6 +328,22 @@ TEST(RoadwayGraph, GeneratedMapsOfOtherSeeds) {
     const RoadwayLayout l = layout(seed, 120, 80);
     const OccupancyGrid g = rasterize_layout(l, 0.1);
     doubt.add(expect_graph_matches_layout(l, extract_roadway_graph(g, DistanceField(g)), "seed " + std::to_string(seed)));
+  }
+  doubt.expect_mostly_certain();
+}
+
+TEST(RoadwayGraph, GeneratedMineLevels) {
+  Doubt doubt;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    MineLevelParams p;
+    p.extent_x_m = 500;
+    p.extent_y_m = 220;
+    p.seed = seed;
+    const RoadwayLayout l = generate_mine_level(p);
+    const OccupancyGrid g = rasterize_layout(l, 0.1);
+    const RoadwayGraph graph = extract_roadway_graph(g, DistanceField(g));
+    doubt.add(expect_graph_matches_layout(l, graph, "level " + std::to_string(seed)));
+    EXPECT_GT(graph.count(RoadwayNodeKind::Junction), 30u);
   }
   doubt.expect_mostly_certain();
 }

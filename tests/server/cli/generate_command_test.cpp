@@ -27,6 +27,26 @@ TEST(GenerateCommand, WritesAMapThatLoads) {
   fs::remove_all(dir);
 }
 
+TEST(GenerateCommand, AMineLevelAtItsSize) {
+  const fs::path dir = fs::temp_directory_path() / ("drift_gen_level_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ostringstream out, err;
+  const std::string yaml = (dir / "level.yaml").string();
+  ASSERT_EQ(run_generate({"-o", yaml, "--mine-level", "--size", "400x200", "--resolution", "0.2", "--seed", "3", "--image", "png"}, out, err), 0)
+      << err.str();
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j.at("width"), 2000);
+  EXPECT_EQ(j.at("height"), 1000);
+  EXPECT_GT(j.at("roadways").get<int>(), 30);
+  EXPECT_LT(j.at("free_fraction").get<double>(), 0.35);  // mostly rock
+  EXPECT_EQ(read_ros_map(yaml).width(), 2000);
+  // Too small for a level: a clear error.
+  std::ostringstream out2, err2;
+  EXPECT_EQ(run_generate({"-o", yaml, "--mine-level", "--size", "100x50"}, out2, err2), 1);
+  EXPECT_NE(err2.str().find("200-20000 m"), std::string::npos) << err2.str();
+  fs::remove_all(dir);
+}
+
 TEST(GenerateCommand, BadArgumentsAreRejected) {
   std::ostringstream out, err;
   EXPECT_EQ(run_generate({"--size", "60x40"}, out, err), 2);
