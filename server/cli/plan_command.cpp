@@ -32,6 +32,7 @@ constexpr const char* kUsage =
     "                  [--footprint rect:LxW|circle:R|poly:x1,y1;x2,y2;...] [--radius R] [--margin M]\n"
     "                  [--max-expansions N] [--max-time-ms T] [--max-cells N]\n"
     "                  [--smooth auto|off|k=K,s=S] [--max-deviation M] [--mcap OUT.mcap]\n"
+    "                  [--search auto|hierarchical|flat]\n"
     "       drift plan --scen FILE.scen [--map FILE.map]\n";
 
 SearchParams search_params_from(const CliArgs& a) {
@@ -157,6 +158,20 @@ int run_single(const CliArgs& a, std::ostream& out) {
   const PlanningMapParams map_params = PlanningMapParams::for_robot(robot);
   const PlanningMap map(std::move(grid), map_params);
   RoutePlanner planner(map);
+  // --search: hierarchical routing on the map's roadway graph (auto: from 4 M cells).
+  const std::string search = a.get_or("search", "auto");
+  if (search != "auto" && search != "hierarchical" && search != "flat") {
+    throw UsageError("--search must be auto, hierarchical or flat, got '" + search + "'");
+  }
+  const codec::SearchMode mode =
+      search == "auto" ? codec::SearchMode::Auto : search == "flat" ? codec::SearchMode::Flat : codec::SearchMode::Hierarchical;
+  std::optional<RoadwayGraph> graph;
+  std::optional<CorridorSearch> corridor;
+  if (codec::hierarchical(mode, map.grid().cell_count())) {
+    graph.emplace(extract_roadway_graph(map.grid(), map.clearance()));
+    corridor.emplace(map.grid(), map.clearance(), *graph, map.penalty());
+    options.corridor = &*corridor;
+  }
   // --mcap: the search, the smoothing and the routes on the live stream's topics (docs/foxglove.md).
   const auto mcap_path = a.get("mcap");
   std::ostringstream mcap;
@@ -201,7 +216,8 @@ int run_plan(const std::vector<std::string>& args, std::ostream& out, std::ostre
   return run_command("plan", kUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"map", "start", "goal", "heuristic", "corner-rule", "width-term", "lambda", "radius",
-                     "footprint", "margin", "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation", "mcap"},
+                     "footprint", "margin", "max-expansions", "max-time-ms", "max-cells", "scen", "smooth", "max-deviation", "mcap",
+                     "search"},
                     {"cells", "help"});
     if (a.has("help")) {
       out << kUsage;

@@ -138,6 +138,23 @@ TEST(PlanCommand, ScenarioFileMatchesThePublishedLengths) {
   EXPECT_GT(j.at("mean_us_per_query").get<double>(), 0.0);
 }
 
+TEST(PlanCommand, HierarchicalSearchNamesItsRoadways) {
+  std::ostringstream out, err;
+  ASSERT_EQ(run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml", "--start", "4.05,12.55", "--goal", "195.95,82.05",
+                      "--search", "hierarchical", "--smooth", "off"},
+                     out, err),
+            0)
+      << err.str();
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["search_mode"], "hierarchical");
+  EXPECT_GT(j["roadways"].size(), 3u);
+  std::ostringstream out2, err2;
+  EXPECT_EQ(run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5", "--search", "up"},
+                     out2, err2),
+            2);
+  EXPECT_NE(err2.str().find("--search must be"), std::string::npos);
+}
+
 TEST(PlanCommand, StartInAWallIsAStatusNotACrash) {
   const PlanRun r = plan({"--map", kDemo, "--start", "1,1", "--goal", "76,31.5"});
   EXPECT_EQ(r.code, 3);
