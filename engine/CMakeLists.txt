@@ -16,6 +16,7 @@ add_library(drift_engine STATIC
   grid/mine_level_generator.cpp
   grid/free_space_skeleton.cpp
   grid/roadway_graph.cpp
+  grid/map_tiles.cpp
   global/heuristic.cpp
   global/search_params.cpp
   global/astar.cpp

@@ -22,6 +22,7 @@ add_executable(drift_engine_tests
   engine/grid/movingai_io_test.cpp
   engine/grid/roadway_generator_test.cpp
   engine/grid/roadway_graph_test.cpp
+  engine/grid/map_tiles_test.cpp
   engine/robot/footprint_test.cpp
   engine/robot/footprint_checker_test.cpp
   engine/robot/heading_masks_test.cpp
@@ -85,7 +86,9 @@ add_executable(drift_server_tests
 )
 add_dependencies(drift_server_tests drift)
 target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
-target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main)
+target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main opencv_imgcodecs)
+# OpenCV's PNG decoder reads the served tiles.
+target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)
 
 if(DRIFT_TSAN)

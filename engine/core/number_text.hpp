@@ -16,4 +16,13 @@ inline std::optional<double> parse_number(std::string_view text) {
   return v;
 }
 
+// A whole decimal integer (digits with an optional sign), or nothing.
+inline std::optional<long long> parse_integer(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  long long v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
 }  // namespace drift

@@ -259,8 +259,7 @@ std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& im
   for (int j = 0; j < grid.height(); ++j) {
     auto* row = img.ptr<std::uint8_t>(j);
     for (int x = 0; x < grid.width(); ++x) {
-      const CellState s = grid.at({x, grid.height() - 1 - j});
-      row[x] = s == CellState::Free ? 254 : (s == CellState::Occupied ? 0 : 205);
+      row[x] = map_saver_value(grid.at({x, grid.height() - 1 - j}));
     }
   }
   std::string image_bytes;

@@ -35,6 +35,11 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
                                   const RosMapInfo& info,
                                   std::int64_t max_cells = kDefaultMaxCells);
 
+// map_saver's pixel for a cell: 254 free, 0 occupied, 205 unknown.
+constexpr std::uint8_t map_saver_value(CellState s) {
+  return s == CellState::Free ? 254 : (s == CellState::Occupied ? 0 : 205);
+}
+
 // The image bytes map_saver would write for the grid: ".pgm" or ".png".
 std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext);
 

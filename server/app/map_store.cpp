@@ -230,24 +230,16 @@ std::shared_ptr<const PlanningMap> MapStore::default_planning_map(const std::str
 std::shared_ptr<const CorridorSearch> MapStore::corridor_search(const std::string& id,
                                                                const std::shared_ptr<const PlanningMap>& map) {
   const auto graph = roadway_graph(id);
-  {
-    std::lock_guard lock(mutex_);
-    corridors_.remove_if([](const CorridorEntry& c) { return c.from.expired(); });
-    for (const CorridorEntry& c : corridors_) {
-      if (c.from.lock() == map) return c.search;
-    }
-  }
-  // The search refers to the graph, which it holds, and to the planning map, which its
-  // caller holds (this cache only weakly: an entry whose map is gone is dropped).
-  struct Held {
-    std::shared_ptr<const RoadwayGraph> graph;
-    CorridorSearch search;
-  };
-  auto held = std::make_shared<const Held>(Held{graph, CorridorSearch(map->grid(), map->clearance(), *graph, map->penalty())});
-  std::shared_ptr<const CorridorSearch> search(held, &held->search);
-  std::lock_guard lock(mutex_);
-  corridors_.push_back({map, search});
-  return search;
+  return corridors_.get(mutex_, map, [&] {
+    // The search refers to the graph, which it holds, and to the planning map, which its
+    // caller holds.
+    struct Held {
+      std::shared_ptr<const RoadwayGraph> graph;
+      CorridorSearch search;
+    };
+    auto held = std::make_shared<const Held>(Held{graph, CorridorSearch(map->grid(), map->clearance(), *graph, map->penalty())});
+    return std::shared_ptr<const CorridorSearch>(held, &held->search);
+  });
 }
 
 void MapStore::require_ready(const std::string& id) const {
@@ -263,18 +255,15 @@ void MapStore::require_ready(const std::string& id) const {
 std::shared_ptr<const RoadwayGraph> MapStore::roadway_graph(const std::string& id) {
   require_ready(id);
   const auto map = default_planning_map(id);
-  {
-    std::lock_guard lock(mutex_);
-    graphs_.remove_if([](const GraphEntry& g) { return g.from.expired(); });
-    for (const GraphEntry& g : graphs_) {
-      if (g.from.lock() == map) return g.graph;
-    }
-  }
-  // Built outside the lock, as planning maps are.
-  auto graph = std::make_shared<const RoadwayGraph>(extract_roadway_graph(map->grid(), map->clearance()));
-  std::lock_guard lock(mutex_);
-  graphs_.push_back({map, graph});
-  return graph;
+  return graphs_.get(mutex_, map, [&] {
+    return std::make_shared<const RoadwayGraph>(extract_roadway_graph(map->grid(), map->clearance()));
+  });
+}
+
+std::shared_ptr<const MapTiles> MapStore::tiles(const std::string& id) {
+  require_ready(id);
+  const auto map = default_planning_map(id);
+  return tiles_.get(mutex_, map, [&] { return std::make_shared<const MapTiles>(map->grid()); });
 }
 
 void MapStore::reserve(const std::string& id) {

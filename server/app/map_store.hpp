@@ -25,7 +25,9 @@
 #include "engine/global/planning_map.hpp"
 #include "engine/global/corridor_search.hpp"
 #include "engine/grid/roadway_graph.hpp"
+#include "engine/grid/map_tiles.hpp"
 #include "engine/grid/occupancy_grid.hpp"
+#include "server/app/derived_cache.hpp"
 
 namespace drift::app {
 
@@ -63,6 +65,9 @@ class MapStore {
   // Hierarchical routing on a planning map of this map (its graph, its grid, clearance and
   // width penalty), kept while that planning map is; valid while the caller holds `map`.
   std::shared_ptr<const CorridorSearch> corridor_search(const std::string& id, const std::shared_ptr<const PlanningMap>& map);
+  // The map's image as view tiles (MapTiles), kept while its default planning map is.
+  // Throws as require_ready does.
+  std::shared_ptr<const MapTiles> tiles(const std::string& id);
   // Throws ApiError 409 while an import (here or on another replica) is still writing the
   // map, else 400 or 404 as info() does.
   void require_ready(const std::string& id) const;
@@ -108,16 +113,9 @@ class MapStore {
     std::shared_ptr<const PlanningMap> map;
   };
   mutable std::list<CacheEntry> cache_;
-  struct GraphEntry {
-    std::weak_ptr<const PlanningMap> from;
-    std::shared_ptr<const RoadwayGraph> graph;
-  };
-  std::list<GraphEntry> graphs_;
-  struct CorridorEntry {
-    std::weak_ptr<const PlanningMap> from;
-    std::shared_ptr<const CorridorSearch> search;
-  };
-  std::list<CorridorEntry> corridors_;
+  DerivedCache<RoadwayGraph> graphs_;
+  DerivedCache<CorridorSearch> corridors_;
+  DerivedCache<MapTiles> tiles_;
 };
 
 }  // namespace drift::app

@@ -31,6 +31,12 @@ const std::vector<RouteSpec>& api_routes() {
        "end (kind, clearance_m, edges) and a LineString per roadway segment between them (from, to, length_m, "
        "min_width_m, mean_width_m, min_clearance_m, width_profile_m every profile_step_m). 409 while an import is "
        "still writing the map."},
+      {"GET", "/api/v1/maps/{id}/tiles/{z}/{x}/{y}.png",
+       "A tile of the map's image for a tiled view: 256 x 256 grey pixels (map_saver colours; narrower at the right "
+       "and lower edges), x from the left and y from the top. Level z = levels - 1 (the map's tiles.levels) is a "
+       "pixel a cell; each level below halves it, a pixel free when any of its cells is, else occupied when any is, "
+       "else unknown; level 0 is the whole map in one tile. An ETag per map version and tile (If-None-Match: 304). "
+       "404 for a tile outside the pyramid, 400 for a z, x or y that is not a whole number."},
       {"GET", "/api/v1/jobs/{id}", "An import job: state (queued, running, done, failed, cancelled), stage, progress 0-1, "
                                    "and its result or error."},
       {"DELETE", "/api/v1/jobs/{id}", "Cancel a job; nothing of its map is kept."},
@@ -164,7 +170,14 @@ std::string openapi_document() {
       op["parameters"] = {{{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$"}}}}};
       resp["404"] = error_response_ref("No such map or job.");
     }
-    if (pattern == "/api/v1/maps/{id}/image") {
+    if (pattern == "/api/v1/maps/{id}/tiles/{z}/{x}/{y}.png") {
+      for (const char* name : {"z", "x", "y"})
+        op["parameters"].push_back({{"name", name}, {"in", "path"}, {"required", true}, {"schema", {{"type", "integer"}, {"minimum", 0}}}});
+      resp["200"] = response("The tile.", "image/png", {{"type", "string"}, {"format", "binary"}});
+      resp["304"] = {{"description", "Not modified: the If-None-Match ETag is the tile's."}};
+      resp["400"] = error_response_ref("z, x or y is not a whole number.");
+      resp["409"] = error_response_ref("An import is still writing the map.");
+    } else if (pattern == "/api/v1/maps/{id}/image") {
       resp["200"] = response("The map image.", "image/png", {{"type", "string"}, {"format", "binary"}});
     } else if (pattern == "/api/v1/maps/{id}/grid") {
       op["parameters"].push_back({{"name", "format"}, {"in", "query"}, {"schema", {{"type", "string"}, {"enum", {"yaml", "binary", "width"}}}}});

@@ -10,6 +10,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
+#include "engine/core/number_text.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/nav/simulation.hpp"
 #include "server/app/api_error.hpp"
@@ -49,9 +50,9 @@ using codec::json_text;
 
 bool is_api(const HttpTarget& t) { return t.segments.size() >= 2 && t.segments[0] == "api" && t.segments[1] == "v1"; }
 
-// Matches "/api/v1/maps/{id}" against the segments; fills the {id}.
+// Matches "/api/v1/maps/{id}" against the segments; fills the {...} parts in order.
 // Walks the pattern's segments in place: no allocation per route per request.
-bool matches(std::string_view pattern, const HttpTarget& t, std::string* id) {
+bool matches(std::string_view pattern, const HttpTarget& t, std::vector<std::string>* params) {
   std::size_t i = 0;
   while (!pattern.empty()) {
     if (pattern.front() == '/') {
@@ -63,7 +64,7 @@ bool matches(std::string_view pattern, const HttpTarget& t, std::string* id) {
     pattern.remove_prefix(end);
     if (i == t.segments.size()) return false;
     if (part.front() == '{') {
-      if (id) *id = t.segments[i];
+      if (params) params->push_back(t.segments[i]);
     } else if (part != t.segments[i]) {
       return false;
     }
@@ -98,20 +99,13 @@ json parse_body(const std::string& body, const codec::JsonLimits& limits) {
 double query_number(const HttpTarget& t, const char* key, double fallback, double lo, double hi) {
   const auto v = t.param(key);
   if (!v) return fallback;
-  std::size_t used = 0;
-  double d = 0;
-  try {
-    d = std::stod(*v, &used);
-  } catch (const std::exception&) {
-    used = std::string::npos;
-  }
-  if (used != v->size() || !std::isfinite(d) || d < lo || d > hi) {
+  const std::optional<double> d = parse_number(*v);
+  if (!d || *d < lo || *d > hi) {
     throw ApiError(400, "invalid_argument", std::string("query parameter '") + key + "' must be a number in [" +
                                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
-  return d;
+  return *d;
 }
-
 
 }  // namespace
 
@@ -174,8 +168,10 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
     // Which route, and is it the method that is wrong?
     const RouteSpec* route = nullptr;
     std::string allowed;
+    std::vector<std::string> params;
     for (const RouteSpec& r : api_routes()) {
-      if (!matches(r.pattern, t, &id)) continue;
+      params.clear();
+      if (!matches(r.pattern, t, &params)) continue;
       if (m == r.method) {
         route = &r;
         break;
@@ -191,6 +187,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
       throw ApiError(404, "not_found", "no route " + t.path.substr(0, 200));
     }
     const std::string p = route->pattern;
+    if (!params.empty()) id = params.front();
     if (p == "/api/v1/health") return reply(health());
     if (p == "/api/v1/openapi.json") return reply(json_response(200, openapi_document()));
     if (p == "/api/v1/maps" && m == "GET") {
@@ -211,6 +208,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
       return reply(std::move(r));
     }
     if (p == "/api/v1/maps/{id}/grid") return reply(map_grid(id, t));
+    if (p == "/api/v1/maps/{id}/tiles/{z}/{x}/{y}.png") return map_tile(id, params, req.if_none_match, reply);
     if (p == "/api/v1/maps/{id}/graph") {
       store_.require_ready(id);  // a 404 or 409 now, not from a worker
       pool_.submit_job([this, id, reply] {
@@ -263,6 +261,45 @@ ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) {
   std::memcpy(r.body.data() + 16, geo, sizeof geo);
   r.body += codec::grid_layer_bytes(*map, width ? codec::GridLayer::Width : codec::GridLayer::Cells);
   return r;
+}
+
+void RestApi::map_tile(const std::string& id, const std::vector<std::string>& params, const std::string& if_none_match,
+                       const Reply& reply) {
+  // params: id, z, x, "y.png".
+  constexpr std::string_view kSuffix = ".png";
+  const std::string& last = params.at(3);
+  if (!last.ends_with(kSuffix)) throw ApiError(404, "not_found", "tiles are served as /api/v1/maps/{id}/tiles/{z}/{x}/{y}.png");
+  int zxy[3] = {0, 0, 0};
+  const std::string_view texts[3] = {params.at(1), params.at(2), std::string_view(last).substr(0, last.size() - kSuffix.size())};
+  for (int i = 0; i < 3; ++i) {
+    const auto v = parse_integer(texts[i]);
+    if (!v || *v < 0 || *v > 1'000'000)
+      throw ApiError(400, "invalid_argument", "tile z, x and y must be whole numbers from 0, not '" + std::string(texts[i].substr(0, 32)) + "'");
+    zxy[i] = static_cast<int>(*v);
+  }
+  store_.require_ready(id);  // a 404 or 409 now, not from a worker
+  // A job: the first tile of a map builds its pyramid.
+  pool_.submit_job([this, id, zxy, if_none_match, reply] {
+    guarded(reply, [&] {
+      const auto tiles = store_.tiles(id);
+      const auto [z, x, y] = zxy;
+      // The image's content and the tile: a map made again under its id with other cells
+      // gets other ETags.
+      std::string etag = "\"";
+      etag.append(std::to_string(tiles->fingerprint())).append("-").append(std::to_string(z)).append("-")
+          .append(std::to_string(x)).append("-").append(std::to_string(y)).append("\"");
+      ApiResponse r;
+      if (if_none_match == etag && tiles->has_tile(z, x, y)) {
+        r.status = 304;
+      } else {
+        r.body = tiles->tile_png(z, x, y);  // NotFound (404) outside the pyramid
+        r.content_type = "image/png";
+      }
+      r.headers.emplace_back("ETag", etag);
+      r.headers.emplace_back("Cache-Control", "no-cache");  // revalidated: a 304 while the map is the same
+      reply(std::move(r));
+    });
+  });
 }
 
 ApiResponse RestApi::recorded_run(const std::string& file) const {

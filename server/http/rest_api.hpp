@@ -69,6 +69,9 @@ class RestApi {
   ApiResponse health() const;
   ApiResponse upload_map(const ApiRequest& r);
   ApiResponse map_grid(const std::string& id, const HttpTarget& t);
+  // GET /api/v1/maps/{id}/tiles/{z}/{x}/{y}.png, with an ETag per map version and tile.
+  void map_tile(const std::string& id, const std::vector<std::string>& params, const std::string& if_none_match,
+                const Reply& reply);
   void plan(const ApiRequest& r, const Reply& reply);
   void simulate(const ApiRequest& r, const Reply& reply);
   void fits(const ApiRequest& r, const Reply& reply);

@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -80,6 +83,69 @@ TEST(RestApi, ImageAndGrid) {
     wide_cells += w != 255 && w * 0.05 > 2.5 && w * 0.05 < 7.0;
   }
   EXPECT_GT(wide_cells, free_cells * 9 / 10);
+}
+
+// The tiles of the finest level, decoded and put side by side, are the map's image; a tile
+// asked again with its ETag is a 304; every bad z/x/y is a clear error.
+TEST(RestApi, TilesAreTheMapImageInPiecesWithETags) {
+  TestServer s;
+  const json info = http_get(s.port(), "/api/v1/maps/mine_b").json();
+  ASSERT_EQ(info["tiles"]["size"], 256);
+  // mine_b is 2000 x 1200 cells: 2000 -> 1000 -> 500 -> 250 fits a tile, so four levels.
+  ASSERT_EQ(info["width"], 2000);
+  ASSERT_EQ(info["height"], 1200);
+  ASSERT_EQ(info["tiles"]["levels"], 4);
+  const HttpReply whole = http_get(s.port(), "/api/v1/maps/mine_b/image");
+  ASSERT_EQ(whole.status, 200);
+  const cv::Mat image = cv::imdecode(std::vector<std::uint8_t>(whole.body.begin(), whole.body.end()), cv::IMREAD_UNCHANGED);
+  const int columns = (2000 + 255) / 256, rows = (1200 + 255) / 256;
+  cv::Mat stitched(image.rows, image.cols, CV_8U, cv::Scalar(1));
+  std::set<std::string> etags;
+  for (int y = 0; y < rows; ++y) {
+    for (int x = 0; x < columns; ++x) {
+      const std::string target = "/api/v1/maps/mine_b/tiles/3/" + std::to_string(x) + "/" + std::to_string(y) + ".png";
+      const HttpReply t = http_get(s.port(), target);
+      ASSERT_EQ(t.status, 200) << target << ": " << t.body;
+      EXPECT_EQ(t.header("Content-Type"), "image/png");
+      const cv::Mat tile = cv::imdecode(std::vector<std::uint8_t>(t.body.begin(), t.body.end()), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(tile.type(), CV_8UC1);
+      ASSERT_EQ(tile.cols, std::min(256, image.cols - x * 256)) << target;
+      ASSERT_EQ(tile.rows, std::min(256, image.rows - y * 256)) << target;
+      tile.copyTo(stitched(cv::Rect(x * 256, y * 256, tile.cols, tile.rows)));
+      etags.insert(t.header("ETag"));
+      // Asked again with its ETag: not modified, no body.
+      const HttpReply again = http_get(s.port(), target, {{"If-None-Match", t.header("ETag")}});
+      EXPECT_EQ(again.status, 304) << target;
+      EXPECT_TRUE(again.body.empty());
+    }
+  }
+  EXPECT_EQ(cv::countNonZero(stitched != image), 0);
+  EXPECT_EQ(etags.size(), static_cast<std::size_t>(columns * rows));  // one ETag a tile
+  // Level 0 is the whole map in one tile, halved three times.
+  const HttpReply top = http_get(s.port(), "/api/v1/maps/mine_b/tiles/0/0/0.png");
+  ASSERT_EQ(top.status, 200);
+  const cv::Mat level0 = cv::imdecode(std::vector<std::uint8_t>(top.body.begin(), top.body.end()), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(level0.size(), cv::Size(250, 150));
+  // Another map's tile at the same place has another ETag; a stale ETag gets the tile.
+  const HttpReply other = http_get(s.port(), "/api/v1/maps/demo/tiles/0/0/0.png", {{"If-None-Match", top.header("ETag")}});
+  EXPECT_EQ(other.status, 200);
+  EXPECT_NE(other.header("ETag"), top.header("ETag"));
+
+  const auto error = [&](const std::string& target) {
+    const HttpReply r = http_get(s.port(), target);
+    return std::to_string(r.status) + " " + (r.status >= 400 ? r.json()["error"]["message"].get<std::string>() : r.body.substr(0, 0));
+  };
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/4/0/0.png"), "404 no tile 4/0/0: the map has levels 0-3");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/3/8/0.png"), "404 no tile 3/8/0: the map has levels 0-3, and level 3 has 8 x 5 tiles");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/3/0/5.png"), "404 no tile 3/0/5: the map has levels 0-3, and level 3 has 8 x 5 tiles");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/a/0/0.png"), "400 tile z, x and y must be whole numbers from 0, not 'a'");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/-1/0/0.png"), "400 tile z, x and y must be whole numbers from 0, not '-1'");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/0/0/1.5.png"), "400 tile z, x and y must be whole numbers from 0, not '1.5'");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/0/0/99999999999999999999.png").substr(0, 4), "400 ");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/0/0/.png"), "400 tile z, x and y must be whole numbers from 0, not ''");
+  EXPECT_EQ(error("/api/v1/maps/mine_b/tiles/0/0/0.jpg"), "404 tiles are served as /api/v1/maps/{id}/tiles/{z}/{x}/{y}.png");
+  EXPECT_EQ(error("/api/v1/maps/nope/tiles/0/0/0.png").substr(0, 4), "404 ");
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/mine_b/tiles/0/0").status, 404);  // no such route
 }
 
 TEST(RestApi, PlanMatchesTheCli) {
