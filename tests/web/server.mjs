@@ -16,9 +16,9 @@ export function chromiumPath() {
   throw new Error('no chromium found: install the Debian package chromium (scripts/install-deps.sh does)');
 }
 
-export async function startServer(extra = []) {
+export async function startServer(extra = [], { mapsDir = path.join(repo, 'maps') } = {}) {
   const dataDir = mkdtempSync(path.join(tmpdir(), 'drift-web-'));
-  const proc = spawn(drift, ['serve', '--port', '0', '--data-dir', dataDir, '--maps-dir', path.join(repo, 'maps'),
+  const proc = spawn(drift, ['serve', '--port', '0', '--data-dir', dataDir, '--maps-dir', mapsDir,
     '--web-dir', path.join(repo, 'web'), '--quiet', ...extra], { stdio: ['ignore', 'ignore', 'pipe'] });
   let log = '';
   const port = await new Promise((resolve, reject) => {
@@ -31,7 +31,7 @@ export async function startServer(extra = []) {
     proc.on('exit', (code) => reject(new Error(`drift serve exited (${code}): ${log}`)));
   });
   return {
-    port, dataDir, url: `http://127.0.0.1:${port}/`,
+    port, dataDir, pid: proc.pid, url: `http://127.0.0.1:${port}/`,
     async stop() {
       proc.kill('SIGTERM');
       await new Promise((r) => (proc.exitCode !== null ? r() : proc.on('exit', r)));

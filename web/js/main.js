@@ -5,6 +5,7 @@ import { getJson, postJson, getBytes, request, upload, setTokenPrompt, currentTo
 import { DriftSocket } from './socket.js';
 import { MapView } from './map_view.js';
 import { SearchPlayer, parseSearchBatch } from './search_player.js';
+import { TileLayer, TILED_FROM_CELLS } from './map_tiles.js';
 import { Plots } from './plots.js';
 import { UiState, States } from './ui_state.js';
 import { validScenario } from './scenarios.js';
@@ -175,13 +176,17 @@ async function loadMaps(select) {
 async function openMap(id) {
   const info = app.maps.find((m) => m.id === id);
   if (!info) return;
-  const blob = await (await request(`/api/v1/maps/${encodeURIComponent(id)}/image`)).blob();
-  const image = await createImageBitmap(blob);
+  const path = `/api/v1/maps/${encodeURIComponent(id)}`;
+  const tiled = info.width * info.height > TILED_FROM_CELLS;
+  const image = tiled ? null : await createImageBitmap(await (await request(`${path}/image`)).blob());
   app.map = info; app.widthCells = null;
   app.start = app.goal = null; app.statics = []; app.moving = []; app.agents = []; app.frames = []; clearPlan();
   $('comparison').tBodies[0].innerHTML = ''; $('run-metrics').tBodies[0].innerHTML = ''; plots.clear();
-  view.setMap(info, image);
-  $('map-info').textContent = `${info.width}×${info.height} cells`;
+  if (tiled) {
+    const load = async (z, x, y) => createImageBitmap(await (await request(`${path}/tiles/${z}/${x}/${y}.png`)).blob());
+    view.setTiledMap(info, new TileLayer(info, load, () => view.redraw()));
+  } else view.setMap(info, image);
+  $('map-info').textContent = `${info.width}×${info.height} cells${tiled ? ' (drawn from tiles)' : ''}`;
   updateRouteText();
   if (view.layers.width) await showWidth();
   view.scene.graph = null;
@@ -197,7 +202,11 @@ async function widthCells() {
   }
   return app.widthCells;
 }
-async function showWidth() { view.setWidthLayer(await widthCells()); }
+async function showWidth() {
+  // A byte a cell: too much to fetch for a map drawn from tiles.
+  if (view.tiles) { say(`The roadway width layer is drawn on maps up to ${TILED_FROM_CELLS / 1e6} M cells; this one has ${fmt(app.map.width * app.map.height / 1e6, 0)} M`); return; }
+  view.setWidthLayer(await widthCells());
+}
 // The roadway graph of the open map, fetched once per map.
 async function showGraph() {
   const id = app.map.id;

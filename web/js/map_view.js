@@ -1,6 +1,8 @@
-// The map canvas: the map drawn once to an offscreen canvas, the roadway-width and search
-// layers as offscreen images of the grid, and the overlays (paths, robot, obstacles) drawn
-// in world coordinates each frame. Pan by dragging, zoom by wheel, pinch or buttons.
+// The map canvas: the map drawn once to an offscreen canvas (or, on a large map, from the
+// server's tiles: map_tiles.js), the roadway-width and search layers as offscreen images of
+// the grid (the search one coarser on a large map), and the overlays (paths, robot,
+// obstacles) drawn in world coordinates each frame. Pan by dragging, zoom by wheel, pinch
+// or buttons.
 import { viridis, safetyColour } from './colours.js';
 import { outline } from './chassis.js';
 
@@ -41,10 +43,16 @@ export class MapView {
 
   // info: {width, height, resolution, origin: [x, y]}; image: the map PNG (row 0 at the top).
   setMap(info, image) {
-    this.map = { ...info, ox: info.origin[0], oy: info.origin[1] };
     const c = new OffscreenCanvas(info.width, info.height);
     c.getContext('2d').drawImage(image, 0, 0);
-    this.mapCanvas = c;
+    this.open(info, c, null);
+  }
+  // A map drawn from its tiles (a TileLayer).
+  setTiledMap(info, tiles) { this.open(info, null, tiles); }
+  open(info, canvas, tiles) {
+    this.map = { ...info, ox: info.origin[0], oy: info.origin[1] };
+    this.mapCanvas = canvas;
+    this.tiles = tiles;
     this.widthCanvas = null;
     this.clearSearch();
     this.fit();
@@ -71,9 +79,14 @@ export class MapView {
     this.redraw();
   }
 
+  // The search layer has a pixel per cell up to 4 M cells, and a pixel per 2^k x 2^k cells
+  // beyond, so its image stays small on a whole-mine map.
   clearSearch() {
     if (!this.map) return;
-    const { width: w, height: h } = this.map;
+    let k = 0;
+    while ((this.map.width / 2 ** k) * (this.map.height / 2 ** k) > 4e6) ++k;
+    this.searchShift = k;
+    const w = Math.ceil(this.map.width / 2 ** k), h = Math.ceil(this.map.height / 2 ** k);
     this.searchCanvas = new OffscreenCanvas(w, h);
     this.searchCtx = this.searchCanvas.getContext('2d');
     this.searchImg = this.searchCtx.createImageData(w, h);
@@ -83,13 +96,14 @@ export class MapView {
   // Marks cells (indices y * width + x) opened (kind 0) or closed (kind 1).
   addSearchCells(indices, kind) {
     if (!this.searchImg || indices.length === 0) return;
-    const { width: w, height: h } = this.map;
+    const { width: cw, height: ch } = this.map, k = this.searchShift;
+    const w = this.searchCanvas.width, h = this.searchCanvas.height;
     const d = this.searchImg.data;
     const [r, g, b, a] = kind === 0 ? [120, 200, 255, 150] : [255, 170, 60, 130];
     let x0 = w, x1 = -1, y0 = h, y1 = -1;
     for (let i = 0; i < indices.length; ++i) {
       const idx = indices[i];
-      const x = idx % w, y = h - 1 - ((idx / w) | 0);
+      const x = (idx % cw) >> k, y = (ch - 1 - ((idx / cw) | 0)) >> k;
       const o = (y * w + x) * 4;
       d[o] = r; d[o + 1] = g; d[o + 2] = b; d[o + 3] = a;
       if (x < x0) x0 = x; if (x > x1) x1 = x; if (y < y0) y0 = y; if (y > y1) y1 = y;
@@ -192,11 +206,13 @@ export class MapView {
     const [left, top] = this.toScreen(ox, oy + height * resolution);
     const px = resolution * this.scale;
     ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(this.mapCanvas, left, top, width * px, height * px);
+    if (this.tiles) this.tiles.draw(ctx, this);
+    else ctx.drawImage(this.mapCanvas, left, top, width * px, height * px);
     if (this.layers.width && this.widthCanvas) ctx.drawImage(this.widthCanvas, left, top, width * px, height * px);
     if (this.layers.search && this.searchCanvas) {
       this.flushSearch();
-      ctx.drawImage(this.searchCanvas, left, top, width * px, height * px);
+      const s = 2 ** this.searchShift;
+      ctx.drawImage(this.searchCanvas, left, top, this.searchCanvas.width * s * px, this.searchCanvas.height * s * px);
     }
     if (this.layers.grid) this.drawGrid();
     this.drawScene();
