@@ -88,6 +88,9 @@ struct WsClient::Impl {
   net::io_context ioc;
   websocket::stream<tcp::socket> ws{ioc};
   beast::flat_buffer buffer;
+  bool reading = false;  // a read is in flight (poll() may leave one)
+  bool done = false;
+  beast::error_code ec;
 };
 
 WsClient::WsClient(std::uint16_t port, const std::string& target, const Headers& headers, int receive_buffer)
@@ -116,25 +119,37 @@ void WsClient::send_raw(const std::string& text, bool binary) {
   impl_->ws.write(net::buffer(text));
 }
 
-WsMessage WsClient::read(std::chrono::milliseconds timeout) {
-  // Asynchronous under a deadline: a blocking read would ignore socket timeouts.
-  impl_->buffer.consume(impl_->buffer.size());
-  beast::error_code ec = net::error::would_block;
-  impl_->ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) { ec = e; });
+std::optional<WsMessage> WsClient::poll(std::chrono::milliseconds timeout) {
+  // Asynchronous under a deadline: a blocking read would ignore socket timeouts. A read that
+  // has not finished stays in flight for the next call.
+  if (!impl_->reading) {
+    impl_->buffer.consume(impl_->buffer.size());
+    impl_->reading = true;
+    impl_->done = false;
+    impl_->ws.async_read(impl_->buffer, [impl = impl_.get()](beast::error_code e, std::size_t) {
+      impl->ec = e;
+      impl->done = true;
+    });
+  }
   impl_->ioc.restart();
   impl_->ioc.run_for(timeout);
-  if (ec == net::error::would_block) {
-    beast::error_code ignored;
-    impl_->ws.next_layer().close(ignored);
-    impl_->ioc.restart();
-    impl_->ioc.run();
-    throw std::runtime_error("websocket read: nothing within the deadline");
-  }
-  if (ec) throw std::runtime_error("websocket read: " + ec.message());
+  if (!impl_->done) return std::nullopt;
+  impl_->reading = false;
+  if (impl_->ec) throw std::runtime_error("websocket read: " + impl_->ec.message());
   WsMessage m;
   m.binary = impl_->ws.got_binary();
   m.data = beast::buffers_to_string(impl_->buffer.data());
   return m;
+}
+
+WsMessage WsClient::read(std::chrono::milliseconds timeout) {
+  if (std::optional<WsMessage> m = poll(timeout)) return *std::move(m);
+  beast::error_code ignored;
+  impl_->ws.next_layer().close(ignored);
+  impl_->ioc.restart();
+  impl_->ioc.run();
+  impl_->reading = false;
+  throw std::runtime_error("websocket read: nothing within the deadline");
 }
 
 void WsClient::close() {

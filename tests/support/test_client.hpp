@@ -44,8 +44,11 @@ class WsClient {
   ~WsClient();
   void send(const nlohmann::json& message);
   void send_raw(const std::string& text, bool binary = false);
-  // Throws std::runtime_error when nothing arrives in time or the socket closed.
+  // Throws std::runtime_error when nothing arrives in time (and closes the socket) or the
+  // socket closed.
   WsMessage read(std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  // The next message if one arrives in time; otherwise nothing, and the socket stays open.
+  std::optional<WsMessage> poll(std::chrono::milliseconds timeout);
   // Reads until a text message of this type; the others are handed to `seen`.
   template <class Fn>
   WsMessage read_until(const std::string& type, Fn seen, std::chrono::milliseconds timeout = std::chrono::seconds(60)) {

@@ -119,6 +119,15 @@ TEST(WsSession, SimulationStreamsFramesTakesObstaclesAndEndsDone) {
   EXPECT_EQ(metrics["status"], "reached") << metrics;
 }
 
+// The frames that arrive within `quiet` of one another, until a gap of `quiet`.
+std::vector<int> frame_steps_until_quiet(WsClient& ws, std::chrono::milliseconds quiet) {
+  std::vector<int> steps;
+  while (const std::optional<WsMessage> m = ws.poll(quiet)) {
+    if (m->type() == "frame") steps.push_back(m->json()["step"].get<int>());
+  }
+  return steps;
+}
+
 TEST(WsSession, StepAdvancesExactlyOneFrameWhilePaused) {
   TestServer s;
   WsClient ws(s.port());
@@ -126,25 +135,30 @@ TEST(WsSession, StepAdvancesExactlyOneFrameWhilePaused) {
   ws.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 1}});
   ws.read_until("simulation", [](const WsMessage&) {});
   ws.send({{"type", "pause"}});
-  int paused_at = 0;
+  int paused_at = -1;
   ws.read_until("ack", [&](const WsMessage& m) {
     if (m.type() == "frame") paused_at = m.json()["step"].get<int>();
   });
-  ws.send({{"type", "step"}, {"ref", "s1"}});
-  ws.send({{"type", "step"}, {"ref", "s2"}});
-  std::vector<int> steps;
-  for (int acks = 0; acks < 2 || steps.size() < 2;) {
-    const WsMessage m = ws.read();
-    if (m.type() == "ack") ++acks;
-    if (m.type() == "frame") steps.push_back(m.json()["step"].get<int>());
+  // A frame computed as the pause landed may follow the ack; then nothing while paused
+  // (frames come every 0.1 s at speed 1, so 0.6 s of quiet is six frames not sent).
+  for (const int step : frame_steps_until_quiet(ws, std::chrono::milliseconds(600))) paused_at = step;
+  ASSERT_GE(paused_at, 0);
+  for (const char* ref : {"s1", "s2"}) {
+    ws.send({{"type", "step"}, {"ref", ref}});
+    std::vector<int> steps;
+    const WsMessage ack = ws.read_until("ack", [&](const WsMessage& m) {
+      if (m.type() == "frame") steps.push_back(m.json()["step"].get<int>());
+    });
+    EXPECT_EQ(ack.json()["ref"], ref);
+    for (const int step : frame_steps_until_quiet(ws, std::chrono::milliseconds(600))) steps.push_back(step);
+    // Exactly one frame, the next one.
+    ASSERT_EQ(steps, std::vector<int>{paused_at + 1}) << ref;
+    paused_at = steps.front();
   }
-  ASSERT_GE(steps.size(), 2u);
-  EXPECT_EQ(steps[steps.size() - 1], steps[steps.size() - 2] + 1);
   ws.send({{"type", "set_speed"}, {"speed", 50}});
   ws.send({{"type", "resume"}});
   const WsMessage done = ws.read_until("done", [](const WsMessage&) {});
   EXPECT_EQ(done.json()["job"], "simulate");
-  (void)paused_at;
 }
 
 TEST(WsSession, BadCommandsGetErrorsAndTheSessionGoesOn) {
