@@ -60,7 +60,7 @@ const char* to_string(SearchStatus s) {
 }
 
 AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty, std::span<const std::uint8_t> headings)
-    : grid_(&grid), padded_width_(grid.width() + 2) {
+    : grid_(&grid), penalty_(penalty), headings_(headings), padded_width_(grid.width() + 2) {
   if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != grid.cell_count()) {
     throw EngineError(ErrorCode::InvalidArgument, "width penalty size does not match the grid");
   }
@@ -71,24 +71,31 @@ AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty, std::spa
   if (n >= (std::size_t{1} << 32)) {
     throw EngineError(ErrorCode::TooLarge, "A* indexes cells with 32 bits: the grid is too large");
   }
-  nodes_.assign(n, Node{0.0, 0, 0, kNoParent, 0});
+  nodes_ = LazyZeroArray<Node>(n);
   has_penalty_ = !penalty.empty();
-  for (int y = 0; y < grid.height(); ++y) {
-    for (int x = 0; x < grid.width(); ++x) {
-      Node& node = nodes_[padded({x, y})];
-      const std::uint8_t all = headings.empty() ? 0xFF : headings[static_cast<std::size_t>(grid.index({x, y}))];
-      node.passable = grid.at({x, y}) == CellState::Free ? all : 0;
-      if (!has_penalty_) continue;
-      const float v = penalty[static_cast<std::size_t>(grid.index({x, y}))];
-      if (!(v >= 0.0f && v <= kPenaltyLimit)) {
-        throw EngineError(ErrorCode::InvalidArgument, "width penalty values must be in [0, 8]");
-      }
-      node.penalty = static_cast<std::uint16_t>(std::lround(v / kPenaltyStep));
-    }
+  for (const float v : penalty) {
+    if (!(v >= 0.0f && v <= kPenaltyLimit)) throw EngineError(ErrorCode::InvalidArgument, "width penalty values must be in [0, 8]");
   }
 }
 
-std::size_t AStar::state_bytes() const { return nodes_.capacity() * sizeof(Node) + open_.bytes(); }
+// A node's passability and penalty, from the grid, the heading masks and the penalty field,
+// the first time a search reaches it; the ring round the grid stays blocked.
+inline AStar::Node& AStar::node(std::size_t p) {
+  Node& n = nodes_[p];
+  if (n.stamp == kFresh) [[unlikely]] {
+    n.stamp = kInitialised;
+    const int x = static_cast<int>(p % static_cast<std::size_t>(padded_width_)) - 1;
+    const int y = static_cast<int>(p / static_cast<std::size_t>(padded_width_)) - 1;
+    if (grid_->contains({x, y})) {
+      const auto i = static_cast<std::size_t>(grid_->index({x, y}));
+      n.passable = grid_->at({x, y}) == CellState::Free ? (headings_.empty() ? std::uint8_t{0xFF} : headings_[i]) : 0;
+      if (has_penalty_) n.penalty = static_cast<std::uint16_t>(std::lround(penalty_[i] / kPenaltyStep));
+    }
+  }
+  return n;
+}
+
+std::size_t AStar::state_bytes() const { return nodes_.size() * sizeof(Node) + open_.bytes(); }
 
 SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params,
                            SearchObserver* observer, const CancelToken* cancel) {
@@ -132,22 +139,22 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   };
   if (!grid_->contains(start)) return finish(SearchStatus::StartOutsideMap);
   if (!grid_->contains(goal)) return finish(SearchStatus::GoalOutsideMap);
-  if (!nodes_[padded(start)].passable) return finish(SearchStatus::StartBlocked);
-  if (!nodes_[padded(goal)].passable) return finish(SearchStatus::GoalBlocked);
+  if (!node(padded(start)).passable) return finish(SearchStatus::StartBlocked);
+  if (!node(padded(goal)).passable) return finish(SearchStatus::GoalBlocked);
   if (cancel && cancel->cancelled()) return finish(SearchStatus::Cancelled);
 
   // A new generation invalidates every cell's state without touching it. A region search
   // skips one more, so that no cell is left at 2*generation-1 (the last search's "closed"),
   // and marks its region with that stamp: every cell below it is outside.
   if (generation_ >= 0x7ffffffc) {
-    for (Node& node : nodes_) node.stamp = 0;
+    for (Node& n : nodes_) n.stamp = std::min(n.stamp, kInitialised);
     generation_ = 0;
   }
   generation_ += region.empty() ? 1 : 2;
   const std::uint32_t seen = 2 * generation_;
   const std::uint32_t closed = seen + 1;
   const std::uint32_t inside = region.empty() ? 0 : seen - 1;
-  for (const std::int64_t i : region) nodes_[padded(grid_->cell_of_index(i))].stamp = inside;
+  for (const std::int64_t i : region) node(padded(grid_->cell_of_index(i))).stamp = inside;
   if (nodes_[padded(start)].stamp < inside || nodes_[padded(goal)].stamp < inside) return finish(SearchStatus::NoPath);
 
   const double res = grid_->resolution();
@@ -220,12 +227,12 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
     const double gp = nodes_[p].g;
     for (int d = 0; d < 8; ++d) {
       const std::size_t q = p + offset[d];
-      Node& nq = nodes_[q];
+      Node& nq = node(q);
       // The footprint must fit on q facing the step's heading.
       if (!((nq.passable >> d) & 1u) || nq.stamp == closed || nq.stamp < inside) continue;
       // paper 2.2: a diagonal step needs both orthogonal neighbours free.
       if (d >= 4 && params.corner_rule &&
-          (!nodes_[p + kDx[d]].passable || !nodes_[p + offset[d] - kDx[d]].passable)) {
+          (!node(p + kDx[d]).passable || !node(p + offset[d] - kDx[d]).passable)) {
         continue;
       }
       const double gq =

@@ -13,6 +13,7 @@
 
 #include "engine/core/cancel_token.hpp"
 #include "engine/core/geometry.hpp"
+#include "engine/core/lazy_zero_array.hpp"
 #include "engine/global/open_list.hpp"
 #include "engine/global/search_observer.hpp"
 #include "engine/global/search_params.hpp"
@@ -55,6 +56,8 @@ class AStar {
   // headings: for every cell the heading mask of heading_masks.hpp (bit d: the footprint may
   // stand there facing step d); a step into a cell needs its heading's bit. Empty: every
   // free cell at every heading.
+  // The grid, penalty and headings are read as searches reach their cells: they must
+  // outlive the AStar (a PlanningMap's do, as its RoutePlanner holds it).
   explicit AStar(const OccupancyGrid& grid, std::span<const float> penalty = {},
                  std::span<const std::uint8_t> headings = {});
 
@@ -79,20 +82,27 @@ class AStar {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }
 
-  // Everything a search touches for one cell, together in 16 bytes.
+  // Everything a search touches for one cell, together in 16 bytes; all zero (kFresh) until
+  // a search first reaches the cell, so the nodes cost memory only where searches have been.
   struct Node {
     double g;
     std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; 2*generation-1: in the
-                             // region of a search_within; older: untouched
+                             // region of a search_within; older: untouched; kFresh: passable
+                             // and penalty not read yet
     std::uint16_t penalty;   // P(n) in steps of kPenaltyStep
     std::uint8_t parent;     // direction of the step into the cell
     std::uint8_t passable;   // the heading mask: bit d set when entering by step d is allowed
   };
 
+  static constexpr std::uint32_t kFresh = 0, kInitialised = 1;  // below every generation's stamps
+  Node& node(std::size_t p);  // nodes_[p], its passability and penalty read on first use
+
   const OccupancyGrid* grid_;
+  std::span<const float> penalty_;
+  std::span<const std::uint8_t> headings_;
   int padded_width_;
   bool has_penalty_ = false;
-  std::vector<Node> nodes_;  // padded by one blocked ring
+  LazyZeroArray<Node> nodes_;  // padded by one blocked ring
   std::uint32_t generation_ = 0;
   OpenList open_;
 };

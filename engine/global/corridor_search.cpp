@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/lazy_zero_array.hpp"
 
 namespace drift {
 
@@ -57,16 +58,17 @@ constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
 // A spread's budget per cell, kept between searches on this thread and invalidated by a new
-// generation instead of cleared: a search touches its corridor, not the whole map. It costs
-// 6 bytes a cell of the last map this thread routed on (a map of another size replaces it).
+// generation instead of cleared: a search touches its corridor, not the whole map. Up to 6
+// bytes a cell of the last map this thread routed on, in pages taken only where corridors
+// have been (LazyZeroArray; a map of another size replaces it).
 struct Budgets {
-  std::vector<std::uint32_t> stamp;
-  std::vector<std::int16_t> value;
+  LazyZeroArray<std::uint32_t> stamp;
+  LazyZeroArray<std::int16_t> value;
   std::uint32_t generation = 0;
   void begin(std::size_t cells) {
     if (stamp.size() != cells || generation == 0xffffffffu) {
-      stamp = std::vector<std::uint32_t>(cells, 0);  // a new buffer: a smaller map frees the larger one
-      value = std::vector<std::int16_t>(cells, 0);
+      stamp = LazyZeroArray<std::uint32_t>(cells);  // a new buffer: a smaller map frees the larger one
+      value = LazyZeroArray<std::int16_t>(cells);
       generation = 0;
     }
     ++generation;

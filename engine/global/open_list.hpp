@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/core/lazy_zero_array.hpp"
+
 namespace drift {
 
 class OpenList {
@@ -22,16 +24,18 @@ class OpenList {
     std::uint32_t node;
   };
 
-  // Sizes the position table for node indices below `nodes` and empties the list.
+  // Sizes the position table for node indices below `nodes` and empties the list. A node's
+  // position is written when it is pushed and read only while it is open, so the table is
+  // never cleared, and it costs memory only where a search has been.
   void reset(std::size_t nodes) {
-    if (pos_.size() != nodes) pos_.assign(nodes, kNowhere);
+    if (pos_.size() != nodes) pos_ = LazyZeroArray<std::uint32_t>(nodes);
     heap_.clear();
     same_f_.clear();
     last_f_ = -1;
   }
   bool empty() const { return heap_.empty() && same_f_.empty(); }
   std::size_t bytes() const {
-    return (heap_.capacity() + same_f_.capacity()) * sizeof(Entry) + pos_.capacity() * sizeof(std::uint32_t);
+    return (heap_.capacity() + same_f_.capacity()) * sizeof(Entry) + pos_.size() * sizeof(std::uint32_t);
   }
 
   // A node entering the open list.
@@ -117,7 +121,7 @@ class OpenList {
 
   std::vector<Entry> heap_;
   std::vector<Entry> same_f_;
-  std::vector<std::uint32_t> pos_;  // per node: heap index, kOnStack or kNowhere
+  LazyZeroArray<std::uint32_t> pos_;  // per open node: heap index, kOnStack or kNowhere
   std::int64_t last_f_ = -1;        // f of the last entry taken from the heap
 };
 
