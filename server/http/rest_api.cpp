@@ -409,8 +409,6 @@ void RestApi::plan(const ApiRequest& req, const Reply& reply) {
       const auto t0 = std::chrono::steady_clock::now();
       const Route route = app::plan_request(store_, map, pr);
       const double engine_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      // Server-Timing lets a client tell engine time from the server's own overhead.
-
       const int status = app::http_status_of(route.search.status);
       ApiResponse out = status != 200 ? error_response(status, to_string(route.search.status),
                                                        app::search_status_message(route.search, pr.options.search, mp))
