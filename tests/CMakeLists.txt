@@ -96,3 +96,15 @@ if(DRIFT_TSAN)
   target_link_libraries(drift_server_tests PRIVATE drift_tsan_defaults)
 endif()
 
+
+# The layering rule (one table in scripts/check_layers.mjs): the tree keeps it, and a tree
+# that breaks each rule once (tests/layering/bad) has exactly its five breaches reported.
+find_program(DRIFT_NODE node)
+if(DRIFT_NODE)
+  add_test(NAME Layering.TheTreeKeepsTheRule COMMAND ${DRIFT_NODE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.mjs)
+  add_test(NAME Layering.EachBreachIsCaught
+           COMMAND ${DRIFT_NODE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.mjs ${CMAKE_CURRENT_SOURCE_DIR}/layering/bad)
+  set_tests_properties(Layering.TheTreeKeepsTheRule Layering.EachBreachIsCaught PROPERTIES LABELS layering)
+  set_tests_properties(Layering.EachBreachIsCaught PROPERTIES PASS_REGULAR_EXPRESSION
+    "engine/core/reaches_the_server.hpp:2: includes \"server/app/map_store.hpp\".*engine/global/search_with_smoothing.cpp:2: includes \"engine/smooth/bspline.hpp\".*engine/global/search_with_smoothing.cpp:3: includes <nlohmann/json.hpp>.*server/http/reaches_the_cli.cpp:2: includes \"server/cli/commands.hpp\".*web/js/a.js -> web/js/b.js -> web/js/a.js.*layering: 5 breach")
+endif()

@@ -1,0 +1,3 @@
+// Allowed: the route pipeline uses smoothing.
+#include "engine/smooth/bspline.hpp"
+#include "engine/global/astar.hpp"

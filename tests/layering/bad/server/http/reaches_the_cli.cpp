@@ -1,0 +1,2 @@
+// Breaks: HTTP includes the command line.
+#include "server/cli/commands.hpp"

@@ -1,0 +1,3 @@
+import { a } from './a.js';
+import { leaf } from './leaf.js';
+export const b = () => a() + leaf;
