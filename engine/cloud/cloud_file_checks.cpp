@@ -1,3 +1,4 @@
+#include "engine/core/number_text.hpp"
 #include "engine/cloud/cloud_file_checks.hpp"
 
 #include <filesystem>
@@ -156,7 +157,7 @@ void check_ply_header(const std::string& path, std::int64_t max_points) {
       f >> word >> word;
       if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
         bad("an element count must be a number >= 0");
-      const std::int64_t count = std::stoll(word);
+      const std::int64_t count = parse_integer(word).value_or(0);  // 18 digits at most: it fits
       if (count > max_points) {
         throw EngineError(ErrorCode::TooLarge, "'" + path + "' holds " + std::to_string(count) +
                                                    " elements, over the limit of " + std::to_string(max_points));

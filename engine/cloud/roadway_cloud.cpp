@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 #include <unordered_map>
@@ -13,7 +14,6 @@ namespace drift {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kScannerHeight = 1.0;  // [m] above the floor
 
 // Scan positions along the roadways; the far half of some dead ends is left out.
@@ -127,7 +127,7 @@ void RoadwayCloudParams::validate() const {
 
 double ramp_height(double x, double extent_x, double grade_deg) {
   const double from = 0.2 * extent_x, length = 0.6 * extent_x;
-  return std::tan(grade_deg * kPi / 180.0) * std::clamp(x - from, 0.0, length);
+  return std::tan(grade_deg * std::numbers::pi / 180.0) * std::clamp(x - from, 0.0, length);
 }
 
 namespace {
@@ -260,7 +260,7 @@ RoadwayCloud generate_roadway_cloud(const RoadwayLayout& base, const RoadwayClou
                    static_cast<float>(rng.uniform(-1.0, top + 1.0)), 0.0f});
   }
   // Tilt the whole scan: a real floor is rarely level in the scanner's frame.
-  const double ax = p.tilt_x * kPi / 180.0, ay = p.tilt_y * kPi / 180.0;
+  const double ax = p.tilt_x * std::numbers::pi / 180.0, ay = p.tilt_y * std::numbers::pi / 180.0;
   const double cx = std::cos(ax), sx = std::sin(ax), cy = std::cos(ay), sy = std::sin(ay);
   for (CloudPoint& q : pts) {
     const double x = q.x, y = q.y, z = q.z;

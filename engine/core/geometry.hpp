@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace drift {
 
@@ -33,6 +34,14 @@ inline double point_segment_distance(Point2 p, Point2 a, Point2 b) {
   const double t = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
   const double ex = p.x - a.x - t * dx, ey = p.y - a.y - t * dy;
   return std::sqrt(ex * ex + ey * ey);
+}
+
+// An angle brought into [-pi, pi] [rad].
+inline double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// The turn at b from the heading a -> b to the heading b -> c [rad, -pi..pi].
+inline double heading_change(Point2 a, Point2 b, Point2 c) {
+  return wrap_angle(std::atan2(c.y - b.y, c.x - b.x) - std::atan2(b.y - a.y, b.x - a.x));
 }
 
 }  // namespace drift

@@ -1,3 +1,4 @@
+#include "engine/core/number_text.hpp"
 #include "engine/grid/movingai_io.hpp"
 
 #include <cmath>
@@ -102,13 +103,9 @@ std::vector<MovingAiScenario> parse_movingai_scenarios(const std::string& text) 
           s.goal.x >> s.goal.y >> length_text)) {
       bad(".scen: line " + std::to_string(line_no) + " does not have nine fields");
     }
-    try {
-      std::size_t used = 0;
-      s.optimal_length = std::stod(length_text, &used);
-      if (used != length_text.size() || !std::isfinite(s.optimal_length) || s.optimal_length < 0) throw 0;
-    } catch (...) {
-      bad(".scen: line " + std::to_string(line_no) + " has an invalid optimal length");
-    }
+    const std::optional<double> length = parse_number(length_text);
+    if (!length || *length < 0) bad(".scen: line " + std::to_string(line_no) + " has an invalid optimal length");
+    s.optimal_length = *length;
     s.printed_precision = precision_of(length_text);
     out.push_back(s);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -12,7 +13,6 @@ namespace drift {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Segment {
   Point2 a, b;
@@ -139,7 +139,7 @@ class Builder {
     const double t = rng_.uniform(0.2, 0.8);
     Point2 at{from.a.x + t * (from.b.x - from.a.x), from.a.y + t * (from.b.y - from.a.y)};
     const double base = std::atan2(from.b.y - from.a.y, from.b.x - from.a.x);
-    double heading = base + (rng_.chance(0.5) ? 1 : -1) * rng_.uniform(0.3 * kPi, 0.7 * kPi);
+    double heading = base + (rng_.chance(0.5) ? 1 : -1) * rng_.uniform(0.3 * std::numbers::pi, 0.7 * std::numbers::pi);
     std::vector<RoadwayVertex> v{{at, width()}};
     const std::size_t self = layout_.roadways.size();
     const int legs = 1 + static_cast<int>(rng_.index(3));

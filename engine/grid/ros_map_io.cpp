@@ -1,3 +1,4 @@
+#include "engine/core/number_text.hpp"
 #include "engine/grid/ros_map_io.hpp"
 
 #include <charconv>
@@ -50,18 +51,12 @@ std::string strip_comment(const std::string& line) {
   return line;
 }
 
-double parse_number(const std::string& key, const std::string& text) {
+double yaml_number(const std::string& key, const std::string& text) {
   const std::string t = trim(unquote(trim(text)));
   if (t.empty()) bad_yaml("'" + key + "' has no value");
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(t, &used);
-  } catch (const std::exception&) {
-    bad_yaml("'" + key + "' is not a number: '" + t + "'");
-  }
-  if (used != t.size() || !std::isfinite(v)) bad_yaml("'" + key + "' is not a finite number: '" + t + "'");
-  return v;
+  const std::optional<double> v = parse_number(t);
+  if (!v) bad_yaml("'" + key + "' is not a number (or not a finite one): '" + t + "'");
+  return *v;
 }
 
 void parse_origin(const std::string& text, double out[3]) {
@@ -74,7 +69,7 @@ void parse_origin(const std::string& text, double out[3]) {
   int n = 0;
   while (std::getline(items, item, ',')) {
     if (n == 3) bad_yaml("'origin' has more than three values");
-    out[n++] = parse_number("origin", item);
+    out[n++] = yaml_number("origin", item);
   }
   if (n != 3) bad_yaml("'origin' needs three values [x, y, yaw]");
 }
@@ -157,7 +152,7 @@ RosMapInfo parse_ros_map_yaml(const std::string& text) {
       if (info.image.empty()) bad_yaml("'image' is empty");
       has_image = true;
     } else if (key == "resolution") {
-      info.resolution = parse_number(key, value);
+      info.resolution = yaml_number(key, value);
       has_resolution = true;
     } else if (key == "origin") {
       parse_origin(value, info.origin);
@@ -168,9 +163,9 @@ RosMapInfo parse_ros_map_yaml(const std::string& text) {
       else if (v == "1" || v == "true") info.negate = true;
       else bad_yaml("'negate' must be 0 or 1, got '" + v + "'");
     } else if (key == "occupied_thresh") {
-      info.occupied_thresh = parse_number(key, value);
+      info.occupied_thresh = yaml_number(key, value);
     } else if (key == "free_thresh") {
-      info.free_thresh = parse_number(key, value);
+      info.free_thresh = yaml_number(key, value);
     } else if (key == "mode") {
       info.mode = unquote(value);
     }

@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace drift {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kSharpTurn = 10.0 * kPi / 180.0;  // [rad/m]
+constexpr double kSharpTurn = 10.0 * std::numbers::pi / 180.0;  // [rad/m]
 
 }  // namespace
 
@@ -34,10 +34,7 @@ PathShape measure_shape(std::span<const Point2> path, double spacing) {
   double sum = 0.0;
   int counted = 0;
   for (std::size_t i = 1; i + 1 < r.size(); ++i) {
-    double d = std::atan2(r[i + 1].y - r[i].y, r[i + 1].x - r[i].x) - std::atan2(r[i].y - r[i - 1].y, r[i].x - r[i - 1].x);
-    while (d > kPi) d -= 2 * kPi;
-    while (d < -kPi) d += 2 * kPi;
-    const double k = std::abs(d) / spacing;
+    const double k = std::abs(heading_change(r[i - 1], r[i], r[i + 1])) / spacing;
     shape.max_curvature = std::max(shape.max_curvature, k);
     sum += k;
     ++counted;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "engine/agents/agent_router.hpp"
@@ -12,7 +13,6 @@ namespace drift {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // The free distance from p along direction (dx, dy) to the first non-free cell [m].
 double free_run(const PlanningMap& map, Point2 p, double dx, double dy) {
@@ -92,7 +92,7 @@ MovingObstacle walker_head_on(const PlanningMap& map, std::span<const Point2> ro
 
 MovingObstacle vehicle_crossing(std::span<const Point2> route, double arc, double robot_speed, int id) {
   const Point2 p = point_along(route, arc);
-  const double h = heading_along(route, arc) + 0.5 * kPi;
+  const double h = heading_along(route, arc) + 0.5 * std::numbers::pi;
   const double speed = 1.0, approach = 6.0;
   MovingObstacle o;
   o.id = id;

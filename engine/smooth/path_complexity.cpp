@@ -10,19 +10,11 @@ namespace drift {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kLengthRef = 200.0;      // [m]
 constexpr double kCurvatureRef = 2.0;     // [rad/m]
 constexpr double kFluctuationRef = 0.2;   // [m]
 constexpr double kChangesRef = 5.0;       // [1/m]
 constexpr double kTrendWindow = 2.0;      // [m]
-
-double heading_change(Point2 a, Point2 b, Point2 c) {
-  double d = std::atan2(c.y - b.y, c.x - b.x) - std::atan2(b.y - a.y, b.x - a.x);
-  while (d > kPi) d -= 2 * kPi;
-  while (d < -kPi) d += 2 * kPi;
-  return d;
-}
 
 }  // namespace
 

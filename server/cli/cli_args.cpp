@@ -66,15 +66,9 @@ double CliArgs::number(const std::string& name, double fallback) const {
 long long CliArgs::integer(const std::string& name, long long fallback) const {
   const auto v = get(name);
   if (!v) return fallback;
-  std::size_t used = 0;
-  long long n = 0;
-  try {
-    n = std::stoll(*v, &used);
-  } catch (const std::exception&) {
-    throw UsageError("--" + name + ": '" + *v + "' is not an integer");
-  }
-  if (used != v->size()) throw UsageError("--" + name + ": '" + *v + "' is not an integer");
-  return n;
+  const std::optional<long long> n = parse_integer(*v);
+  if (!n) throw UsageError("--" + name + ": '" + *v + "' is not an integer");
+  return *n;
 }
 
 std::vector<double> CliArgs::numbers(const std::string& name, char separator) const {

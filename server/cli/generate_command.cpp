@@ -3,6 +3,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/number_text.hpp"
 #include "engine/cloud/cloud_file.hpp"
 #include "engine/cloud/roadway_cloud.hpp"
 #include "engine/core/engine_error.hpp"
@@ -50,15 +51,11 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
     RoadwayGeneratorParams params;
     const std::string size = a.get_or("size", "60x40");
     const auto x = size.find('x');
-    try {
-      if (x == std::string::npos) throw std::invalid_argument("no x");
-      std::size_t u1 = 0, u2 = 0;
-      params.extent_x_m = std::stod(size.substr(0, x), &u1);
-      params.extent_y_m = std::stod(size.substr(x + 1), &u2);
-      if (u1 != x || u2 != size.size() - x - 1) throw std::invalid_argument("junk");
-    } catch (const std::exception&) {
-      throw UsageError("--size must be WxH in metres, e.g. 160x110, got '" + size + "'");
-    }
+    const auto w = x == std::string::npos ? std::nullopt : parse_number(std::string_view(size).substr(0, x));
+    const auto h = x == std::string::npos ? std::nullopt : parse_number(std::string_view(size).substr(x + 1));
+    if (!w || !h) throw UsageError("--size must be WxH in metres, e.g. 160x110, got '" + size + "'");
+    params.extent_x_m = *w;
+    params.extent_y_m = *h;
     const long long seed = a.integer("seed", 1);
     if (seed < 0) throw UsageError("--seed must be >= 0");
     params.seed = static_cast<std::uint64_t>(seed);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "engine/core/number_text.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "engine/nav/route_planner.hpp"
@@ -74,19 +75,13 @@ SmoothingParams smoothing_params_from(const CliArgs& a) {
       const auto eq = part.find('=');
       const std::string key = part.substr(0, eq);
       const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
-      std::size_t used = 0;
-      try {
-        if (key == "k") {
-          p.manual_degree = std::stoi(value, &used);
-        } else if (key == "s") {
-          p.manual_s = std::stod(value, &used);
-        } else {
-          used = std::string::npos;
-        }
-      } catch (const std::exception&) {
-        used = std::string::npos;
-      }
-      if (used != value.size() || value.empty()) {
+      const auto k = key == "k" ? parse_integer(value) : std::nullopt;
+      const auto s = key == "s" ? parse_number(value) : std::nullopt;
+      if (k && *k >= -1000 && *k <= 1000) {  // validate() names the degrees allowed
+        p.manual_degree = static_cast<int>(*k);
+      } else if (s) {
+        p.manual_s = *s;
+      } else {
         throw UsageError("--smooth must be auto, off or k=K,s=S, got '" + text + "'");
       }
     }
