@@ -1,6 +1,24 @@
 #include "server/app/api_error.hpp"
 
+#include <new>
+
 namespace drift::app {
+
+ApiError current_api_error() {
+  try {
+    throw;
+  } catch (const ApiError& e) {
+    return e;
+  } catch (const EngineError& e) {
+    return api_error_from(e);
+  } catch (const std::bad_alloc&) {
+    return ApiError(503, "out_of_memory", "the server ran out of memory for this request");
+  } catch (const std::exception& e) {
+    return ApiError(500, "internal", std::string("internal error: ") + e.what());
+  } catch (...) {
+    return ApiError(500, "internal", "internal error");
+  }
+}
 
 ApiError api_error_from(const EngineError& e) {
   int status = 500;

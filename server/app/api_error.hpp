@@ -23,6 +23,12 @@ class ApiError : public std::runtime_error {
   std::string code_;
 };
 
+// The one exception boundary: the exception being handled, as the API reports it: an
+// ApiError as it is, an EngineError by the table below, out of memory as 503
+// out_of_memory, anything else 500 internal. Call it only inside a catch block; REST, the
+// sockets, jobs and the CLI all do.
+ApiError current_api_error();
+
 // invalid_argument / invalid_format -> 400, not_found -> 404, too_large -> 413, io_error -> 500.
 ApiError api_error_from(const EngineError& e);
 // Found -> 200; a start or goal outside the map or blocked -> 400; no path, cancelled or a

@@ -36,7 +36,8 @@ class JobProgress : public ImportObserver {
 
 json error_json(const std::string& code, const std::string& message) { return {{"code", code}, {"message", message}}; }
 
-bool finished(const std::string& state) { return state == "done" || state == "failed" || state == "cancelled"; }
+// A state as another replica's job file has it.
+bool finished_in_file(const std::string& state) { return state == "done" || state == "failed" || state == "cancelled"; }
 
 // "job-" and 16 hex digits: unique across replicas, and never a path.
 bool is_job_id(const std::string& id) { return id.rfind("job-", 0) == 0 && is_hex_id(std::string_view(id).substr(4)); }
@@ -48,6 +49,17 @@ std::int64_t unix_now() {
 }
 
 }  // namespace
+
+const char* JobRegistry::to_string(JobState s) {
+  switch (s) {
+    case JobState::Queued: return "queued";
+    case JobState::Running: return "running";
+    case JobState::Done: return "done";
+    case JobState::Failed: return "failed";
+    case JobState::Cancelled: return "cancelled";
+  }
+  return "failed";
+}
 
 JobRegistry::JobRegistry(MapStore& store, WorkerPool& pool)
     : store_(store), pool_(pool), dir_(store.data_dir() / "jobs") {
@@ -68,7 +80,7 @@ JobRegistry::~JobRegistry() {
 }
 
 json JobRegistry::job_json(const Job& j) const {
-  json out = {{"id", j.id}, {"kind", j.kind}, {"map", j.map}, {"state", j.state}, {"stage", j.stage},
+  json out = {{"id", j.id}, {"kind", j.kind}, {"map", j.map}, {"state", to_string(j.state)}, {"stage", j.stage},
               {"progress", j.progress}};
   if (!j.result.is_null()) out["result"] = j.result;
   if (!j.error.is_null()) out["error"] = j.error;
@@ -114,8 +126,7 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
     std::lock_guard lock(mutex_);
     // Forget the oldest finished jobs first.
     for (auto it = jobs_.begin(); jobs_.size() >= kKeptJobs && it != jobs_.end();) {
-      const std::string& s = it->second->state;
-      it = finished(s) ? jobs_.erase(it) : std::next(it);
+      it = finished(it->second->state) ? jobs_.erase(it) : std::next(it);
     }
     jobs_[job->id] = job;
     save(*job);
@@ -124,42 +135,37 @@ std::string JobRegistry::start_import(const std::string& map_id, const fs::path&
     pool_.submit_job([this, job, cloud, params] {
       {
         std::lock_guard lock(mutex_);
-        if (job->state == "queued") {
-          job->state = "running";
+        if (job->state == JobState::Queued) {
+          job->state = JobState::Running;
           job->stage = "starting";
         }
         save(*job);
       }
       JobProgress progress(mutex_, job->stage, job->progress);
       json result, error;
-      std::string state = "done";
+      JobState state = JobState::Cancelled;  // an outcome, not an exception
       try {
-        if (job->cancel.cancelled()) throw ImportStatus::Cancelled;
-        const ImportResult r = import_cloud(cloud.string(), params, &progress, &job->cancel);
-        if (r.status == ImportStatus::Cancelled || job->cancel.cancelled()) throw ImportStatus::Cancelled;
-        const MapInfo info = store_.commit(job->map, r.grid, "cloud");
-        result = {{"map", to_json(info)}, {"report", codec::to_json(r.report)}};
-      } catch (ImportStatus) {
-        state = "cancelled";
-      } catch (const EngineError& e) {
-        state = "failed";
-        const ApiError a = api_error_from(e);
+        if (!job->cancel.cancelled()) {
+          const ImportResult r = import_cloud(cloud.string(), params, &progress, &job->cancel);
+          if (r.status != ImportStatus::Cancelled && !job->cancel.cancelled()) {
+            const MapInfo info = store_.commit(job->map, r.grid, "cloud");
+            result = {{"map", to_json(info)}, {"report", codec::to_json(r.report)}};
+            state = JobState::Done;
+          }
+        }
+      } catch (...) {
+        state = JobState::Failed;
+        const ApiError a = current_api_error();
         error = error_json(a.code(), a.what());
-      } catch (const ApiError& e) {
-        state = "failed";
-        error = error_json(e.code(), e.what());
-      } catch (const std::exception& e) {
-        state = "failed";
-        error = error_json("internal", e.what());
       }
-      if (state != "done") store_.release(job->map);
+      if (state != JobState::Done) store_.release(job->map);
       std::error_code ec;
       fs::remove(cloud, ec);
       std::lock_guard lock(mutex_);
       job->state = state;
       job->result = std::move(result);
       job->error = std::move(error);
-      if (state == "done") {
+      if (state == JobState::Done) {
         job->progress = 1.0;
         job->stage = "done";
       }
@@ -196,7 +202,7 @@ std::optional<json> JobRegistry::view(const std::string& id) const {
   const std::string state = file.value("state", "");
   const std::string writer = file.value("writer", "");
   const std::int64_t heartbeat = file.value("heartbeat", std::int64_t{0});
-  if (!finished(state) && (writer_gone(writer) || unix_now() - heartbeat > kLostAfter.count())) {
+  if (!finished_in_file(state) && (writer_gone(writer) || unix_now() - heartbeat > kLostAfter.count())) {
     // Its replica is gone: the job failed, and what it had half written goes too.
     std::error_code ec;
     if (const std::string upload = file.value("upload", ""); !upload.empty() && fs::path(upload).parent_path() == store_.incoming_dir()) {
@@ -226,7 +232,7 @@ bool JobRegistry::cancel(const std::string& id) {
   }
   const std::optional<json> other = view(id);  // another replica's, or a lost one (now failed)
   if (!other) return false;
-  if (!finished(other->value("state", ""))) {
+  if (!finished_in_file(other->value("state", ""))) {
     try {
       write_file_atomically(cancel_request_of(id).string(), "");
     } catch (const std::exception& e) {
@@ -244,7 +250,7 @@ void JobRegistry::cancel_all() {
 std::size_t JobRegistry::running() const {
   std::lock_guard lock(mutex_);
   std::size_t n = 0;
-  for (const auto& [id, job] : jobs_) n += job->state == "running" || job->state == "queued";
+  for (const auto& [id, job] : jobs_) n += !finished(job->state);
   return n;
 }
 

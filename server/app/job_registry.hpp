@@ -52,8 +52,12 @@ class JobRegistry {
   std::size_t running() const;
 
  private:
+  enum class JobState { Queued, Running, Done, Failed, Cancelled };
+  static const char* to_string(JobState s);
+  static bool finished(JobState s) { return s == JobState::Done || s == JobState::Failed || s == JobState::Cancelled; }
   struct Job {
-    std::string id, kind, map, state = "queued", stage = "queued";
+    std::string id, kind, map, stage = "queued";
+    JobState state = JobState::Queued;
     double progress = 0.0;
     nlohmann::json result, error;
     CancelToken cancel;

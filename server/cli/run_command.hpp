@@ -1,11 +1,12 @@
 #pragma once
 // The one place a subcommand's errors become exit codes and messages: a usage error prints
-// the message and the usage (exit 2), bad input or a failure prints a JSON error (exit 1).
+// the message and the usage (exit 2), bad input or a failure prints a JSON error (exit 1),
+// through the API's one exception boundary (app::current_api_error).
 #include <exception>
 #include <ostream>
 #include <string>
 
-#include "engine/core/engine_error.hpp"
+#include "server/app/api_error.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/codec/engine_json.hpp"
 
@@ -18,12 +19,11 @@ int run_command(const char* name, const char* usage, std::ostream& err, Body bod
   } catch (const UsageError& e) {
     err << "drift " << name << ": " << e.what() << "\n" << usage;
     return 2;
-  } catch (const EngineError& e) {
-    err << codec::error_json(e) << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    // Anything else (out of memory, a library's own exception) is still an error, not a crash.
-    err << codec::error_json(EngineError(ErrorCode::IoError, std::string("internal error: ") + e.what())) << "\n";
+  } catch (...) {
+    // Bad input, or anything else (out of memory, a library's own exception): an error with
+    // the code the API would give, not a crash.
+    const app::ApiError e = app::current_api_error();
+    err << codec::error_json(e.code(), e.what()) << "\n";
     return 1;
   }
 }

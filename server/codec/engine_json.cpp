@@ -28,7 +28,6 @@ std::string error_json(const std::string& code, const std::string& message) {
   return json_text({{"error", {{"code", code}, {"message", message}}}});
 }
 
-std::string error_json(const EngineError& e) { return error_json(to_string(e.code()), e.what()); }
 
 json to_json(const PathMetrics& m) {
   return {{"length_m", m.length_m},

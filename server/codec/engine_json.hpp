@@ -14,7 +14,6 @@ namespace drift::codec {
 // {"error": {"code", "message"}} as one line of text, invalid UTF-8 replaced: the one error
 // body of the CLI and the REST API.
 std::string error_json(const std::string& code, const std::string& message);
-std::string error_json(const EngineError& e);
 
 nlohmann::json to_json(const PathMetrics& m);
 nlohmann::json to_json(const SearchCounters& c);

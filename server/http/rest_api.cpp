@@ -78,15 +78,9 @@ template <class Fn>
 void guarded(const Reply& reply, Fn fn) {
   try {
     fn();
-  } catch (const ApiError& e) {
-    reply(error_response(e.status(), e.code(), e.what()));
-  } catch (const EngineError& e) {
-    const ApiError a = app::api_error_from(e);
+  } catch (...) {
+    const ApiError a = app::current_api_error();
     reply(error_response(a.status(), a.code(), a.what()));
-  } catch (const std::bad_alloc&) {
-    reply(error_response(503, "out_of_memory", "the server ran out of memory for this request"));
-  } catch (const std::exception& e) {
-    reply(error_response(500, "internal", std::string("internal error: ") + e.what()));
   }
 }
 

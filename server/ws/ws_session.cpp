@@ -50,14 +50,11 @@ json error_message(const std::string& ref, const std::string& code, const std::s
   return with_ref({{"type", "error"}, {"error", {{"code", code}, {"message", message}}}}, ref);
 }
 
-// Any failure of a command as its error message, with the code the REST API would give.
-json error_message_from(const std::string& ref, const std::exception& ex) {
-  if (const auto* e = dynamic_cast<const app::ApiError*>(&ex)) return error_message(ref, e->code(), e->what());
-  if (const auto* e = dynamic_cast<const EngineError*>(&ex)) {
-    const app::ApiError a = app::api_error_from(*e);
-    return error_message(ref, a.code(), a.what());
-  }
-  return error_message(ref, "internal", ex.what());
+// The failure being handled as its error message, with the code the REST API would give
+// (call inside a catch block).
+json current_error_message(const std::string& ref) {
+  const app::ApiError a = app::current_api_error();
+  return error_message(ref, a.code(), a.what());
 }
 
 // A simulation a session drives: the worker that steps it holds the mutex.
@@ -200,14 +197,13 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
     WsCommand c;
     try {
       c = decode_ws_command(text, ctx_.config.json, ctx_.config.budget);
-    } catch (const EngineError& e) {
-      const app::ApiError a = app::api_error_from(e);
-      return send_error("", a.code(), a.what());
+    } catch (...) {
+      return send(current_error_message(""));
     }
     try {
       dispatch(c);
-    } catch (const std::exception& e) {
-      send(error_message_from(c.ref, e));
+    } catch (...) {
+      send(current_error_message(c.ref));
     }
   }
 
@@ -353,9 +349,9 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
           self->send(error_message(ref, to_string(route.search.status),
                                    app::search_status_message(route.search, pr.options.search, mp)));
         }
-      } catch (const std::exception& e) {
+      } catch (...) {
         done["status"] = "error";
-        self->send(error_message_from(ref, e));
+        self->send(current_error_message(ref));
       }
       // The session is free again before the client can read "done" and send its next job.
       net::post(self->ws_.get_executor(), [self, cancel, done] {
@@ -400,8 +396,8 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         if (!run->ref.empty()) m["ref"] = run->ref;
         self->send(m);
         net::post(self->ws_.get_executor(), [self, run] { self->on_sim_ready(run); });
-      } catch (const std::exception& ex) {
-        self->send(error_message_from(run->ref, ex));
+      } catch (...) {
+        self->send(current_error_message(run->ref));
         net::post(self->ws_.get_executor(), [self, run] {
           if (self->sim_ == run) self->stop_jobs();
           self->send({{"type", "done"}, {"job", "simulate"}, {"status", "error"}});
@@ -539,8 +535,8 @@ class WsSession : public http::Connection, public std::enable_shared_from_this<W
         json m = {{"type", "obstacles"}, {"obstacles", codec::obstacles_json(sim.static_obstacles(), sim.moving_obstacles(), sim.agents().specs())}};
         if (!c.ref.empty()) m["ref"] = c.ref;
         self->send(m);
-      } catch (const EngineError& e) {
-        self->send(error_message_from(c.ref, e));
+      } catch (...) {
+        self->send(current_error_message(c.ref));
       }
     });
   }
