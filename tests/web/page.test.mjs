@@ -129,6 +129,37 @@ test('the roadway graph layer draws the server\'s junctions, dead ends and segme
   await page.click('#layers summary');  // closed again: the panels below stay where the other tests find them
 });
 
+test('the roadway width layer colours the free cells by the server\'s DWID layer', async () => {
+  await page.click('#layers summary');
+  await page.check('#layers input[data-layer="width"]');
+  await page.waitForFunction(() => window.drift.view.widthCanvas);
+  // The server's layer, read here by the test itself: bytes 40.. after the 'DWID' header.
+  const served = new Uint8Array(await (await fetch(server.url + 'api/v1/maps/demo/grid?format=width')).arrayBuffer());
+  assert.equal(String.fromCharCode(...served.subarray(0, 4)), 'DWID');
+  const cells = served.subarray(40);
+  const shown = await page.evaluate(() => {
+    const v = window.drift.view, { width: w, height: h } = v.map;
+    const a = v.widthCanvas.getContext('2d').getImageData(0, 0, w, h).data, cells = window.drift.app.widthCells;
+    let sum = 0, coloured = 0, mismatched = 0;
+    for (let i = 0; i < cells.length; ++i) {
+      sum = (sum * 31 + cells[i]) >>> 0;
+      const x = i % w, y = h - 1 - Math.floor(i / w);  // bottom row first; the canvas from the top
+      const alpha = a[(y * w + x) * 4 + 3];
+      coloured += alpha > 0;
+      mismatched += (alpha > 0) !== (cells[i] !== 255);
+    }
+    return { length: cells.length, sum, coloured, mismatched };
+  });
+  let sum = 0, free = 0;
+  for (const c of cells) { sum = (sum * 31 + c) >>> 0; free += c !== 255; }
+  assert.deepEqual({ length: shown.length, sum: shown.sum }, { length: cells.length, sum });
+  assert.equal(shown.mismatched, 0, 'a pixel is coloured exactly where the cell is free');
+  assert.equal(shown.coloured, free);
+  await shot('04c-roadway-width');
+  await page.uncheck('#layers input[data-layer="width"]');
+  await page.click('#layers summary');
+});
+
 test('the simulation runs to done', async () => {
   await page.fill('#sim-speed', '50');
   await page.click('#btn-sim');

@@ -4,7 +4,8 @@ import { showImportReport } from './import_report.js';
 import { getJson, postJson, getBytes, request, upload, setTokenPrompt, currentToken } from './api.js';
 import { DriftSocket } from './socket.js';
 import { MapView } from './map_view.js';
-import { SearchPlayer, parseSearchBatch } from './search_player.js';
+import { SearchPlayer } from './search_player.js';
+import { parseSearchBatch, parseGridLayer } from './protocol.js';
 import { TileLayer, TILED_FROM_CELLS } from './map_tiles.js';
 import { Plots } from './plots.js';
 import { UiState, States } from './ui_state.js';
@@ -198,7 +199,7 @@ async function openMap(id) {
 async function widthCells() {
   if (!app.widthCells) {
     const b = await getBytes(`/api/v1/maps/${encodeURIComponent(app.map.id)}/grid?format=width`);
-    app.widthCells = b.subarray(40);
+    app.widthCells = parseGridLayer(b.buffer, 'DWID').cells;
   }
   return app.widthCells;
 }

@@ -1,16 +1,5 @@
 // Plays the search back at a speed the user sets: the batches arrive as fast as the server
 // finds them; the player reveals at most `cellsPerFrame` cells each animation frame.
-export function parseSearchBatch(buffer) {
-  const v = new DataView(buffer);
-  const magic = String.fromCharCode(v.getUint8(0), v.getUint8(1), v.getUint8(2), v.getUint8(3));
-  if (magic !== 'DSB1' || buffer.byteLength < 20) return null;
-  const o = v.getUint32(4, true), c = v.getUint32(8, true);
-  if (buffer.byteLength < 20 + 4 * (o + c)) return null;
-  const cells = new Uint32Array(buffer.slice(20, 20 + 4 * (o + c)));
-  return { opened: cells.subarray(0, o), closed: cells.subarray(o), unlistedOpened: v.getUint32(12, true),
-           unlistedClosed: v.getUint32(16, true) };
-}
-
 export class SearchPlayer {
   constructor(view, onCount) {
     this.view = view;
