@@ -200,6 +200,11 @@ OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells)
   const RosMapInfo info = parse_ros_map_yaml(read_file(yaml_path, kMaxYamlBytes));
   std::filesystem::path image_path(info.image);
   if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
+  return read_ros_map_image(image_path.string(), info, max_cells);
+}
+
+OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo& info, std::int64_t max_cells) {
+  const std::filesystem::path image_path(image_file);
   // A PNG/PGM compresses at best ~1000:1 for a map; allow that much above the cell limit.
   const std::string bytes = read_file(image_path.string(), static_cast<std::uint64_t>(max_cells) + 4096);
   std::int64_t w = 0, h = 0;
@@ -269,18 +274,30 @@ std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& im
   return image_bytes;
 }
 
+RosMapInfo ros_map_info_of(const OccupancyGrid& grid, const std::string& image) {
+  RosMapInfo info;
+  info.image = image;
+  info.resolution = grid.resolution();
+  info.origin[0] = grid.origin().x;
+  info.origin[1] = grid.origin().y;
+  info.origin[2] = grid.origin_yaw();
+  return info;
+}
+
+std::string ros_map_yaml(const RosMapInfo& info) {
+  return "image: " + info.image + "\nmode: " + info.mode + "\nresolution: " + format_double(info.resolution) +
+         "\norigin: [" + format_double(info.origin[0]) + ", " + format_double(info.origin[1]) + ", " +
+         format_double(info.origin[2]) + "]\nnegate: " + (info.negate ? "1" : "0") +
+         "\noccupied_thresh: " + format_double(info.occupied_thresh) + "\nfree_thresh: " + format_double(info.free_thresh) + "\n";
+}
+
 void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_ext) {
   const std::string image_bytes = ros_map_image_bytes(grid, image_ext);
   const std::filesystem::path yaml(yaml_path);
   const std::filesystem::path image = std::filesystem::path(yaml).replace_extension(image_ext);
-  const std::string text = "image: " + image.filename().string() +
-                           "\nmode: trinary\nresolution: " + format_double(grid.resolution()) +
-                           "\norigin: [" + format_double(grid.origin().x) + ", " +
-                           format_double(grid.origin().y) + ", " + format_double(grid.origin_yaw()) +
-                           "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   // The image first: a YAML that exists always names a complete image.
   write_file_atomically(image.string(), image_bytes);
-  write_file_atomically(yaml.string(), text);
+  write_file_atomically(yaml.string(), ros_map_yaml(ros_map_info_of(grid, image.filename().string())));
 }
 
 }  // namespace drift

@@ -30,6 +30,16 @@ RosMapInfo parse_ros_map_yaml(const std::string& text);
 // Throws EngineError: NotFound, InvalidFormat, InvalidArgument or TooLarge.
 OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells = kDefaultMaxCells);
 
+// Loads an image file as a map with its description (what read_ros_map does once it has
+// the YAML; info.image is not used). Throws as read_ros_map does.
+OccupancyGrid read_ros_map_image(const std::string& image_path, const RosMapInfo& info,
+                                 std::int64_t max_cells = kDefaultMaxCells);
+
+// The description map_saver writes for a grid whose image is `image`; and the YAML text of a
+// description, the one writer of map YAML (shortest round-trip numbers).
+RosMapInfo ros_map_info_of(const OccupancyGrid& grid, const std::string& image);
+std::string ros_map_yaml(const RosMapInfo& info);
+
 // Builds a grid from decoded 8-bit image bytes (row 0 = top) and the description.
 OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int height,
                                   const RosMapInfo& info,

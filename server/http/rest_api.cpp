@@ -5,7 +5,6 @@
 #include <cstring>
 #include <optional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string_view>
 
 #include "engine/core/engine_error.hpp"
@@ -234,11 +233,7 @@ ApiResponse RestApi::map_grid(const std::string& id, const HttpTarget& t) {
   ApiResponse r;
   if (format == "yaml") {
     r.content_type = "application/yaml";
-    std::ostringstream y;
-    y.precision(17);
-    y << "image: " << id << ".png\nmode: trinary\nresolution: " << g.resolution() << "\norigin: [" << g.origin().x
-      << ", " << g.origin().y << ", " << g.origin_yaw() << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
-    r.body = y.str();
+    r.body = ros_map_yaml(ros_map_info_of(g, id + ".png"));
     return r;
   }
   if (format != "binary" && format != "width")
@@ -361,27 +356,11 @@ ApiResponse RestApi::upload_map(const ApiRequest& req) {
       info.origin[1] = query_number(t, "origin_y", 0.0, -1e6, 1e6);
       info.negate = query_number(t, "negate", 0.0, 0.0, 1.0) != 0.0;
     }
-    // The image goes through the engine's reader, which checks everything, from a YAML
-    // that names the uploaded file.
+    // The image goes through the engine's reader, which checks everything.
     const fs::path image = fs::path(req.upload).replace_extension("." + *format);
     fs::rename(req.upload, image);
     cleanup.path = image;
-    const fs::path yaml = fs::path(req.upload).replace_extension(".yaml");
-    std::ostringstream y;
-    y.precision(17);
-    y << "image: " << image.filename().string() << "\nmode: " << info.mode << "\nresolution: " << info.resolution
-      << "\norigin: [" << info.origin[0] << ", " << info.origin[1] << ", " << info.origin[2]
-      << "]\nnegate: " << (info.negate ? 1 : 0) << "\noccupied_thresh: " << info.occupied_thresh
-      << "\nfree_thresh: " << info.free_thresh << "\n";
-    write_file_atomically(yaml.string(), y.str());
-    struct RemoveYaml {
-      fs::path p;
-      ~RemoveYaml() {
-        std::error_code ec;
-        fs::remove(p, ec);
-      }
-    } remove_yaml{yaml};
-    const OccupancyGrid grid = read_ros_map(yaml.string());
+    const OccupancyGrid grid = read_ros_map_image(image.string(), info);
     const app::MapInfo stored = store_.commit(*name, grid, "upload");
     ApiResponse r = json_response(201, json_text({{"map", app::to_json(stored)}}));
     r.headers.emplace_back("Location", "/api/v1/maps/" + *name);
