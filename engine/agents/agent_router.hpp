@@ -18,6 +18,8 @@ class AgentRouter {
   // The world (with static obstacles burnt in), its DistanceField and the width penalty of
   // its cells (width_penalty.hpp); all must outlive the router.
   AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, std::span<const float> penalty);
+  AgentRouter(const OccupancyGrid&&, const DistanceField&, std::span<const float>) = delete;
+  AgentRouter(const OccupancyGrid&, const DistanceField&&, std::span<const float>) = delete;
 
   // The path [m] from the agent's first route point through every other, or throws
   // EngineError(InvalidArgument) naming the agent (index) and the point it cannot reach.

@@ -60,6 +60,7 @@ class AStar {
   // outlive the AStar (a PlanningMap's do, as its RoutePlanner holds it).
   explicit AStar(const OccupancyGrid& grid, std::span<const float> penalty = {},
                  std::span<const std::uint8_t> headings = {});
+  AStar(const OccupancyGrid&&, std::span<const float> = {}, std::span<const std::uint8_t> = {}) = delete;
 
   SearchResult search(Cell start, Cell goal, const SearchParams& params,
                       SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);

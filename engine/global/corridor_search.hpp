@@ -63,6 +63,10 @@ class CorridorSearch {
   // to carry the width term as the search's do; empty for none.
   CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
                  std::span<const float> penalty = {});
+  // It keeps references: no temporaries.
+  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const float> = {}) = delete;
+  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const float> = {}) = delete;
+  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const float> = {}) = delete;
   static constexpr double kAlternative = 1.25;
   CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},
                        const CancelToken* cancel = nullptr, SearchObserver* observer = nullptr) const;

@@ -29,8 +29,12 @@ PlanningMap::PlanningMap(OccupancyGrid grid, const PlanningMapParams& params)
       headings_(heading_masks(grid_, clearance_, params_.footprint, params_.margin)),
       traversable_(grid_),
       checker_(grid_, clearance_, params_.footprint) {
-  auto& cells = traversable_.cells();
-  for (std::size_t k = 0; k < cells.size(); ++k) cells[k] = headings_[k] != 0 ? CellState::Free : CellState::Occupied;
+  for (int y = 0; y < grid_.height(); ++y) {
+    for (int x = 0; x < grid_.width(); ++x) {
+      const auto k = static_cast<std::size_t>(grid_.index({x, y}));
+      traversable_.set({x, y}, headings_[k] != 0 ? CellState::Free : CellState::Occupied);
+    }
+  }
   penalty_ = width_penalty(width_, params_.penalty);
   add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
 }

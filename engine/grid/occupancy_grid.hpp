@@ -46,7 +46,6 @@ class OccupancyGrid {
   bool contains_point(Point2 p) const;
 
   const std::vector<CellState>& cells() const { return cells_; }
-  std::vector<CellState>& cells() { return cells_; }
 
   std::int64_t count(CellState s) const;
 

@@ -134,15 +134,15 @@ TEST(WsSession, StepAdvancesExactlyOneFrameWhilePaused) {
   ws.read();
   ws.send({{"type", "simulate"}, {"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}, {"speed", 1}});
   ws.read_until("simulation", [](const WsMessage&) {});
+  // Running: a first frame, then the pause.
+  int paused_at = ws.read_until("frame", [](const WsMessage&) {}).json()["step"].get<int>();
   ws.send({{"type", "pause"}});
-  int paused_at = -1;
   ws.read_until("ack", [&](const WsMessage& m) {
     if (m.type() == "frame") paused_at = m.json()["step"].get<int>();
   });
   // A frame computed as the pause landed may follow the ack; then nothing while paused
   // (frames come every 0.1 s at speed 1, so 0.6 s of quiet is six frames not sent).
   for (const int step : frame_steps_until_quiet(ws, std::chrono::milliseconds(600))) paused_at = step;
-  ASSERT_GE(paused_at, 0);
   for (const char* ref : {"s1", "s2"}) {
     ws.send({{"type", "step"}, {"ref", ref}});
     std::vector<int> steps;
