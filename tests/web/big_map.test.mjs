@@ -133,6 +133,21 @@ test('a plan across the 2 km level is drawn', async () => {
   await settled();
   await page.click('#btn-plan');
   await page.waitForFunction(() => ['animating', 'planned'].includes(window.drift.ui.state), null, { timeout: 60000 });
+  // The search animates on the tiled map too, in a layer of a pixel per 4 x 4 cells (50 M
+  // cells: 3.1 M pixels): at least one coloured pixel per 16 cells shown.
+  await page.waitForFunction(() => window.drift.player.shown.opened > 20000, null, { timeout: 60000 });
+  const search = await page.evaluate(() => {
+    const v = window.drift.view, c = v.searchCanvas;
+    v.flushSearch();
+    const a = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let coloured = 0;
+    for (let i = 3; i < a.length; i += 4) coloured += a[i] > 0;
+    return { shift: v.searchShift, width: c.width, height: c.height, coloured, shown: window.drift.player.shown.opened + window.drift.player.shown.closed };
+  });
+  assert.equal(search.shift, 2);
+  assert.deepEqual([search.width, search.height], [2500, 1250]);
+  assert.ok(search.coloured >= search.shown / 16 / 2 && search.coloured <= search.shown, JSON.stringify(search));
+  await shot('22a-level-2km-searching');
   if (await page.isEnabled('#btn-anim-skip')) await page.click('#btn-anim-skip');
   await page.waitForFunction(() => window.drift.view.scene.smoothed && window.drift.ui.state === 'planned', null, { timeout: 120000 });
   await settled();
