@@ -33,8 +33,13 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 or
 }
 
 Cell OccupancyGrid::cell_at(Point2 p) const {
-  return {static_cast<int>(std::floor((p.x - origin_.x) / resolution_)),
-          static_cast<int>(std::floor((p.y - origin_.y) / resolution_))};
+  // Saturated: a point far outside the grid (or NaN) gives a cell far outside it, never an
+  // overflowing conversion.
+  const auto index = [](double v) {
+    v = std::floor(v);
+    return static_cast<int>(!(v >= -1e9) ? -1e9 : (v > 1e9 ? 1e9 : v));
+  };
+  return {index((p.x - origin_.x) / resolution_), index((p.y - origin_.y) / resolution_)};
 }
 
 Point2 OccupancyGrid::centre_of(Cell c) const {

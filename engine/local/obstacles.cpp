@@ -79,11 +79,10 @@ std::vector<Cell> burn_into(OccupancyGrid& grid, const StaticObstacle& o) {
   } else {
     x0 = o.centre.x - o.radius, x1 = o.centre.x + o.radius, y0 = o.centre.y - o.radius, y1 = o.centre.y + o.radius;
   }
-  const double res = grid.resolution();
-  const int cx0 = std::max(0, static_cast<int>(std::floor((x0 - grid.origin().x) / res)));
-  const int cy0 = std::max(0, static_cast<int>(std::floor((y0 - grid.origin().y) / res)));
-  const int cx1 = std::min(grid.width() - 1, static_cast<int>(std::floor((x1 - grid.origin().x) / res)));
-  const int cy1 = std::min(grid.height() - 1, static_cast<int>(std::floor((y1 - grid.origin().y) / res)));
+  // The cells of the bounding box, by the grid's one world -> cell conversion.
+  const Cell lo = grid.cell_at({x0, y0}), hi = grid.cell_at({x1, y1});
+  const int cx0 = std::max(0, lo.x), cy0 = std::max(0, lo.y);
+  const int cx1 = std::min(grid.width() - 1, hi.x), cy1 = std::min(grid.height() - 1, hi.y);
   std::vector<Cell> changed;
   for (int y = cy0; y <= cy1; ++y) {
     for (int x = cx0; x <= cx1; ++x) {

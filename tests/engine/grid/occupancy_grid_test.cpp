@@ -22,6 +22,21 @@ TEST(OccupancyGrid, WorldToCellAndBack) {
   EXPECT_EQ(g.cell_at(c), (Cell{3, 2}));
 }
 
+// A point a million metres off a 0.1 mm grid is 1e10 cells away: past int, so the
+// conversion saturates (UBSan would flag an overflowing one), and NaN is outside too.
+TEST(OccupancyGrid, AFarPointOrNaNIsACellOutsideTheGrid) {
+  const OccupancyGrid g(10, 10, 1e-4);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const Point2 p : {Point2{1e6, 0}, Point2{-1e6, 0}, Point2{0, 1e6}, Point2{0, -1e6}, Point2{nan, 0}, Point2{0, nan},
+                         Point2{inf, 0}, Point2{-inf, 0}}) {
+    const Cell c = g.cell_at(p);
+    EXPECT_FALSE(g.contains(c)) << p.x << ", " << p.y;
+  }
+  EXPECT_EQ(g.cell_at({1e6, -1e6}).x, 1000000000);
+  EXPECT_EQ(g.cell_at({1e6, -1e6}).y, -1000000000);
+  EXPECT_EQ(g.cell_at({5.5e-4, 2.5e-4}), (Cell{5, 2}));
+}
+
 TEST(OccupancyGrid, ContainsPointExcludesFarEdgesAndNaN) {
   const OccupancyGrid g(4, 4, 1.0);
   EXPECT_TRUE(g.contains_point({0.0, 0.0}));
