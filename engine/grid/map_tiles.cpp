@@ -1,7 +1,6 @@
 #include "engine/grid/map_tiles.hpp"
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/ros_map_io.hpp"
@@ -87,10 +86,7 @@ MapTiles::MapTiles(const OccupancyGrid& grid) {
   }
   for (const CellState c : grid.cells()) mix(static_cast<std::uint64_t>(c));
   fingerprint_ = hash;
-  std::vector<std::uint8_t> image(static_cast<std::size_t>(grid.cell_count()));
-  for (int j = 0; j < height; ++j) {
-    for (int x = 0; x < width; ++x) image[static_cast<std::size_t>(j) * width + x] = map_saver_value(grid.at({x, height - 1 - j}));
-  }
+  std::vector<std::uint8_t> image = ros_map_pixels(grid);
   const int count = level_count(width, height);
   levels_.resize(static_cast<std::size_t>(count));
   for (int z = count - 1; z >= 0; --z) {
@@ -119,11 +115,9 @@ std::string MapTiles::tile_png(int z, int x, int y) const {
   const Level& level = levels_[static_cast<std::size_t>(z)];
   const Tile& tile = level.tiles[static_cast<std::size_t>(y) * level.columns + x];
   const int tw = std::min(kTileSize, level.width - x * kTileSize), th = std::min(kTileSize, level.height - y * kTileSize);
-  cv::Mat img(th, tw, CV_8U, cv::Scalar(tile.value));
-  if (!tile.pixels.empty()) std::copy(tile.pixels.begin(), tile.pixels.end(), img.ptr<std::uint8_t>(0));
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
-  return std::string(png.begin(), png.end());
+  if (!tile.pixels.empty()) return png_bytes(tile.pixels.data(), tw, th);
+  const std::vector<std::uint8_t> uniform(static_cast<std::size_t>(tw) * th, tile.value);
+  return png_bytes(uniform.data(), tw, th);
 }
 
 std::size_t MapTiles::stored_bytes() const {

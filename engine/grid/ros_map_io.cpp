@@ -251,27 +251,31 @@ OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo
   return grid_from_ros_image(gray.ptr<std::uint8_t>(0), gray.cols, gray.rows, info, max_cells);
 }
 
+std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid) {
+  const int w = grid.width(), h = grid.height();
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(grid.cell_count()));
+  for (int j = 0; j < h; ++j) {
+    for (int x = 0; x < w; ++x) pixels[static_cast<std::size_t>(j) * w + x] = map_saver_value(grid.at({x, h - 1 - j}));
+  }
+  return pixels;
+}
+
+std::string png_bytes(const std::uint8_t* pixels, int width, int height) {
+  const cv::Mat img(height, width, CV_8U, const_cast<std::uint8_t*>(pixels));  // only read
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
+  return std::string(png.begin(), png.end());
+}
+
 std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext) {
   if (image_ext != ".pgm" && image_ext != ".png") {
     throw EngineError(ErrorCode::InvalidArgument, "map image must be .pgm or .png");
   }
-  cv::Mat img(grid.height(), grid.width(), CV_8U);
-  for (int j = 0; j < grid.height(); ++j) {
-    auto* row = img.ptr<std::uint8_t>(j);
-    for (int x = 0; x < grid.width(); ++x) {
-      row[x] = map_saver_value(grid.at({x, grid.height() - 1 - j}));
-    }
-  }
-  std::string image_bytes;
-  if (image_ext == ".pgm") {
-    image_bytes = "P5\n" + std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
-    image_bytes.append(reinterpret_cast<const char*>(img.data), img.total());
-  } else {
-    std::vector<std::uint8_t> png;
-    if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
-    image_bytes.assign(png.begin(), png.end());
-  }
-  return image_bytes;
+  const std::vector<std::uint8_t> pixels = ros_map_pixels(grid);
+  if (image_ext == ".png") return png_bytes(pixels.data(), grid.width(), grid.height());
+  std::string pgm = "P5\n" + std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
+  pgm.append(reinterpret_cast<const char*>(pixels.data()), pixels.size());
+  return pgm;
 }
 
 RosMapInfo ros_map_info_of(const OccupancyGrid& grid, const std::string& image) {

@@ -7,6 +7,7 @@
 // Writing follows map_saver: 254 free, 0 occupied, 205 unknown, thresholds 0.65 / 0.196.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/grid/occupancy_grid.hpp"
 
@@ -49,6 +50,11 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
 constexpr std::uint8_t map_saver_value(CellState s) {
   return s == CellState::Free ? 254 : (s == CellState::Occupied ? 0 : 205);
 }
+
+// map_saver's pixels for the grid, row 0 at the top (width x height bytes).
+std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid);
+// An 8-bit grey image (row-major, row 0 at the top) as PNG bytes.
+std::string png_bytes(const std::uint8_t* pixels, int width, int height);
 
 // The image bytes map_saver would write for the grid: ".pgm" or ".png".
 std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext);
