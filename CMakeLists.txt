@@ -70,7 +70,7 @@ add_subdirectory(engine)
 if(DRIFT_FUZZ)
   add_subdirectory(fuzz)
 endif()
-add_subdirectory(bench/experiments)
+add_subdirectory(experiments)
 add_subdirectory(server)
 
 if(DRIFT_BUILD_TESTS)

@@ -9,8 +9,10 @@ target_link_libraries(drift_smooth_bench PRIVATE drift_test_support benchmark::b
 add_executable(drift_dwa_bench dwa_bench.cpp)
 target_link_libraries(drift_dwa_bench PRIVATE drift_test_support benchmark::benchmark)
 
-add_executable(drift_import_bench import_bench.cpp ratio_reporter.cpp)
-target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::benchmark)
+add_executable(drift_import_bench import_bench.cpp pcl_reader.cpp ratio_reporter.cpp)
+target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(drift_import_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(drift_import_bench PRIVATE ${PCL_DEFINITIONS})
 
 add_executable(drift_graph_bench graph_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_graph_bench PRIVATE drift_test_support benchmark::benchmark opencv_ximgproc)

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench/pcl_reader.hpp"
 #include "bench/ratio_reporter.hpp"
 #include "engine/cloud/cloud_file.hpp"
 #include "engine/cloud/cloud_import.hpp"

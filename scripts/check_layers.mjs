@@ -20,12 +20,13 @@ const ALLOWED = {
   'engine/local': E('core', 'grid', 'robot'),
   'engine/agents': E('core', 'grid', 'global'),
   'engine/nav': E('core', 'grid', 'robot', 'metrics', 'global', 'smooth', 'local', 'agents'),
+  'experiments': ['engine'],  // the paper's experiments: engine calls, tables, pictures
   'server/codec': ['engine'],
   'server/app': ['engine', 'server/codec'],
   'server/foxglove': ['engine', 'server/codec'],
   'server/http': ['engine', 'server/codec', 'server/app', 'server/foxglove', 'server/ws'],  // never server/cli
   'server/ws': ['engine', 'server/codec', 'server/app', 'server/foxglove', 'server/http'],
-  'server/cli': ['engine', 'server', 'bench/experiments'],
+  'server/cli': ['engine', 'server', 'experiments'],
 };
 const ENGINE_NEVER = /^<(boost\/beast|boost\/asio|nlohmann)/;  // the engine knows nothing of HTTP, sockets or JSON
 // web/js: no module imports itself through others (no cycle).
@@ -44,10 +45,10 @@ const files = (dir) => {
   return out;
 };
 
-const folderOf = (file) => file.split('/').slice(0, 2).join('/');
+const folderOf = (file) => (file.startsWith('experiments/') ? 'experiments' : file.split('/').slice(0, 2).join('/'));
 const within = (target, allowed) => allowed.some((a) => target === a || target.startsWith(a + '/'));
 const breaches = [];
-for (const file of files('engine').concat(files('server'))) {
+for (const file of files('engine').concat(files('server'), files('experiments'))) {
   if (!/\.(cpp|hpp|h|cc)$/.test(file)) continue;
   const folder = folderOf(file), allowed = ALLOWED[folder];
   if (!allowed) { breaches.push(`${file}: ${folder} is not in the layering table`); continue; }

@@ -1,14 +1,6 @@
-# drift_server: every front door (the CLI, HTTP, WebSocket) and no algorithm.
+# drift_server: the network front doors (HTTP, WebSocket, Foxglove) and no algorithm.
 find_package(Threads REQUIRED)
 add_library(drift_server STATIC
-  cli/cli_args.cpp
-  cli/robot_args.cpp
-  cli/plan_command.cpp
-  cli/generate_command.cpp
-  cli/simulate_command.cpp
-  cli/import_command.cpp
-  cli/serve_command.cpp
-  cli/experiments_command.cpp
   codec/json_text.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
@@ -53,10 +45,23 @@ add_library(drift_server STATIC
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
-target_link_libraries(drift_server PUBLIC drift_engine drift_experiments nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json Threads::Threads)
+
+# drift_cli: the command line, the one front door that also runs the paper's experiments.
+add_library(drift_cli STATIC
+  cli/cli_args.cpp
+  cli/robot_args.cpp
+  cli/plan_command.cpp
+  cli/generate_command.cpp
+  cli/simulate_command.cpp
+  cli/import_command.cpp
+  cli/serve_command.cpp
+  cli/experiments_command.cpp
+)
+target_link_libraries(drift_cli PUBLIC drift_server drift_experiments)
 
 add_executable(drift cli/main.cpp)
-target_link_libraries(drift PRIVATE drift_server)
+target_link_libraries(drift PRIVATE drift_cli)
 if(DRIFT_TSAN)
   target_link_libraries(drift PRIVATE drift_tsan_defaults)
 endif()

@@ -86,7 +86,7 @@ add_executable(drift_server_tests
 )
 add_dependencies(drift_server_tests drift)
 target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
-target_link_libraries(drift_server_tests PRIVATE drift_server drift_test_support GTest::gtest_main opencv_imgcodecs)
+target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_support GTest::gtest_main opencv_imgcodecs)
 # OpenCV's PNG decoder reads the served tiles.
 target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)
@@ -98,7 +98,7 @@ endif()
 
 
 # The layering rule (one table in scripts/check_layers.mjs): the tree keeps it, and a tree
-# that breaks each rule once (tests/layering/bad) has exactly its five breaches reported.
+# that breaks each rule once (tests/layering/bad) has exactly its six breaches reported.
 find_program(DRIFT_NODE node)
 if(DRIFT_NODE)
   add_test(NAME Layering.TheTreeKeepsTheRule COMMAND ${DRIFT_NODE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.mjs)
@@ -106,5 +106,5 @@ if(DRIFT_NODE)
            COMMAND ${DRIFT_NODE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.mjs ${CMAKE_CURRENT_SOURCE_DIR}/layering/bad)
   set_tests_properties(Layering.TheTreeKeepsTheRule Layering.EachBreachIsCaught PROPERTIES LABELS layering)
   set_tests_properties(Layering.EachBreachIsCaught PROPERTIES PASS_REGULAR_EXPRESSION
-    "engine/core/reaches_the_server.hpp:2: includes \"server/app/map_store.hpp\".*engine/global/search_with_smoothing.cpp:2: includes \"engine/smooth/bspline.hpp\".*engine/global/search_with_smoothing.cpp:3: includes <nlohmann/json.hpp>.*server/http/reaches_the_cli.cpp:2: includes \"server/cli/commands.hpp\".*web/js/a.js -> web/js/b.js -> web/js/a.js.*layering: 5 breach")
+    "engine/core/reaches_the_server.hpp:2: includes \"server/app/map_store.hpp\".*engine/global/search_with_smoothing.cpp:2: includes \"engine/smooth/bspline.hpp\".*engine/global/search_with_smoothing.cpp:3: includes <nlohmann/json.hpp>.*server/http/reaches_the_cli.cpp:2: includes \"server/cli/commands.hpp\".*experiments/reaches_the_server.cpp:2: includes \"server/app/map_store.hpp\".*web/js/a.js -> web/js/b.js -> web/js/a.js.*layering: 6 breach")
 endif()

@@ -76,10 +76,4 @@ void write_cloud(const std::string& path, const std::vector<CloudPoint>& points,
   }
 }
 
-long long read_cloud_with_pcl(const std::string& path) {
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  if (pcl::io::loadPCDFile(path, cloud) < 0) return -1;
-  return static_cast<long long>(cloud.size());
-}
-
 }  // namespace drift

@@ -15,8 +15,4 @@ enum class CloudExtraField { None, Intensity, Rgb };
 void write_cloud(const std::string& path, const std::vector<CloudPoint>& points, CloudEncoding encoding,
                  CloudExtraField extra = CloudExtraField::Intensity);
 
-// PCL's own reading of a PCD file into x, y, z points, and nothing else: the peer the
-// import's speed is measured against. Returns the point count, or -1 when PCL fails.
-long long read_cloud_with_pcl(const std::string& path);
-
 }  // namespace drift

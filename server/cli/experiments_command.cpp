@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "bench/experiments/experiment_runner.hpp"
-#include "bench/experiments/report_writer.hpp"
+#include "experiments/experiment_runner.hpp"
+#include "experiments/report_writer.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/run_command.hpp"

@@ -8,10 +8,10 @@
 #include <map>
 #include <sstream>
 
-#include "bench/experiments/experiment_runner.hpp"
-#include "bench/experiments/report_format.hpp"
-#include "bench/experiments/report_summary.hpp"
-#include "bench/experiments/report_writer.hpp"
+#include "experiments/experiment_runner.hpp"
+#include "experiments/report_format.hpp"
+#include "experiments/report_summary.hpp"
+#include "experiments/report_writer.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/core/polyline.hpp"
 #include "engine/nav/route_planner.hpp"

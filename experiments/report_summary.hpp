@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiments/experiment_types.hpp"
+#include "experiments/experiment_types.hpp"
 
 namespace drift::experiments {
 

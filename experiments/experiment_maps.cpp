@@ -1,4 +1,4 @@
-#include "bench/experiments/experiment_maps.hpp"
+#include "experiments/experiment_maps.hpp"
 
 #include <filesystem>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "bench/experiments/route_tables.hpp"
+#include "experiments/route_tables.hpp"
 
 #include <chrono>
 

@@ -1,6 +1,6 @@
 #include <sstream>
 
-#include "bench/experiments/report_writer.hpp"
+#include "experiments/report_writer.hpp"
 
 namespace drift::experiments {
 

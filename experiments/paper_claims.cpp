@@ -1,9 +1,9 @@
-#include "bench/experiments/paper_claims.hpp"
+#include "experiments/paper_claims.hpp"
 
 #include <functional>
 
-#include "bench/experiments/report_format.hpp"
-#include "bench/experiments/route_tables.hpp"
+#include "experiments/report_format.hpp"
+#include "experiments/route_tables.hpp"
 
 namespace drift::experiments {
 

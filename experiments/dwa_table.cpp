@@ -1,4 +1,4 @@
-#include "bench/experiments/dwa_table.hpp"
+#include "experiments/dwa_table.hpp"
 
 #include <algorithm>
 

@@ -1,10 +1,10 @@
-#include "bench/experiments/report_summary.hpp"
+#include "experiments/report_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "bench/experiments/paper_claims.hpp"
-#include "bench/experiments/route_tables.hpp"
+#include "experiments/paper_claims.hpp"
+#include "experiments/route_tables.hpp"
 #include "engine/nav/fusion_params.hpp"
 
 namespace drift::experiments {

@@ -1,5 +1,5 @@
 // write_report: the report's directory with report.md, csv/ and pictures/.
-#include "bench/experiments/report_writer.hpp"
+#include "experiments/report_writer.hpp"
 
 #include <filesystem>
 

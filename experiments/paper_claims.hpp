@@ -3,7 +3,7 @@
 // measurements, map by map: what it says, what we measured, and whether it holds.
 #include <vector>
 
-#include "bench/experiments/report_summary.hpp"
+#include "experiments/report_summary.hpp"
 
 namespace drift::experiments {
 

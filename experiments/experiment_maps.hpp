@@ -3,7 +3,7 @@
 // the default import parameters (the paper's full pipeline: cloud -> grid -> plan).
 #include <string>
 
-#include "bench/experiments/experiment_types.hpp"
+#include "experiments/experiment_types.hpp"
 
 namespace drift::experiments {
 

@@ -6,8 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "bench/experiments/report_format.hpp"
-#include "bench/experiments/report_writer.hpp"
+#include "experiments/report_format.hpp"
+#include "experiments/report_writer.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 

@@ -1,4 +1,4 @@
-#include "bench/experiments/report_format.hpp"
+#include "experiments/report_format.hpp"
 
 #include <cmath>
 #include <cstdio>

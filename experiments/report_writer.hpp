@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/experiments/experiment_types.hpp"
-#include "bench/experiments/report_summary.hpp"
+#include "experiments/experiment_types.hpp"
+#include "experiments/report_summary.hpp"
 
 namespace drift::experiments {
 

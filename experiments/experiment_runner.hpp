@@ -4,7 +4,7 @@
 // configuration gives the same rows in the same order.
 #include <string>
 
-#include "bench/experiments/experiment_types.hpp"
+#include "experiments/experiment_types.hpp"
 
 namespace drift::experiments {
 

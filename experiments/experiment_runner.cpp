@@ -1,4 +1,4 @@
-#include "bench/experiments/experiment_runner.hpp"
+#include "experiments/experiment_runner.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -7,9 +7,9 @@
 #include <mutex>
 #include <thread>
 
-#include "bench/experiments/dwa_table.hpp"
-#include "bench/experiments/experiment_maps.hpp"
-#include "bench/experiments/route_tables.hpp"
+#include "experiments/dwa_table.hpp"
+#include "experiments/experiment_maps.hpp"
+#include "experiments/route_tables.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/nav/random_pairs.hpp"
 

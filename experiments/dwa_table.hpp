@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "bench/experiments/experiment_types.hpp"
+#include "experiments/experiment_types.hpp"
 #include "engine/nav/route_planner.hpp"
 #include "engine/nav/scenario.hpp"
 

@@ -4,7 +4,7 @@
 // the smoothing of Drift's improved route.
 #include <vector>
 
-#include "bench/experiments/experiment_types.hpp"
+#include "experiments/experiment_types.hpp"
 #include "engine/nav/route_planner.hpp"
 
 namespace drift::experiments {

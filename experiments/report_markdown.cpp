@@ -2,9 +2,9 @@
 // the paper's section 4.
 #include <sstream>
 
-#include "bench/experiments/report_format.hpp"
-#include "bench/experiments/report_writer.hpp"
-#include "bench/experiments/route_tables.hpp"
+#include "experiments/report_format.hpp"
+#include "experiments/report_writer.hpp"
+#include "experiments/route_tables.hpp"
 
 namespace drift::experiments {
 

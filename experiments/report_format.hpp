@@ -2,7 +2,7 @@
 // Number formatting shared by the report's Markdown and its claim checks.
 #include <string>
 
-#include "bench/experiments/report_summary.hpp"
+#include "experiments/report_summary.hpp"
 
 namespace drift::experiments {
 
