@@ -50,6 +50,10 @@ add_library(drift_engine STATIC
   nav/fusion_params.cpp
   nav/route_follower.cpp
   nav/movers.cpp
+  nav/obstacle_world.cpp
+  nav/progress_watch.cpp
+  nav/run_recorder.cpp
+  nav/run_route.cpp
   nav/simulation.cpp
   nav/scenario_generator.cpp
   nav/random_pairs.cpp

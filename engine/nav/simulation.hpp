@@ -19,23 +19,22 @@
 //     route is left), and returns the Frame.
 // Obstacles and agents may be added, moved or removed between steps. The same inputs give
 // the same frames, bit for bit.
-#include <deque>
 #include <memory>
 #include <vector>
 
-#include "engine/agents/agent_router.hpp"
 #include "engine/global/planning_map.hpp"
 #include "engine/local/dwa_planner.hpp"
 #include "engine/local/prediction.hpp"
 #include "engine/local/safety_layer.hpp"
 #include "engine/nav/frame.hpp"
 #include "engine/nav/fusion_params.hpp"
-#include "engine/nav/movers.hpp"
+#include "engine/nav/obstacle_world.hpp"
+#include "engine/nav/progress_watch.hpp"
 #include "engine/nav/recovery.hpp"
 #include "engine/nav/route_follower.hpp"
 #include "engine/nav/route_planner.hpp"
+#include "engine/nav/run_recorder.hpp"
 #include "engine/nav/scenario.hpp"
-#include "engine/robot/footprint_checker.hpp"
 
 namespace drift {
 
@@ -71,9 +70,9 @@ class Simulation {
   // The global route in use [m], and how often it was replaced.
   const std::vector<Point2>& global_path() const { return route_.path(); }
   int path_version() const { return route_.version(); }
-  const std::vector<StaticObstacle>& static_obstacles() const { return statics_; }
-  const std::vector<MovingObstacle>& moving_obstacles() const { return movers_.scripted(); }
-  const AgentSet& agents() const { return movers_.agents(); }
+  const std::vector<StaticObstacle>& static_obstacles() const { return world_.statics(); }
+  const std::vector<MovingObstacle>& moving_obstacles() const { return world_.movers().scripted(); }
+  const AgentSet& agents() const { return world_.movers().agents(); }
   double time() const { return t_; }
 
   // Between steps. Ids must be unique; these throw EngineError for bad input or limits.
@@ -87,24 +86,22 @@ class Simulation {
   struct Blockage {
     bool by_static = false, by_moving = false;
   };
-  void rebuild_world();
-  AgentRouter router() const;
-  void check_new_id(int id, int added) const;
   bool replan(bool with_movers);
   Blockage path_ahead_blocked(const std::vector<PredictedDisc>& movers) const;
   std::vector<PredictedDisc> predict(const std::vector<Sighting>& sensed) const;
-  void record_contacts();
+  // The parts of a step, in order.
+  void command(Frame& frame, Point2 sub_goal, bool blocked, const std::vector<PredictedDisc>& predicted);
+  void drive(double v, double w);
+  void watch_progress(const Blockage& blockage, bool admissible);
+  void check_contact();
+  void describe(Frame& frame, std::size_t carrot, Point2 sub_goal, bool blocked) const;
 
   const PlanningMap* map_;
   SimulationParams params_;
   DwaPlanner dwa_;
   SafetyLayer safety_;
   Point2 goal_;
-  std::vector<StaticObstacle> statics_;
-  OccupancyGrid world_;          // the map with the static obstacles burnt in
-  DistanceField world_clearance_;
-  FootprintChecker world_checker_;  // the clearance rule on world_
-  Movers movers_;
+  ObstacleWorld world_;          // the map with the static obstacles, and the movers
   MoverTracker tracker_;
   RouteFollower route_;
   Recovery recovery_;            // a turn on the spot or a back-up before the DWA drives
@@ -114,24 +111,11 @@ class Simulation {
   RunStatus status_ = RunStatus::Running;
   std::string collided_with_;
   Frame last_;
-  // Stuck detection: when stuck, brake to a standstill, then replan.
-  bool stopping_ = false;
-  double no_admissible_since_ = -1.0;
-  double best_remaining_ = 0.0;
-  double best_remaining_time_ = 0.0;
-  double waiting_since_ = -1.0;  // standing for movers since [s]
-  double retry_at_ = -1.0;       // a replan that failed for movers is tried again then [s]
+  ProgressWatch progress_;       // stuck detection
   int replans_ = 0;
-  int statics_version_ = 0;  // changes with the static obstacles
-  int statics_seen_ = 0;     // the version last planned round when it blocked the route
-  // Contacts: the last commands (for fault), who is touching now.
-  std::deque<std::pair<double, double>> recent_;  // (v, w) of the last 0.5 s
-  std::vector<int> touching_;
-  std::vector<Contact> contacts_;
-  // Metrics.
-  double distance_ = 0.0, min_gap_ = 1e9, dev_sum_ = 0.0, dev_max_ = 0.0, w_sum_ = 0.0, w_sq_ = 0.0, w_var_ = 0.0;
-  double time_to_goal_ = 0.0, waited_ = 0.0;
-  double last_w_ = 0.0;
+  int statics_seen_ = 0;  // the statics' version last planned round when it blocked the route
+  RunRecorder recorder_;         // the metrics and contacts
+  double time_to_goal_ = 0.0;
 };
 
 }  // namespace drift
