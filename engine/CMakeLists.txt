@@ -15,6 +15,7 @@ add_library(drift_engine STATIC
   grid/roadway_generator.cpp
   grid/mine_level_generator.cpp
   grid/free_space_skeleton.cpp
+  grid/skeleton_pixels.cpp
   grid/roadway_graph.cpp
   grid/map_tiles.cpp
   global/heuristic.cpp

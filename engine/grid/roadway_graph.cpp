@@ -11,7 +11,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/polyline.hpp"
-#include "engine/grid/free_space_skeleton.hpp"
+#include "engine/grid/skeleton_pixels.hpp"
 
 namespace drift {
 
@@ -30,153 +30,7 @@ std::size_t RoadwayGraph::count(RoadwayNodeKind k) const {
 
 namespace {
 
-using Index = std::ptrdiff_t;
-
-// The skeleton as pixels with their 8 neighbours in circular order (north first).
-class Skeleton {
- public:
-  Skeleton(const OccupancyGrid& grid, const DistanceField& clearance)
-      : w_(grid.width()), h_(grid.height()), res_(grid.resolution()), on_(free_space_skeleton(grid)),
-        clearance_(clearance.values()) {}
-
-  bool on(Index i) const { return on_[static_cast<std::size_t>(i)] != 0; }
-  void clear(Index i) { on_[static_cast<std::size_t>(i)] = 0; }
-  std::size_t size() const { return on_.size(); }
-  Cell cell(Index i) const { return {static_cast<int>(i % w_), static_cast<int>(i / w_)}; }
-  Index index(Cell c) const { return static_cast<Index>(c.y) * w_ + c.x; }
-  double clearance(Index i) const { return clearance_[static_cast<std::size_t>(i)]; }
-  double resolution() const { return res_; }
-
-  // The skeleton's neighbours of i, in circular order; -1 where there is none.
-  std::array<Index, 8> around(Index i) const {
-    static constexpr std::array<int, 8> dx{0, 1, 1, 1, 0, -1, -1, -1}, dy{-1, -1, 0, 1, 1, 1, 0, -1};
-    const Cell c = cell(i);
-    std::array<Index, 8> out;
-    for (int k = 0; k < 8; ++k) {
-      const int x = c.x + dx[k], y = c.y + dy[k];
-      const bool inside = x >= 0 && y >= 0 && x < w_ && y < h_;
-      out[k] = inside && on(static_cast<Index>(y) * w_ + x) ? static_cast<Index>(y) * w_ + x : -1;
-    }
-    return out;
-  }
-  static bool orthogonal(int k) { return k % 2 == 0; }
-  // Runs of skeleton neighbours around i: 1 at an end, 2 along a line, 3 or more at a junction.
-  int crossings(Index i) const {
-    const auto n = around(i);
-    int runs = 0;
-    for (int k = 0; k < 8; ++k) runs += n[k] < 0 && n[(k + 1) % 8] >= 0;
-    return runs;
-  }
-  bool branches(Index i) const { return crossings(i) >= 3; }  // three branches meet here
-  // Whether i can go without splitting its neighbours (they form one 8-connected piece) and
-  // is no end.
-  bool redundant(Index i) const {
-    const auto n = around(i);
-    std::array<int, 8> piece;
-    int count = 0;
-    for (int k = 0; k < 8; ++k) {
-      piece[k] = k;
-      count += n[k] >= 0;
-    }
-    if (count < 2) return false;
-    auto root = [&](int k) {
-      while (piece[k] != k) k = piece[k];
-      return k;
-    };
-    for (int k = 0; k < 8; ++k) {
-      if (n[k] < 0) continue;
-      // Ring neighbours touch; so do two orthogonal ones with a diagonal between them.
-      for (const int j : {(k + 1) % 8, orthogonal(k) ? (k + 2) % 8 : -1}) {
-        if (j >= 0 && n[j] >= 0) piece[root(j)] = root(k);
-      }
-    }
-    int pieces = 0;
-    for (int k = 0; k < 8; ++k) pieces += n[k] >= 0 && root(k) == k;
-    return pieces == 1;
-  }
-  double step_m(Index a, Index b) const {
-    const Cell p = cell(a), q = cell(b);
-    return (p.x != q.x && p.y != q.y ? std::sqrt(2.0) : 1.0) * res_;
-  }
-
- private:
-  int w_, h_;
-  double res_;
-  std::vector<std::uint8_t> on_;
-  const std::vector<float>& clearance_;
-};
-
-// The next pixel of a walk from `cur`: orthogonal neighbours before diagonal ones, none that
-// `taken` refuses; -1 when there is none.
-template <class Taken>
-Index next_pixel(const Skeleton& s, Index cur, Taken taken) {
-  const auto n = s.around(cur);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int k = 0; k < 8; ++k) {
-      if (n[k] >= 0 && Skeleton::orthogonal(k) == (pass == 0) && !taken(n[k])) return n[k];
-    }
-  }
-  return -1;
-}
-
-// Zhang-Suen leaves staircase corners and small blobs two pixels thick, where walks go
-// astray and junctions hide: remove, one at a time, every pixel that is no end and whose
-// neighbours stay one piece without it, until none is left. The topology is kept.
-void make_minimal(Skeleton& s) {
-  for (bool removed = true; removed;) {
-    removed = false;
-    for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
-      if (s.on(i) && s.redundant(i)) {
-        s.clear(i);
-        removed = true;
-      }
-    }
-  }
-}
-
-// Removes spurs (branches from the centre line into a bump of the wall) and specks, until
-// none is left: a removed spur can leave its junction a plain line with another spur.
-void prune(Skeleton& s, const RoadwayGraphParams& p) {
-  std::vector<int> stamp(s.size(), -1);
-  int walk = 0;
-  for (int round = 0; round < 16; ++round) {
-    bool changed = false;
-    for (Index e = 0; e < static_cast<Index>(s.size()); ++e) {
-      if (!s.on(e)) continue;
-      const int runs = s.crossings(e);
-      if (runs == 0) {  // a lone pixel
-        s.clear(e);
-        changed = true;
-        continue;
-      }
-      if (runs != 1) continue;
-      ++walk;
-      std::vector<Index> path{e};
-      stamp[static_cast<std::size_t>(e)] = walk;
-      double length = 0;
-      Index junction = -1;
-      for (Index cur = e;;) {
-        const Index next = next_pixel(s, cur, [&](Index n) { return stamp[static_cast<std::size_t>(n)] == walk; });
-        if (next < 0) break;  // the other end of a piece with no junction
-        length += s.step_m(cur, next);
-        if (s.branches(next)) {
-          junction = next;
-          break;
-        }
-        stamp[static_cast<std::size_t>(next)] = walk;
-        path.push_back(next);
-        cur = next;
-      }
-      const bool spur = junction >= 0 && length <= s.clearance(junction) - s.clearance(e) + p.spur_share * s.clearance(junction);
-      const bool speck = junction < 0 && length < p.min_piece_m;
-      if (spur || speck) {
-        for (const Index i : path) s.clear(i);
-        changed = true;
-      }
-    }
-    if (!changed) break;
-  }
-}
+using Index = SkeletonIndex;
 
 struct RawEdge {
   int from, to;
@@ -420,7 +274,7 @@ RoadwayGraph extract_roadway_graph(const OccupancyGrid& grid, const DistanceFiel
   }
   Skeleton s(grid, clearance);
   make_minimal(s);
-  prune(s, params);
+  prune(s, params.spur_share, params.min_piece_m);
   Nodes nodes = find_nodes(s);
   std::vector<RawEdge> raw = trace_edges(s, nodes);
   merge_and_join(s, nodes, raw);
