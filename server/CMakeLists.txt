@@ -2,6 +2,8 @@
 find_package(Threads REQUIRED)
 add_library(drift_server STATIC
   codec/json_text.cpp
+  codec/points_json.cpp
+  codec/ws_messages.cpp
   codec/engine_json.cpp
   codec/json_reader.cpp
   codec/sim_json.cpp
@@ -23,7 +25,12 @@ add_library(drift_server STATIC
   app/run_store.cpp
   app/random_id.cpp
   http/http_target.cpp
+  http/rest_support.cpp
+  http/rest_routes.cpp
   http/rest_api.cpp
+  http/service_routes.cpp
+  http/map_routes.cpp
+  http/run_routes.cpp
   http/static_files.cpp
   http/openapi.cpp
   http/http_session.cpp
@@ -31,6 +38,9 @@ add_library(drift_server STATIC
   ws/ws_command.cpp
   ws/outgoing_queue.cpp
   ws/websocket_options.cpp
+  ws/plan_stream.cpp
+  ws/sim_pacer.cpp
+  ws/sim_run.cpp
   ws/ws_session.cpp
   ws/foxglove_session.cpp
   foxglove/mcap_writer.cpp

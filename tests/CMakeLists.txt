@@ -82,6 +82,7 @@ add_executable(drift_server_tests
   server/foxglove/mcap_writer_test.cpp
   server/foxglove/foxglove_session_test.cpp
   server/foxglove/client_queue_test.cpp
+  server/ws/sim_pacer_test.cpp
   support/test_client.cpp
 )
 add_dependencies(drift_server_tests drift)

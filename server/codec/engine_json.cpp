@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/codec/json_text.hpp"
+#include "server/codec/points_json.hpp"
 
 namespace drift::codec {
 
@@ -12,10 +13,7 @@ using nlohmann::json;
 
 namespace {
 
-// Long lists (paths, curvature) in micrometres or millionths: far below anything a robot
-// or a plot resolves, and half the bytes and encoding time of 17 digits.
-double micro(double v) { return std::round(v * 1e6) / 1e6; }
-
+// Long lists (curvature) in millionths, as points are (points_json.hpp).
 json micro_list(const std::vector<double>& values) {
   json out = json::array();
   for (double v : values) out.push_back(micro(v));
@@ -119,16 +117,6 @@ json to_json(const ImportReport& r) {
           {"unknown_cells", r.unknown_cells},
           {"total_ms", r.total_ms}};
 }
-
-namespace {
-
-json points_json(const std::vector<Point2>& points) {
-  json out = json::array();
-  for (const Point2& p : points) out.push_back({micro(p.x), micro(p.y)});
-  return out;
-}
-
-}  // namespace
 
 namespace {
 

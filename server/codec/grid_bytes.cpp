@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace drift::codec {
 
@@ -17,6 +19,18 @@ std::string grid_layer_bytes(const PlanningMap& map, GridLayer layer) {
       out[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
     }
   }
+  return out;
+}
+
+std::string grid_layer_message(const PlanningMap& map, GridLayer layer) {
+  const OccupancyGrid& g = map.grid();
+  const std::uint32_t head[3] = {1u, static_cast<std::uint32_t>(g.width()), static_cast<std::uint32_t>(g.height())};
+  const double geo[3] = {g.resolution(), g.origin().x, g.origin().y};
+  std::string out(4 + sizeof head + sizeof geo, '\0');
+  std::memcpy(out.data(), layer == GridLayer::Width ? "DWID" : "DGRD", 4);
+  std::memcpy(out.data() + 4, head, sizeof head);
+  std::memcpy(out.data() + 16, geo, sizeof geo);
+  out += grid_layer_bytes(map, layer);
   return out;
 }
 

@@ -15,4 +15,9 @@ inline constexpr double kWidthStep = 0.05;  // [m] per step of the width layer
 
 std::string grid_layer_bytes(const PlanningMap& map, GridLayer layer);
 
+// The layer as GET /maps/{id}/grid serves it: "DGRD" (cells) or "DWID" (width), u32 version
+// 1, u32 width, u32 height, f64 resolution, f64 origin x, f64 origin y (little-endian), then
+// grid_layer_bytes.
+std::string grid_layer_message(const PlanningMap& map, GridLayer layer);
+
 }  // namespace drift::codec

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/engine_error.hpp"
+#include "server/codec/points_json.hpp"
 
 namespace drift::codec {
 
@@ -77,9 +78,7 @@ json to_json(const Footprint& f) {
       return {{"type", "rectangle"}, {"length", f.length()}, {"width", f.width()}, {"offset", f.offset()}};
     case Footprint::Kind::Polygon: break;
   }
-  json pts = json::array();
-  for (const Point2& p : f.body().vertices()) pts.push_back({p.x, p.y});
-  return {{"type", "polygon"}, {"points", std::move(pts)}};
+  return {{"type", "polygon"}, {"points", points_json(f.body().vertices())}};
 }
 
 json to_json(const RobotParams& b) {

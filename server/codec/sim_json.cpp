@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/engine_error.hpp"
+#include "server/codec/points_json.hpp"
 #include "server/codec/robot_json.hpp"
 
 namespace drift::codec {
@@ -12,8 +13,6 @@ using nlohmann::json;
 namespace {
 
 constexpr std::size_t kMaxVertices = 64;
-
-json point_json(Point2 p) { return json::array({p.x, p.y}); }
 
 json contacts_json(const std::vector<Contact>& contacts) {
   json out = json::array();

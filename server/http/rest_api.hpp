@@ -39,11 +39,18 @@ struct ApiResponse {
 
 using Reply = std::function<void(ApiResponse)>;
 
-// A route of the API: what the router serves and the OpenAPI document lists.
+class RestApi;
+// The {...} parts of a route's pattern, in order.
+using RouteParams = std::vector<std::string>;
+using RouteHandler = void (RestApi::*)(const ApiRequest&, const RouteParams&, const Reply&);
+
+// A route of the API: what the router serves, with which handler, and what the OpenAPI
+// document lists (rest_routes.cpp: the one table).
 struct RouteSpec {
   const char* method;
   const char* pattern;  // "/api/v1/maps/{id}"
   const char* summary;
+  RouteHandler handler;
 };
 const std::vector<RouteSpec>& api_routes();
 std::string openapi_document();
@@ -66,18 +73,27 @@ class RestApi {
   void handle(ApiRequest request, const Reply& reply);
 
  private:
-  ApiResponse health() const;
-  ApiResponse upload_map(const ApiRequest& r);
-  ApiResponse map_grid(const std::string& id, const HttpTarget& t);
+  friend const std::vector<RouteSpec>& api_routes();
+  // The handlers, one group per file: service_routes.cpp, map_routes.cpp, run_routes.cpp.
+  void health(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void openapi(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void prometheus(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void job(const ApiRequest& r, const RouteParams& p, const Reply& reply);  // GET and DELETE
+  void websocket_only(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void list_maps(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void upload_map(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void map_info(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void delete_map(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void map_image(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void map_grid(const ApiRequest& r, const RouteParams& p, const Reply& reply);
   // GET /api/v1/maps/{id}/tiles/{z}/{x}/{y}.png, with an ETag per map version and tile.
-  void map_tile(const std::string& id, const std::vector<std::string>& params, const std::string& if_none_match,
-                const Reply& reply);
-  void plan(const ApiRequest& r, const Reply& reply);
-  void simulate(const ApiRequest& r, const Reply& reply);
-  void fits(const ApiRequest& r, const Reply& reply);
-  void demonstration(const ApiRequest& r, const Reply& reply);
-  ApiResponse static_file(const ApiRequest& r) const;
-  ApiResponse recorded_run(const std::string& file) const;
+  void map_tile(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void map_graph(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void plan(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void simulate(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void fits(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void demonstration(const ApiRequest& r, const RouteParams& p, const Reply& reply);
+  void recorded_run(const ApiRequest& r, const RouteParams& p, const Reply& reply);
 
   const app::ServeConfig& config_;
   app::MapStore& store_;
