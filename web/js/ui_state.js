@@ -1,5 +1,6 @@
-// The page's states and which controls each enables (docs/web_states.md). One place decides
-// what a button may do, so the page never offers an action the server would refuse.
+// The page's states, the named events that move it between them, and which controls each
+// state enables (docs/web_states.md). One place decides what a button may do, so the page
+// never offers an action the server would refuse.
 export const States = Object.freeze({
   NoMap: 'no_map',          // loading, or no map opened yet
   Editing: 'editing',       // a map is open; start / goal / obstacles being set
@@ -10,17 +11,26 @@ export const States = Object.freeze({
   Uploading: 'uploading',   // a file is sent or an import runs
 });
 
-const transitions = {
-  no_map: ['editing', 'uploading'],
-  editing: ['planning', 'planned', 'uploading', 'editing', 'no_map', 'simulating'],
-  planning: ['planned', 'editing'],
-  planned: ['planning', 'simulating', 'editing', 'uploading', 'planned', 'no_map'],
-  simulating: ['paused', 'planned', 'editing'],
-  paused: ['simulating', 'planned', 'editing'],
-  uploading: ['editing', 'no_map', 'planned'],
+// Each event: the states it may happen in, and the state it leads to from each (the arrows
+// of the diagram in docs/web_states.md). An event in any other state is a bug and throws.
+const events = {
+  open: { no_map: 'editing', editing: 'editing', planned: 'editing' },  // a map opened, or cleared
+  plan: { editing: 'planning', planned: 'planning' },
+  found: { planning: 'planned' },                                        // done: a route
+  not_found: { planning: 'editing' },                                    // done: no path, cancelled, error
+  run: { editing: 'simulating', planned: 'simulating' },
+  pause: { simulating: 'paused' },
+  resume: { paused: 'simulating' },
+  run_ended: { simulating: 'planned', paused: 'planned' },              // done, or stopped
+  socket_lost: { planning: 'editing', simulating: 'planned', paused: 'planned' },
+  upload: { no_map: 'uploading', editing: 'uploading', planned: 'uploading' },
+  uploaded: { uploading: 'editing' },
+  rejected: { uploading: 'editing' },
+  rejected_without_map: { uploading: 'no_map' },                         // a rejected first map
 };
 
-// Controls by id, and the states they are enabled in ('route' = start and goal both set).
+// Controls (by element id, or a group name), and the states they are enabled in; route:
+// start and goal both set, socket: the socket is up, run: a run's frames are at hand.
 const enabledIn = {
   'btn-plan': { states: ['editing', 'planned'], route: true, socket: true },
   'btn-compare': { states: ['editing', 'planned'], route: true },
@@ -38,6 +48,9 @@ const enabledIn = {
   'load-input': { states: ['editing', 'planned', 'no_map'] },
   'btn-export': { states: ['planned', 'editing', 'paused'], run: true },
   'btn-export-mcap': { states: ['planned', 'editing', 'paused'], run: true },
+  demonstrations: { states: ['editing', 'planned'] },
+  'route-tool': { states: ['editing', 'planned'] },                              // start and goal
+  'obstacle-tools': { states: ['editing', 'planned', 'simulating', 'paused'] },  // during a run they go to the server
 };
 
 export class UiState {
@@ -45,15 +58,16 @@ export class UiState {
     this.state = States.NoMap;
     this.onChange = onChange;
   }
-  go(next) {
-    if (next !== this.state && !transitions[this.state].includes(next))
-      throw new Error(`ui state: ${this.state} -> ${next} is not a transition`);
-    this.state = next;
-    this.onChange(next);
+  can(event) { return this.state in (events[event] ?? {}); }
+  fire(event) {
+    if (!events[event]) throw new Error(`ui state: no event '${event}'`);
+    if (!this.can(event)) throw new Error(`ui state: '${event}' cannot happen in ${this.state}`);
+    this.state = events[event][this.state];
+    this.onChange(this.state);
   }
   is(...states) { return states.includes(this.state); }
   // Whether control id is enabled now; ctx: {route, socket, run}.
-  enabled(id, ctx) {
+  enabled(id, ctx = {}) {
     const rule = enabledIn[id];
     if (!rule) return true;
     if (!rule.states.includes(this.state)) return false;
@@ -63,4 +77,5 @@ export class UiState {
     return true;
   }
   static controls() { return Object.keys(enabledIn); }
+  static events() { return Object.keys(events); }
 }
