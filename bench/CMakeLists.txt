@@ -20,12 +20,10 @@ target_include_directories(drift_graph_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 
 # A load client for a running `drift serve` (REST latency and overhead, WebSocket frame timing).
 add_executable(drift_load load_client.cpp)
-target_link_libraries(drift_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(drift_load PRIVATE drift_test_client)
 target_include_directories(drift_load SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_include_directories(drift_load PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The soak client: planners, simulators and uploaders at once for a set time (bench/soak.sh).
 add_executable(drift_soak soak_client.cpp)
-target_link_libraries(drift_soak PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
-target_include_directories(drift_soak SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
-target_include_directories(drift_soak PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(drift_soak PRIVATE drift_test_client)

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench/load_stats.hpp"
+#include "tests/support/test_client.hpp"
 
 namespace beast = boost::beast;
 namespace bhttp = boost::beast::http;
@@ -48,37 +49,25 @@ int run_rest(const std::map<std::string, std::string>& a) {
   const int port = std::stoi(a.at("port"));
   const int n = a.count("requests") ? std::stoi(a.at("requests")) : 500;
   const std::string map = a.count("map") ? a.at("map") : "demo";
-  net::io_context ioc;
-  tcp::socket socket(ioc);
-  socket.connect({net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)});
-  socket.set_option(tcp::no_delay(true));
+  drift::test::HttpConnection http(static_cast<std::uint16_t>(port));
   const std::string body = json{{"map", map}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}}.dump();
   std::vector<double> total, engine, overhead, encode;
-  beast::flat_buffer buffer;
   std::size_t bytes = 0;
   for (int i = 0; i < n; ++i) {
-    bhttp::request<bhttp::string_body> req(bhttp::verb::post, "/api/v1/plan", 11);
-    req.set(bhttp::field::host, "127.0.0.1");
-    req.set(bhttp::field::content_type, "application/json");
-    req.body() = body;
-    req.prepare_payload();
     const auto t0 = Clock::now();
-    bhttp::write(socket, req);
-    bhttp::response<bhttp::string_body> res;
-    bhttp::read(socket, buffer, res);
+    const drift::test::HttpReply res = http.request("POST", "/api/v1/plan", body);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    const auto it = res.find("Server-Timing");
+    const std::string timing = res.header("Server-Timing");
     double eng = 0, enc = 0;
-    if (it != res.end()) {
-      const std::string v(it->value());
-      eng = std::stod(v.substr(v.find("engine;dur=") + 11));
-      enc = std::stod(v.substr(v.find("encode;dur=") + 11));
+    if (!timing.empty()) {
+      eng = std::stod(timing.substr(timing.find("engine;dur=") + 11));
+      enc = std::stod(timing.substr(timing.find("encode;dur=") + 11));
     }
-    if (res.result_int() != 200) {
-      std::cerr << "plan failed: " << res.result_int() << " " << res.body() << "\n";
+    if (res.status != 200) {
+      std::cerr << "plan failed: " << res.status << " " << res.body << "\n";
       return 1;
     }
-    bytes = res.body().size();
+    bytes = res.body.size();
     if (i < 20) continue;  // warm-up: the first plans build the planning map and its planner
     total.push_back(ms);
     engine.push_back(eng);

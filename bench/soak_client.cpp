@@ -8,9 +8,6 @@
 //   drift_soak --port P --pid SERVER_PID --seconds 60 [--planners 4] [--simulators 4]
 //              [--uploaders 1] --png maps/demo.png --cloud SMALL.pcd
 #include <atomic>
-#include <utility>  // before Boost.Asio, whose awaitable.hpp needs std::exchange
-#include <boost/asio.hpp>
-#include <boost/beast.hpp>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -23,12 +20,8 @@
 #include <thread>
 
 #include "bench/load_stats.hpp"
+#include "tests/support/test_client.hpp"
 
-namespace beast = boost::beast;
-namespace bhttp = boost::beast::http;
-namespace websocket = boost::beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
@@ -57,49 +50,11 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-// One keep-alive HTTP connection, reopened when the server closes it.
-class Http {
- public:
-  explicit Http(int port) : port_(port) {}
-  bhttp::response<bhttp::string_body> request(bhttp::verb verb, const std::string& target, const std::string& body = "") {
-    for (int attempt = 0;; ++attempt) {
-      try {
-        if (!socket_) connect();
-        bhttp::request<bhttp::string_body> req(verb, target, 11);
-        req.set(bhttp::field::host, "127.0.0.1");
-        req.body() = body;
-        req.prepare_payload();
-        bhttp::write(*socket_, req);
-        bhttp::response_parser<bhttp::string_body> parser;
-        parser.body_limit(64 << 20);
-        bhttp::read(*socket_, buffer_, parser);
-        auto res = parser.release();
-        if (!res.keep_alive()) socket_.reset();
-        return res;
-      } catch (const boost::system::system_error&) {
-        socket_.reset();
-        if (attempt > 0) throw;  // a keep-alive connection the server closed: one retry
-      }
-    }
-  }
-
- private:
-  void connect() {
-    socket_ = std::make_unique<tcp::socket>(ioc_);
-    socket_->connect({net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port_)});
-    buffer_.clear();
-  }
-  int port_;
-  net::io_context ioc_;
-  std::unique_ptr<tcp::socket> socket_;
-  beast::flat_buffer buffer_;
-};
-
 // The demo map's free cells, from the binary grid, as world points.
 std::vector<std::pair<double, double>> free_points(int port) {
-  Http http(port);
-  const auto res = http.request(bhttp::verb::get, "/api/v1/maps/demo/grid?format=binary");
-  const std::string& b = res.body();
+  drift::test::HttpConnection http(static_cast<std::uint16_t>(port));
+  const auto res = http.request("GET", "/api/v1/maps/demo/grid?format=binary");
+  const std::string& b = res.body;
   std::uint32_t w, h;
   double geo[3];
   std::memcpy(&w, b.data() + 8, 4);
@@ -113,7 +68,7 @@ std::vector<std::pair<double, double>> free_points(int port) {
 }
 
 void planner(int port, int seed, Clock::time_point end, const std::vector<std::pair<double, double>>& pts, Stats& st) {
-  Http http(port);
+  drift::test::HttpConnection http(static_cast<std::uint16_t>(port));
   std::mt19937 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
   while (Clock::now() < end) {
@@ -121,9 +76,9 @@ void planner(int port, int seed, Clock::time_point end, const std::vector<std::p
     const std::string body = json{{"map", "demo"}, {"start", {a.first, a.second}}, {"goal", {b.first, b.second}}}.dump();
     try {
       const auto t0 = Clock::now();
-      const auto res = http.request(bhttp::verb::post, "/api/v1/plan", body);
+      const auto res = http.request("POST", "/api/v1/plan", body);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      const int s = res.result_int();
+      const int s = res.status;
       // 422 (no path, between cells the inflated grid cuts apart) and 400 (a cell too near
       // a wall for the robot) are answers; anything else is a failure.
       if (s == 200) {
@@ -134,7 +89,7 @@ void planner(int port, int seed, Clock::time_point end, const std::vector<std::p
       } else if (s == 422 || s == 400) {
         ++st.no_path;
       } else {
-        st.error("plan " + std::to_string(s) + " " + res.body());
+        st.error("plan " + std::to_string(s) + " " + res.body);
       }
     } catch (const std::exception& e) {
       st.error(std::string("plan: ") + e.what());
@@ -150,16 +105,11 @@ void simulator(int port, Clock::time_point end, Stats& st) {
           .dump();
   while (Clock::now() < end) {
     try {
-      net::io_context ioc;
-      websocket::stream<tcp::socket> ws(ioc);
-      ws.next_layer().connect({net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)});
-      ws.handshake("127.0.0.1", "/api/v1/ws");
-      ws.write(net::buffer(request));
-      beast::flat_buffer buf;
+      drift::test::WsClient ws(static_cast<std::uint16_t>(port));
+      ws.send_raw(request);
       for (;;) {
-        ws.read(buf);
-        const json m = json::parse(beast::buffers_to_string(buf.data()), nullptr, false);
-        buf.consume(buf.size());
+        const drift::test::WsMessage msg = ws.read();
+        const json m = json::parse(msg.data, nullptr, false);
         const std::string type = m.is_object() ? m.value("type", "") : "";
         if (type == "frame") ++st.frames;
         if (type == "error") st.error("simulation: " + m.dump());
@@ -169,7 +119,7 @@ void simulator(int port, Clock::time_point end, Stats& st) {
         }
         if (Clock::now() >= end) break;
       }
-      ws.close(websocket::close_code::normal);
+      ws.close();
     } catch (const std::exception& e) {
       if (Clock::now() < end) st.error(std::string("simulation: ") + e.what());
     }
@@ -177,34 +127,34 @@ void simulator(int port, Clock::time_point end, Stats& st) {
 }
 
 void uploader(int port, int index, Clock::time_point end, const std::string& png, const std::string& cloud, Stats& st) {
-  Http http(port);
+  drift::test::HttpConnection http(static_cast<std::uint16_t>(port));
   for (int n = 0; Clock::now() < end; ++n) {
     const std::string id = "soak_" + std::to_string(index) + "_" + std::to_string(n);
     const bool is_cloud = n % 3 == 2;
     try {
       const std::string target = is_cloud ? "/api/v1/maps?name=" + id + "&format=pcd"
                                           : "/api/v1/maps?name=" + id + "&format=png&resolution=0.1";
-      const auto up = http.request(bhttp::verb::post, target, is_cloud ? cloud : png);
-      if (up.result_int() != (is_cloud ? 202 : 201)) {
-        st.error("upload " + std::to_string(up.result_int()) + " " + up.body());
+      const auto up = http.request("POST", target, is_cloud ? cloud : png);
+      if (up.status != (is_cloud ? 202 : 201)) {
+        st.error("upload " + std::to_string(up.status) + " " + up.body);
         continue;
       }
       ++st.uploads;
       if (is_cloud) {
-        const std::string job = json::parse(up.body())["job"]["id"];
+        const std::string job = json::parse(up.body)["job"]["id"];
         for (;;) {
-          const json j = json::parse(http.request(bhttp::verb::get, "/api/v1/jobs/" + job).body());
+          const json j = json::parse(http.request("GET", "/api/v1/jobs/" + job).body);
           if (j["state"] == "done") break;
           if (j["state"] != "queued" && j["state"] != "running") throw std::runtime_error("import " + j.dump());
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
         ++st.imports;
       }
-      const auto info = http.request(bhttp::verb::get, "/api/v1/maps/" + id);
-      if (info.result_int() != 200) st.error("map info " + std::to_string(info.result_int()));
-      const auto del = http.request(bhttp::verb::delete_, "/api/v1/maps/" + id);
-      if (del.result_int() == 200) ++st.deletes;
-      else st.error("delete " + std::to_string(del.result_int()) + " " + del.body());
+      const auto info = http.request("GET", "/api/v1/maps/" + id);
+      if (info.status != 200) st.error("map info " + std::to_string(info.status));
+      const auto del = http.request("DELETE", "/api/v1/maps/" + id);
+      if (del.status == 200) ++st.deletes;
+      else st.error("delete " + std::to_string(del.status) + " " + del.body);
     } catch (const std::exception& e) {
       st.error(std::string("upload: ") + e.what());
     }

@@ -63,8 +63,17 @@ gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEO
 if(NOT DRIFT_SANITIZE)
   add_executable(drift_experiments_tests experiments/experiments_test.cpp)
   target_link_libraries(drift_experiments_tests PRIVATE drift_experiments drift_test_support GTest::gtest_main)
-  gtest_discover_tests(drift_experiments_tests PROPERTIES LABELS experiments DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+  # One process for the suite: its fixture runs the experiments once (30 s) for every test,
+  # where a process per test would run them nine times.
+  add_test(NAME ExperimentsTest COMMAND drift_experiments_tests)
+  set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300)
 endif()
+
+# The one loopback HTTP and WebSocket client: the server tests' and bench/'s load and soak clients'.
+add_library(drift_test_client STATIC support/test_client.cpp)
+target_include_directories(drift_test_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(drift_test_client SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
+target_link_libraries(drift_test_client PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(drift_server_tests
   server/cli/plan_command_test.cpp
@@ -83,11 +92,10 @@ add_executable(drift_server_tests
   server/foxglove/foxglove_session_test.cpp
   server/foxglove/client_queue_test.cpp
   server/ws/sim_pacer_test.cpp
-  support/test_client.cpp
 )
 add_dependencies(drift_server_tests drift)
 target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
-target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_support GTest::gtest_main opencv_imgcodecs)
+target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main opencv_imgcodecs)
 # OpenCV's PNG decoder reads the served tiles.
 target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)

@@ -10,6 +10,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 namespace drift::test {
@@ -40,34 +41,62 @@ std::string HttpReply::header(const std::string& name) const {
   return "";
 }
 
-HttpReply http_request(std::uint16_t port, const std::string& method, const std::string& target, const std::string& body,
-                       const Headers& headers) {
+struct HttpConnection::Impl {
+  std::uint16_t port;
   net::io_context ioc;
-  tcp::socket socket(ioc);
-  socket.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  set_timeout(socket, std::chrono::seconds(60));
+  std::optional<tcp::socket> socket;
+  beast::flat_buffer buffer;
+};
+
+HttpConnection::HttpConnection(std::uint16_t port) : impl_(std::make_unique<Impl>()) { impl_->port = port; }
+
+HttpConnection::~HttpConnection() {
+  if (!impl_->socket) return;
+  beast::error_code ec;
+  impl_->socket->shutdown(tcp::socket::shutdown_both, ec);
+}
+
+HttpReply HttpConnection::request(const std::string& method, const std::string& target, const std::string& body,
+                                  const Headers& headers) {
   bhttp::request<bhttp::string_body> req(bhttp::string_to_verb(method), target, 11);
-  req.set(bhttp::field::host, "127.0.0.1:" + std::to_string(port));
+  req.set(bhttp::field::host, "127.0.0.1:" + std::to_string(impl_->port));
   for (const auto& [k, v] : headers) req.set(k, v);
   if (!body.empty() || method == "POST") {
     req.body() = body;
     if (req[bhttp::field::content_type].empty()) req.set(bhttp::field::content_type, "application/json");
   }
   req.prepare_payload();
-  // A server may answer (413) and close before the whole body is sent: read the answer anyway.
-  beast::error_code write_ec;
-  bhttp::write(socket, req, write_ec);
-  beast::flat_buffer buffer;
-  bhttp::response_parser<bhttp::string_body> parser;
-  parser.body_limit(1ull << 30);
-  bhttp::read(socket, buffer, parser);
-  HttpReply r;
-  r.status = static_cast<int>(parser.get().result_int());
-  r.body = parser.get().body();
-  for (const auto& f : parser.get()) r.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
-  beast::error_code ec;
-  socket.shutdown(tcp::socket::shutdown_both, ec);
-  return r;
+  for (int attempt = 0;; ++attempt) {
+    const bool fresh = !impl_->socket;
+    if (fresh) {
+      impl_->socket.emplace(impl_->ioc);
+      impl_->socket->connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), impl_->port));
+      set_timeout(*impl_->socket, std::chrono::seconds(60));
+      impl_->buffer.clear();
+    }
+    try {
+      // A server may answer (413) and close before the whole body is sent: read the answer anyway.
+      beast::error_code write_ec;
+      bhttp::write(*impl_->socket, req, write_ec);
+      bhttp::response_parser<bhttp::string_body> parser;
+      parser.body_limit(1ull << 30);
+      bhttp::read(*impl_->socket, impl_->buffer, parser);
+      HttpReply r;
+      r.status = static_cast<int>(parser.get().result_int());
+      r.body = parser.get().body();
+      for (const auto& f : parser.get()) r.headers.emplace_back(std::string(f.name_string()), std::string(f.value()));
+      if (!parser.get().keep_alive()) impl_->socket.reset();
+      return r;
+    } catch (const boost::system::system_error&) {
+      impl_->socket.reset();
+      if (fresh || attempt > 0) throw;  // a kept-alive connection the server had closed: one retry
+    }
+  }
+}
+
+HttpReply http_request(std::uint16_t port, const std::string& method, const std::string& target, const std::string& body,
+                       const Headers& headers) {
+  return HttpConnection(port).request(method, target, body, headers);
 }
 
 HttpReply http_get(std::uint16_t port, const std::string& target, const Headers& headers) {

@@ -1,7 +1,7 @@
 #pragma once
-// A small blocking HTTP and WebSocket client over loopback (Boost.Beast) for the server
-// tests. Every read has a deadline, so a misbehaving server fails a test instead of
-// hanging it.
+// The one small blocking HTTP and WebSocket client over loopback (Boost.Beast), for the
+// server tests and the load and soak clients in bench/. Every read has a deadline, so a
+// misbehaving server fails a test instead of hanging it.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -23,6 +23,21 @@ struct HttpReply {
   nlohmann::json json() const { return nlohmann::json::parse(body); }
 };
 
+// One keep-alive HTTP connection, opened on the first request and again (once per request)
+// when the server has closed it. A POST body is JSON unless the headers say otherwise.
+class HttpConnection {
+ public:
+  explicit HttpConnection(std::uint16_t port);
+  ~HttpConnection();
+  HttpReply request(const std::string& method, const std::string& target, const std::string& body = "",
+                    const Headers& headers = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One request on a connection of its own.
 HttpReply http_request(std::uint16_t port, const std::string& method, const std::string& target,
                        const std::string& body = "", const Headers& headers = {});
 HttpReply http_get(std::uint16_t port, const std::string& target, const Headers& headers = {});
