@@ -18,6 +18,7 @@
 #include "engine/nav/random_pairs.hpp"
 #include "engine/nav/scenario_generator.hpp"
 #include "engine/nav/simulation.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::experiments {
 namespace {
@@ -268,8 +269,8 @@ TEST_F(ExperimentsTest, CsvFilesHoldEveryRow) {
 }
 
 TEST_F(ExperimentsTest, ReportHasTheTablesEveryClaimAndItsPictures) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "drift_experiments_test";
-  std::filesystem::remove_all(dir);
+  const test::ScopedDir scoped("experiments_report");
+  const std::filesystem::path dir = scoped.path() / "report";
   const std::string report = write_report(res(), dir.string(), "drift experiments --pairs 4");
   std::ifstream in(report);
   std::stringstream text;
@@ -294,7 +295,6 @@ TEST_F(ExperimentsTest, ReportHasTheTablesEveryClaimAndItsPictures) {
       EXPECT_NE(md.find(f), std::string::npos) << f;
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ExperimentConfig, BadConfigurationsAreRejected) {

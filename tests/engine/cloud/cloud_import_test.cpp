@@ -1,6 +1,8 @@
 #include "engine/cloud/cloud_import.hpp"
 
 #include <gtest/gtest.h>
+
+#include <optional>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/nav/random_pairs.hpp"
 #include "tests/support/free_iou.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift {
 namespace {
@@ -24,8 +27,7 @@ namespace fs = std::filesystem;
 class CloudImport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("drift_cloud_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    dir_.emplace("cloud");
     RoadwayGeneratorParams g;
     g.extent_x_m = 60;
     g.extent_y_m = 40;
@@ -37,13 +39,13 @@ class CloudImport : public ::testing::Test {
     write_cloud(file("roadway.pcd"), cloud_->points, CloudEncoding::PcdBinaryCompressed);
   }
   static void TearDownTestSuite() {
-    fs::remove_all(dir_);
+    dir_.reset();
     delete cloud_;
     delete layout_;
   }
-  static std::string file(const std::string& name) { return (dir_ / name).string(); }
+  static std::string file(const std::string& name) { return dir_->file(name); }
 
-  static inline fs::path dir_;
+  static inline std::optional<test::ScopedDir> dir_;
   static inline RoadwayLayout* layout_ = nullptr;
   static inline RoadwayCloud* cloud_ = nullptr;
 };

@@ -2,6 +2,8 @@
 // two levels crossing, a lattice finer than the grid, another up axis, stray returns far
 // away, and an extent over a kilometre.
 #include <gtest/gtest.h>
+
+#include <optional>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/nav/route_planner.hpp"
 #include "tests/support/free_iou.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift {
 namespace {
@@ -25,11 +28,10 @@ namespace fs = std::filesystem;
 class CloudTerrain : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("drift_terrain_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    dir_.emplace("terrain");
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
-  static std::string file(const std::string& name) { return (dir_ / name).string(); }
+  static void TearDownTestSuite() { dir_.reset(); }
+  static std::string file(const std::string& name) { return dir_->file(name); }
 
   static RoadwayLayout layout(double x, double y, std::uint64_t seed) {
     RoadwayGeneratorParams g;
@@ -107,7 +109,7 @@ class CloudTerrain : public ::testing::Test {
                 to_string(r.search.status), r.search.length_m);
     return r.search.status == SearchStatus::Found;
   }
-  static inline fs::path dir_;
+  static inline std::optional<test::ScopedDir> dir_;
 };
 
 TEST_F(CloudTerrain, ARampOfTenDegreesOverAHundredMetresIsFollowed) {

@@ -10,6 +10,7 @@
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "engine/grid/roadway_generator.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift {
 namespace {
@@ -17,21 +18,12 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kRosMaps = std::string(DRIFT_SHARED_DATA_DIR) + "/rosmaps/";
 
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("drift_test_" + std::to_string(::getpid()) + "_" +
-                                                 std::to_string(counter_++))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+// A scoped directory (tests/support/scoped_dir.hpp) that also writes text files.
+struct TempDir : test::ScopedDir {
+  TempDir() : ScopedDir("ros_map") {}
   void write(const std::string& name, const std::string& text) const {
     std::ofstream(file(name), std::ios::binary) << text;
   }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
 };
 
 // The ROS loader's semantics applied by hand to the bytes of the P5 test image (data README).

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "server/cli/commands.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::cli {
 namespace {
@@ -13,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ExperimentsCommand, WritesTheReportAndShowsProgress) {
-  const fs::path dir = fs::temp_directory_path() / ("drift_experiments_" + std::to_string(::getpid()));
+  const test::ScopedDir scoped("experiments");
+  const fs::path dir = scoped.path() / "out";  // made by the command
   std::ostringstream out, err;
   ASSERT_EQ(run_experiments({"--maps", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--pairs", "2", "--scenarios", "1",
                              "--out", dir.string()},
@@ -25,7 +27,6 @@ TEST(ExperimentsCommand, WritesTheReportAndShowsProgress) {
   EXPECT_TRUE(fs::exists(dir / "csv" / "dwa.csv"));
   EXPECT_TRUE(fs::exists(dir / "pictures" / "demo_width.png"));
   EXPECT_NE(err.str().find("experiments: 100 %"), std::string::npos) << err.str();  // not a terminal: lines
-  fs::remove_all(dir);
 }
 
 TEST(ExperimentsCommand, BadArgumentsAndMaps) {

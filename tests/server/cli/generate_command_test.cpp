@@ -7,6 +7,7 @@
 
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/commands.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::cli {
 namespace {
@@ -14,8 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(GenerateCommand, WritesAMapThatLoads) {
-  const fs::path dir = fs::temp_directory_path() / ("drift_gen_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::ScopedDir scoped("gen");
+  const fs::path& dir = scoped.path();
   std::ostringstream out, err;
   const std::string yaml = (dir / "g.yaml").string();
   ASSERT_EQ(run_generate({"-o", yaml, "--size", "60x40", "--seed", "9", "--image", "png"}, out, err), 0) << err.str();
@@ -24,12 +25,11 @@ TEST(GenerateCommand, WritesAMapThatLoads) {
   const OccupancyGrid g = read_ros_map(yaml);
   EXPECT_EQ(g.height(), 400);
   EXPECT_TRUE(fs::exists(dir / "g.png"));
-  fs::remove_all(dir);
 }
 
 TEST(GenerateCommand, AMineLevelAtItsSize) {
-  const fs::path dir = fs::temp_directory_path() / ("drift_gen_level_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::ScopedDir scoped("gen_level");
+  const fs::path& dir = scoped.path();
   std::ostringstream out, err;
   const std::string yaml = (dir / "level.yaml").string();
   ASSERT_EQ(run_generate({"-o", yaml, "--mine-level", "--size", "400x200", "--resolution", "0.2", "--seed", "3", "--image", "png"}, out, err), 0)
@@ -44,7 +44,6 @@ TEST(GenerateCommand, AMineLevelAtItsSize) {
   std::ostringstream out2, err2;
   EXPECT_EQ(run_generate({"-o", yaml, "--mine-level", "--size", "100x50"}, out2, err2), 1);
   EXPECT_NE(err2.str().find("200-20000 m"), std::string::npos) << err2.str();
-  fs::remove_all(dir);
 }
 
 TEST(GenerateCommand, BadArgumentsAreRejected) {

@@ -8,6 +8,7 @@
 
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/commands.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::cli {
 namespace {
@@ -16,8 +17,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 TEST(ImportCommand, BundledDemoCloudBecomesAMapThatPlans) {
-  const fs::path dir = fs::temp_directory_path() / ("drift_import_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::ScopedDir scoped("import");
+  const fs::path& dir = scoped.path();
   const std::string yaml = (dir / "demo_cloud.yaml").string();
   std::ostringstream out, err;
   ASSERT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", yaml}, out, err), 0) << err.str();
@@ -29,7 +30,6 @@ TEST(ImportCommand, BundledDemoCloudBecomesAMapThatPlans) {
   EXPECT_EQ(g.width(), report.at("width").get<int>());
   std::ostringstream pout, perr;
   EXPECT_EQ(run_plan({"--map", yaml, "--start", "6,11.5", "--goal", "74,31.5"}, pout, perr), 0) << pout.str() << perr.str();
-  fs::remove_all(dir);
 }
 
 TEST(ImportCommand, BadArgumentsAndFiles) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "server/cli/commands.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::cli {
 namespace {
@@ -28,10 +29,8 @@ SimRun simulate(const std::vector<std::string>& args) {
 
 class SimulateCommand : public ::testing::Test {
  protected:
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_ = fs::temp_directory_path() / ("drift_sim_" + std::to_string(::getpid()));
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  test::ScopedDir dir_{"sim"};
 };
 
 TEST_F(SimulateCommand, ReachesTheGoalAndWritesEveryFrame) {

@@ -42,7 +42,8 @@ std::chrono::milliseconds time_until(std::uint16_t port, const std::string& targ
 }
 
 TEST(SharedStore, AMapUploadedOnOneServerIsListedAndPlannedOnAnotherWithinASecond) {
-  const fs::path data = fresh_dir("shared_data");
+  const ScopedDir data_dir("shared_data");
+  const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
   ASSERT_EQ(http_get(b.port(), "/api/v1/maps/shared1").status, 404);
   ASSERT_EQ(upload(a.port(), "shared1").status, 201);
@@ -59,7 +60,8 @@ TEST(SharedStore, AMapUploadedOnOneServerIsListedAndPlannedOnAnotherWithinASecon
 }
 
 TEST(SharedStore, TwoServersRacingToWriteOneIdGetOne201AndOne409AndTheMapIsWhole) {
-  const fs::path data = fresh_dir("shared_race");
+  const ScopedDir data_dir("shared_race");
+  const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
   for (int round = 0; round < 5; ++round) {
     const std::string id = "race" + std::to_string(round);
@@ -83,7 +85,8 @@ TEST(SharedStore, TwoServersRacingToWriteOneIdGetOne201AndOne409AndTheMapIsWhole
 }
 
 TEST(SharedStore, TheStartUpCleanUpRemovesADeadWritersLeftoversAndLeavesALiveOnesWorkAlone) {
-  const fs::path data = fresh_dir("shared_cleanup");
+  const ScopedDir data_dir("shared_cleanup");
+  const fs::path& data = data_dir.path();
   fs::create_directories(data / "incoming");
   fs::create_directories(data / "maps");
   // A writer that has ended (a child that exited) and one that lives (this process).
@@ -125,7 +128,8 @@ TEST(SharedStore, TheStartUpCleanUpRemovesADeadWritersLeftoversAndLeavesALiveOne
 }
 
 TEST(SharedStore, AnImportStartedOnOneServerIsFollowedOnAnother) {
-  const fs::path data = fresh_dir("shared_jobs");
+  const ScopedDir data_dir("shared_jobs");
+  const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
   const std::string cloud = read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26);
   const HttpReply up = http_request(a.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", cloud, kBinary);
@@ -149,7 +153,8 @@ TEST(SharedStore, AnImportStartedOnOneServerIsFollowedOnAnother) {
 }
 
 TEST(SharedStore, AnImportIsCancelledThroughAnotherServer) {
-  const fs::path data = fresh_dir("shared_cancel");
+  const ScopedDir data_dir("shared_cancel");
+  const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
   const std::string cloud = read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26);
   const HttpReply up = http_request(a.port(), "POST", "/api/v1/maps?name=unwanted&format=pcd", cloud, kBinary);
@@ -173,7 +178,8 @@ TEST(SharedStore, AnImportIsCancelledThroughAnotherServer) {
 }
 
 TEST(SharedStore, AJobWhoseReplicaIsGoneIsMarkedFailedAndItsUploadRemoved) {
-  const fs::path data = fresh_dir("shared_lost");
+  const ScopedDir data_dir("shared_lost");
+  const fs::path& data = data_dir.path();
   fs::create_directories(data / "jobs");
   fs::create_directories(data / "incoming");
   const pid_t child = ::fork();

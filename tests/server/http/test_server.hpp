@@ -1,9 +1,6 @@
 #pragma once
 // A real `drift serve` in the test process, on a free loopback port, with its own data dir
 // and a small web dir; the bundled maps are its maps.
-#include <unistd.h>
-
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -11,23 +8,16 @@
 
 #include "server/app/serve_config.hpp"
 #include "server/http/http_server.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift::test {
-
-inline std::filesystem::path fresh_dir(const std::string& name) {
-  static std::atomic<int> n{0};
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("drift_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 class TestServer {
  public:
   explicit TestServer(const std::function<void(app::ServeConfig&)>& configure = {},
-                      std::filesystem::path data_dir = {}) {
-    root_ = fresh_dir("server");
+                      std::filesystem::path data_dir = {})
+      : dir_("server") {
+    const std::filesystem::path& root_ = dir_.path();
     config_.port = 0;
     config_.maps_dir = DRIFT_MAPS_DIR;
     config_.data_dir = data_dir.empty() ? (root_ / "data").string() : data_dir.string();
@@ -41,17 +31,12 @@ class TestServer {
     server_ = std::make_unique<http::HttpServer>(config_);
     server_->start();
   }
-  ~TestServer() {
-    server_.reset();
-    std::error_code ec;
-    std::filesystem::remove_all(root_, ec);
-  }
   std::uint16_t port() const { return server_->port(); }
   const app::ServeConfig& config() const { return config_; }
   void stop() { server_->shutdown(); }
 
  private:
-  std::filesystem::path root_;
+  ScopedDir dir_;  // the web dir and the default data dir; goes after the server
   app::ServeConfig config_;
   std::unique_ptr<http::HttpServer> server_;
 };

@@ -41,7 +41,8 @@ json wait_for_job(std::uint16_t port, const std::string& id, std::vector<double>
 }
 
 TEST(Upload, RosMapBecomesAMapThatPlansAndSurvivesARestart) {
-  const fs::path data = fresh_dir("upload_data");
+  const ScopedDir data_dir("upload_data");
+  const fs::path& data = data_dir.path();
   {
     TestServer s({}, data);
     const std::string yaml = "image: whatever.png\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
@@ -88,7 +89,8 @@ TEST(Upload, RosMapBecomesAMapThatPlansAndSurvivesARestart) {
 }
 
 TEST(Upload, CloudImportJobReachesDoneAndTheMapPlansAndSurvivesARestart) {
-  const fs::path data = fresh_dir("cloud_data");
+  const ScopedDir data_dir("cloud_data");
+  const fs::path& data = data_dir.path();
   auto server = std::make_unique<TestServer>(std::function<void(app::ServeConfig&)>{}, data);
   TestServer& s = *server;
   const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
@@ -227,7 +229,8 @@ class ServerProcess {
 };
 
 TEST(CrashSafety, KilledDuringAnUploadAndAnImportLeavesEveryEarlierMapAndNoPartialOne) {
-  const fs::path data = fresh_dir("crash_data");
+  const ScopedDir data_dir("crash_data");
+  const fs::path& data = data_dir.path();
   {
     ServerProcess p(data);
     ASSERT_EQ(http_request(p.port(), "POST", "/api/v1/maps?name=earlier&format=png&resolution=0.1", demo_png(), kBinary).status, 201);
@@ -267,7 +270,8 @@ TEST(CrashSafety, KilledDuringAnUploadAndAnImportLeavesEveryEarlierMapAndNoParti
 // first byte to well after the answer. Each time, after a restart, every earlier map is
 // intact and the new one is either whole (it plans) or absent, never partial.
 TEST(CrashSafety, KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent) {
-  const fs::path data = fresh_dir("crash_write");
+  const ScopedDir data_dir("crash_write");
+  const fs::path& data = data_dir.path();
   const std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 26);
   {
     ServerProcess p(data);
