@@ -23,8 +23,8 @@ const LongRoute& long_route() {
   static const LongRoute r = [] {
     auto map = std::make_unique<PlanningMap>(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml"), PlanningMapParams{});
     // Across the map from its far left to its far right (see maps/README.md).
-    const Cell start = map->grid().cell_at({4.05, 12.55});
-    const Cell goal = map->grid().cell_at({195.95, 82.05});
+    const Cell start = *map->grid().cell_at({4.05, 12.55});
+    const Cell goal = *map->grid().cell_at({195.95, 82.05});
     RoutePlanner planner(*map);
     const Route route = planner.plan(start, goal, improved_search_params());
     return LongRoute{std::move(map), start, goal, route.path_m};

@@ -21,7 +21,7 @@ double free_run(const OccupancyGrid& g, Point2 p, double dx, double dy, double l
   double d = 0.0;
   while (d < limit) {
     const Point2 q{p.x + (d + step) * dx, p.y + (d + step) * dy};
-    if (!g.contains_point(q) || !g.is_free(g.cell_at(q))) break;
+    if (!g.is_free_at(q)) break;
     d += step;
   }
   return d;
@@ -45,7 +45,7 @@ std::vector<Point2> AgentRouter::leg(Point2 from, Point2 to, double half_width, 
   found = false;
   for (const double margin : kWindows) {
     // The window: the leg's bounding box and the margin, clipped to the map.
-    const Cell a = g.cell_at(from), b = g.cell_at(to);
+    const Cell a = g.cell_towards(from), b = g.cell_towards(to);
     const int m = static_cast<int>(std::min(1e6, margin / res));
     const int x0 = std::max(0, std::min(a.x, b.x) - m), x1 = std::min(g.width() - 1, std::max(a.x, b.x) + m);
     const int y0 = std::max(0, std::min(a.y, b.y) - m), y1 = std::min(g.height() - 1, std::max(a.y, b.y) + m);
@@ -117,9 +117,8 @@ std::vector<Point2> AgentRouter::to_side(std::vector<Point2> path, const AgentSp
 
 bool AgentRouter::fits(const AgentSpec& agent, Point2 p) const {
   const OccupancyGrid& g = *world_;
-  if (!g.contains_point(p)) return false;
-  const Cell c = g.cell_at(p);
-  return g.is_free(c) && clearance_->at(c) >= needed_clearance(half_width(agent), g.resolution());
+  const std::optional<Cell> c = g.cell_at(p);
+  return c && g.is_free(*c) && clearance_->at(*c) >= needed_clearance(half_width(agent), g.resolution());
 }
 
 std::vector<Point2> AgentRouter::route(const AgentSpec& agent, int index) const {

@@ -90,7 +90,7 @@ bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
   for (int k = 1; k < steps; ++k) {
     const double t = static_cast<double>(k) / steps;
     const Point2 q{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-    if (!g.is_free(g.cell_at(q))) return false;
+    if (!g.is_free_at(q)) return false;
   }
   return true;
 }

@@ -53,10 +53,10 @@ void DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double rea
 }
 
 float DistanceField::point_clearance(const OccupancyGrid& grid, Point2 p) const {
-  if (!grid.contains_point(p)) return 0.0f;
-  const Cell c = grid.cell_at(p);
+  const std::optional<Cell> c = grid.cell_at(p);
+  if (!c) return 0.0f;
   const float margin = static_cast<float>(resolution_ * std::sqrt(2.0));
-  return std::max(0.0f, at(c) - margin);
+  return std::max(0.0f, at(*c) - margin);
 }
 
 }  // namespace drift

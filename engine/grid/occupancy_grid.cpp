@@ -32,7 +32,7 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 or
   cells_.assign(static_cast<std::size_t>(cell_count()), fill);
 }
 
-Cell OccupancyGrid::cell_at(Point2 p) const {
+Cell OccupancyGrid::cell_towards(Point2 p) const {
   // Saturated: a point far outside the grid (or NaN) gives a cell far outside it, never an
   // overflowing conversion.
   const auto index = [](double v) {
@@ -42,16 +42,26 @@ Cell OccupancyGrid::cell_at(Point2 p) const {
   return {index((p.x - origin_.x) / resolution_), index((p.y - origin_.y) / resolution_)};
 }
 
+std::optional<Cell> OccupancyGrid::cell_at(Point2 p) const {
+  const Cell c = cell_towards(p);
+  if (!contains(c)) return std::nullopt;
+  return c;
+}
+
+bool OccupancyGrid::is_free_at(Point2 p) const {
+  const std::optional<Cell> c = cell_at(p);
+  return c && at(*c) == CellState::Free;
+}
+
+OccupancyGrid::CellBox OccupancyGrid::cells_within(Point2 lo, Point2 hi) const {
+  const Cell a = cell_towards(lo), b = cell_towards(hi);
+  return {std::max(0, a.x), std::max(0, a.y), std::min(width_ - 1, b.x), std::min(height_ - 1, b.y)};
+}
+
 Point2 OccupancyGrid::centre_of(Cell c) const {
   return {origin_.x + (c.x + 0.5) * resolution_, origin_.y + (c.y + 0.5) * resolution_};
 }
 
-bool OccupancyGrid::contains_point(Point2 p) const {
-  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
-  const double gx = (p.x - origin_.x) / resolution_;
-  const double gy = (p.y - origin_.y) / resolution_;
-  return gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_;
-}
 
 std::int64_t OccupancyGrid::count(CellState s) const {
   return std::count(cells_.begin(), cells_.end(), s);

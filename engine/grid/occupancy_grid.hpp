@@ -3,6 +3,7 @@
 // and the world position of its lower-left corner. Cell (0, 0) is the lower-left cell;
 // this class holds the one world <-> cell conversion of the engine.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "engine/core/geometry.hpp"
@@ -40,10 +41,22 @@ class OccupancyGrid {
   void set(Cell c, CellState s) { cells_[static_cast<std::size_t>(index(c))] = s; }
   bool is_free(Cell c) const { return contains(c) && at(c) == CellState::Free; }
 
-  // World <-> cell: the cell whose square contains p, and the centre of a cell.
-  Cell cell_at(Point2 p) const;
+  // World -> cell, the one conversion: the cell whose square holds p; none off the grid
+  // (or for a NaN).
+  std::optional<Cell> cell_at(Point2 p) const;
+  bool contains_point(Point2 p) const { return cell_at(p).has_value(); }
+  bool is_free_at(Point2 p) const;  // p on a free cell
+  // The same conversion for points that may lie off the grid (saturated far away, never
+  // overflowing): for searches and windows that reach past the edge.
+  Cell cell_towards(Point2 p) const;
+  // The cells whose squares meet the box from lo to hi, clipped to the grid (x0 > x1 or
+  // y0 > y1 when it misses the grid).
+  struct CellBox {
+    int x0, y0, x1, y1;
+  };
+  CellBox cells_within(Point2 lo, Point2 hi) const;
+  // Cell -> world: the centre of a cell.
   Point2 centre_of(Cell c) const;
-  bool contains_point(Point2 p) const;
 
   const std::vector<CellState>& cells() const { return cells_; }
 

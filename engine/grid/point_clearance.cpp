@@ -6,13 +6,13 @@
 namespace drift {
 
 double clearance_at(const OccupancyGrid& grid, const DistanceField& clearance, Point2 p, double enough) {
-  if (!grid.contains_point(p)) return 0.0;
+  const std::optional<Cell> on = grid.cell_at(p);
+  if (!on || grid.at(*on) != CellState::Free) return 0.0;
+  const Cell c = *on;
   const double res = grid.resolution();
   const Point2 o = grid.origin();
   // The map edge is a wall.
   double best = std::min({p.x - o.x, p.y - o.y, o.x + grid.width() * res - p.x, o.y + grid.height() * res - p.y});
-  const Cell c = grid.cell_at(p);
-  if (grid.at(c) != CellState::Free) return 0.0;
   // Fast path: the nearest obstacle centre is D from this cell's centre, so every obstacle
   // square is at least D - |p - centre| - half a cell diagonal away.
   const Point2 centre = grid.centre_of(c);

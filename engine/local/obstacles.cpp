@@ -80,9 +80,7 @@ std::vector<Cell> burn_into(OccupancyGrid& grid, const StaticObstacle& o) {
     x0 = o.centre.x - o.radius, x1 = o.centre.x + o.radius, y0 = o.centre.y - o.radius, y1 = o.centre.y + o.radius;
   }
   // The cells of the bounding box, by the grid's one world -> cell conversion.
-  const Cell lo = grid.cell_at({x0, y0}), hi = grid.cell_at({x1, y1});
-  const int cx0 = std::max(0, lo.x), cy0 = std::max(0, lo.y);
-  const int cx1 = std::min(grid.width() - 1, hi.x), cy1 = std::min(grid.height() - 1, hi.y);
+  const auto [cx0, cy0, cx1, cy1] = grid.cells_within({x0, y0}, {x1, y1});
   std::vector<Cell> changed;
   for (int y = cy0; y <= cy1; ++y) {
     for (int x = cx0; x <= cx1; ++x) {

@@ -42,7 +42,7 @@ bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
   for (int k = 1; k < steps; ++k) {
     const double u = static_cast<double>(k) / steps;
     const Point2 q{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)};
-    if (!g.contains_point(q) || !g.is_free(g.cell_at(q))) return false;
+    if (!g.is_free_at(q)) return false;
   }
   return true;
 }
@@ -88,7 +88,7 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
     Pose2 held{last.pose.x + vx * age, last.pose.y + vy * age, last.rectangle ? last.pose.theta : heading};
     // The leading edge: a disc's radius, or half a vehicle's length, along the motion.
     const double edge = last.rectangle ? 0.5 * last.length : last.radius;
-    auto free_at = [&](Point2 q) { return world->contains_point(q) && world->is_free(world->cell_at(q)); };
+    auto free_at = [&](Point2 q) { return world->is_free_at(q); };
     bool stopped = speed < 1e-9;
     for (int k = 0; k < steps; ++k) {
       if (!stopped) {

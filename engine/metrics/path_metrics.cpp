@@ -58,10 +58,9 @@ PathMetrics measure_polyline(std::span<const Point2> path, const OccupancyGrid& 
     const double arc = samples == 1 ? 0.0 : m.length_m * i / (samples - 1);
     const Point2 p = point_along(path, arc);
     double cl = 0.0, off = 0.0;
-    if (grid.contains_point(p)) {
-      const Cell c = grid.cell_at(p);
-      cl = clearance.at(c);
-      off = width.centre_offset_at(c);
+    if (const std::optional<Cell> c = grid.cell_at(p)) {
+      cl = clearance.at(*c);
+      off = width.centre_offset_at(*c);
     }
     min_clear = std::min(min_clear, cl);
     sum_clear += cl;

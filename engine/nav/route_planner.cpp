@@ -10,7 +10,7 @@ namespace {
 constexpr Cell kOutside{std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
 
 Cell cell_or_outside(const OccupancyGrid& grid, Point2 p) {
-  return grid.contains_point(p) ? grid.cell_at(p) : kOutside;
+  return grid.cell_at(p).value_or(kOutside);
 }
 
 RouteOptions search_only(const SearchParams& search) {

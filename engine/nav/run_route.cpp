@@ -11,7 +11,7 @@ std::vector<Point2> plan_run_route(RoutePlanner& planner, Point2 from, Point2 to
   // A robot stopped close to an obstacle may stand on a cell the footprint does not fit:
   // start from the nearest open cell within a metre.
   const OccupancyGrid& t = planner.map().traversable();
-  Cell start = t.cell_at(from);
+  Cell start = t.cell_towards(from);
   if (!t.is_free(start)) {
     const int reach = static_cast<int>(std::ceil(1.0 / t.resolution()));
     double best = 1e18;
@@ -26,7 +26,7 @@ std::vector<Point2> plan_run_route(RoutePlanner& planner, Point2 from, Point2 to
       }
     }
   }
-  const Route r = planner.plan(start, t.contains_point(to) ? t.cell_at(to) : Cell{-1, -1}, options);
+  const Route r = planner.plan(start, t.cell_at(to).value_or(Cell{-1, -1}), options);
   if (r.search.status != SearchStatus::Found) return {};
   std::vector<Point2> path = r.smoothed.points.empty() ? r.path_m : r.smoothed.points;
   path.front() = from;

@@ -20,7 +20,7 @@ double free_run(const PlanningMap& map, Point2 p, double dx, double dy) {
   double d = 0.0;
   while (d < 50.0) {
     const Point2 q{p.x + d * dx, p.y + d * dy};
-    if (!map.grid().is_free(map.grid().cell_at(q)) || !map.grid().contains_point(q)) break;
+    if (!map.grid().is_free_at(q)) break;
     d += step;
   }
   return d;
@@ -43,7 +43,7 @@ StaticObstacle ore_half_across(const PlanningMap& map, std::span<const Point2> r
   const double nx = -std::sin(h), ny = std::cos(h);
   const double left = free_run(map, p, nx, ny), right = free_run(map, p, -nx, -ny);
   // At a junction the perpendicular run is long: take the roadway's own width there.
-  const double width = std::min(left + right, static_cast<double>(map.roadway_width().width_at(map.grid().cell_at(p))));
+  const double width = std::min(left + right, static_cast<double>(map.roadway_width().width_at(map.grid().cell_towards(p))));
   // Against the nearer wall: the route itself is covered, the far half stays open.
   const double side = left < right ? 1.0 : -1.0;
   const double wall = left < right ? left : right;
@@ -108,8 +108,9 @@ double widest_point(const PlanningMap& map, std::span<const Point2> route, doubl
   double best_arc = 0.5 * (from + to), best_width = -1.0;
   for (double a = from; a <= to; a += 0.5) {
     const Point2 p = point_along(route, a);
-    if (!map.grid().contains_point(p)) continue;
-    const double w = map.roadway_width().width_at(map.grid().cell_at(p));
+    const std::optional<Cell> c = map.grid().cell_at(p);
+    if (!c) continue;
+    const double w = map.roadway_width().width_at(*c);
     if (w > best_width) {
       best_width = w;
       best_arc = a;

@@ -49,9 +49,9 @@ double FootprintChecker::decided_by_field(Pose2 pose, double enough, double c_t,
   decided = true;
   const OccupancyGrid& g = *grid_;
   const Point2 p{pose.x, pose.y};
-  if (!g.contains_point(p)) return 0.0;
-  const Cell c = g.cell_at(p);
-  if (g.at(c) != CellState::Free) return 0.0;
+  const std::optional<Cell> on = g.cell_at(p);
+  if (!on || g.at(*on) != CellState::Free) return 0.0;
+  const Cell c = *on;
   if (gap_lower_bound(pose) >= enough) return enough;
   // The covering discs bound the gap from below more tightly.
   double discs = enough;
@@ -104,10 +104,7 @@ bool FootprintChecker::polygon_fits(Pose2 pose, double margin, double c_t, doubl
     if (std::min({v.x - o.x, v.y - o.y, x_end - v.x, y_end - v.y}) <= margin) return false;
     bx0 = std::min(bx0, v.x), bx1 = std::max(bx1, v.x), by0 = std::min(by0, v.y), by1 = std::max(by1, v.y);
   }
-  const int cx0 = std::max(0, static_cast<int>(std::floor((bx0 - margin - o.x) / res)));
-  const int cy0 = std::max(0, static_cast<int>(std::floor((by0 - margin - o.y) / res)));
-  const int cx1 = std::min(g.width() - 1, static_cast<int>(std::floor((bx1 + margin - o.x) / res)));
-  const int cy1 = std::min(g.height() - 1, static_cast<int>(std::floor((by1 + margin - o.y) / res)));
+  const auto [cx0, cy0, cx1, cy1] = g.cells_within({bx0 - margin, by0 - margin}, {bx1 + margin, by1 + margin});
   static_assert(static_cast<int>(CellState::Free) == 0, "a row of free cells is a run of zero bytes");
   const double half_diagonal = std::numbers::sqrt2 * 0.5 * res;
   const CellState* cells = g.cells().data();
@@ -154,10 +151,7 @@ double FootprintChecker::polygon_gap(Pose2 pose, double enough) const {
   for (const Point2& v : poly.vertices()) {
     bx0 = std::min(bx0, v.x), bx1 = std::max(bx1, v.x), by0 = std::min(by0, v.y), by1 = std::max(by1, v.y);
   }
-  const int cx0 = std::max(0, static_cast<int>(std::floor((bx0 - best - o.x) / res)));
-  const int cy0 = std::max(0, static_cast<int>(std::floor((by0 - best - o.y) / res)));
-  const int cx1 = std::min(g.width() - 1, static_cast<int>(std::floor((bx1 + best - o.x) / res)));
-  const int cy1 = std::min(g.height() - 1, static_cast<int>(std::floor((by1 + best - o.y) / res)));
+  const auto [cx0, cy0, cx1, cy1] = g.cells_within({bx0 - best, by0 - best}, {bx1 + best, by1 + best});
   const double skip = outer_ + best + std::numbers::sqrt2 * 0.5 * res;
   for (int y = cy0; y <= cy1; ++y) {
     for (int x = cx0; x <= cx1; ++x) {

@@ -192,7 +192,8 @@ SmoothedPath AdaptiveSmoother::smooth(std::span<const Point2> raw_in, const Smoo
     std::vector<double> spare;
     spare.reserve(raw.size());
     for (const Point2& p : raw) {
-      const double c = grid.contains_point(p) ? clearance_->at(grid.cell_at(p)) - res * std::sqrt(0.5) : 0.0;
+      const std::optional<Cell> cell = grid.cell_at(p);
+      const double c = cell ? clearance_->at(*cell) - res * std::sqrt(0.5) : 0.0;
       spare.push_back(c - body);
     }
     std::nth_element(spare.begin(), spare.begin() + spare.size() / 2, spare.end());

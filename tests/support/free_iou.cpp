@@ -10,7 +10,7 @@ FreeOverlap free_overlap(const OccupancyGrid& truth, const OccupancyGrid& got) {
     for (int x = 0; x < truth.width(); ++x) {
       const Point2 p = truth.centre_of({x, y});
       const bool a = truth.is_free({x, y});
-      const bool b = got.contains_point(p) && got.is_free(got.cell_at(p));
+      const bool b = got.is_free_at(p);
       o.both += a && b;
       o.truth_only += a && !b;
       o.imported_only += !a && b;

@@ -36,8 +36,8 @@ TEST(Agents, AMinerWalksTheRoadwayNeverThroughRock) {
   AgentSet set({a}, router());
   const OccupancyGrid& g = demo().grid();
   for (const Point2& p : set.path(0)) {
-    ASSERT_TRUE(g.is_free(g.cell_at(p))) << p.x << ", " << p.y;
-    EXPECT_GE(demo().clearance().at(g.cell_at(p)), a.radius);
+    ASSERT_TRUE(g.is_free_at(p)) << p.x << ", " << p.y;
+    EXPECT_GE(demo().clearance().at(*g.cell_at(p)), a.radius);
   }
   // It walks at its speed and arrives.
   double t = 0;

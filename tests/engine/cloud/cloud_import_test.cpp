@@ -105,7 +105,7 @@ TEST_F(CloudImport, APlanOnTheImportedMapStaysOnTrulyFreeCells) {
     ++routes;
     for (const Point2& p : route.path_m) {
       ASSERT_TRUE(truth.contains_point(p));
-      EXPECT_TRUE(truth.is_free(truth.cell_at(p))) << p.x << "," << p.y;
+      EXPECT_TRUE(truth.is_free_at(p)) << p.x << "," << p.y;
     }
   }
   EXPECT_EQ(routes, 5);

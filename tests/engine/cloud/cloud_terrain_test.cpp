@@ -90,8 +90,9 @@ class CloudTerrain : public ::testing::Test {
     for (int y = 0; y < truth.height(); ++y) {
       for (int x = 0; x < truth.width(); ++x) {
         const Point2 p = truth.centre_of({x, y});
-        if (!truth.is_free({x, y}) || !t.contains_point(p)) continue;
-        const Cell c = t.cell_at(p);
+        const std::optional<Cell> on = t.cell_at(p);
+        if (!truth.is_free({x, y}) || !on) continue;
+        const Cell c = *on;
         // With room round it: at a roadway's rounded tip the robot fits at one heading only.
         if (part[static_cast<std::size_t>(c.y) * t.width() + c.x] != largest || map.clearance().at(c) < 0.8) continue;
         if (p.x < lo.x) lo = p;
@@ -207,7 +208,7 @@ TEST_F(CloudTerrain, ALatticeCloudKeepsItsWallsAtAFinerResolution) {
         if (!truth.is_free({x + 1, y}) && !truth.is_free({x - 1, y}) && !truth.is_free({x, y + 1}) && !truth.is_free({x, y - 1})) continue;
         ++walls;
         const Point2 c = truth.centre_of({x, y});
-        lost += r.grid.contains_point(c) && r.grid.is_free(r.grid.cell_at(c));
+        lost += r.grid.is_free_at(c);
       }
     }
     std::printf("[ numbers  ] at %.2f m: %d of %d wall cells free\n", res, lost, walls);
@@ -285,7 +286,7 @@ TEST_F(CloudTerrain, AnExtentOverAKilometreImports) {
       ++free_cells;
       const Point2 q = t.centre_of({x, y});
       const Point2 far{q.x + 1000.0, q.y + 1000.0};
-      hit += r.grid.contains_point(far) && r.grid.is_free(r.grid.cell_at(far));
+      hit += r.grid.is_free_at(far);
     }
   }
   EXPECT_GE(static_cast<double>(hit) / static_cast<double>(free_cells), 0.9);

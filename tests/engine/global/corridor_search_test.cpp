@@ -99,7 +99,7 @@ TEST(CorridorSearch, AStartOffTheGraphOrABlockedCorridorFallsBack) {
   const RoadwayGraph graph = extract_roadway_graph(map.grid(), map.clearance());
   const CorridorSearch corridor(map.grid(), map.clearance(), graph);
   AStar astar(map.traversable(), map.penalty(), map.headings());
-  const Cell start = map.grid().cell_at({4, 11.5}), goal = map.grid().cell_at({76, 31.5});
+  const Cell start = *map.grid().cell_at({4, 11.5}), goal = *map.grid().cell_at({76, 31.5});
   const CorridorRoute ok = corridor.search(astar, start, goal, improved_search_params());
   ASSERT_EQ(ok.search.status, SearchStatus::Found);
   EXPECT_FALSE(ok.full_search);
@@ -125,7 +125,7 @@ TEST(CorridorSearch, ARoadwayBlockedSinceTheGraphWasMadeIsGoneRound) {
   {
     const PlanningMap before(demo, PlanningMapParams{});
     AStar astar(before.traversable(), before.penalty(), before.headings());
-    const SearchResult r = astar.search(demo.cell_at(from), demo.cell_at(to), improved_search_params());
+    const SearchResult r = astar.search(*demo.cell_at(from), *demo.cell_at(to), improved_search_params());
     ASSERT_EQ(r.status, SearchStatus::Found);
     middle = r.path[r.path.size() / 2];
   }
@@ -139,9 +139,9 @@ TEST(CorridorSearch, ARoadwayBlockedSinceTheGraphWasMadeIsGoneRound) {
   const PlanningMap map(blocked, PlanningMapParams{});
   const CorridorSearch corridor(map.grid(), map.clearance(), graph, map.penalty());
   AStar astar(map.traversable(), map.penalty(), map.headings());
-  const SearchResult full = astar.search(demo.cell_at(from), demo.cell_at(to), improved_search_params());
+  const SearchResult full = astar.search(*demo.cell_at(from), *demo.cell_at(to), improved_search_params());
   ASSERT_EQ(full.status, SearchStatus::Found);
-  const CorridorRoute h = corridor.search(astar, demo.cell_at(from), demo.cell_at(to), improved_search_params());
+  const CorridorRoute h = corridor.search(astar, *demo.cell_at(from), *demo.cell_at(to), improved_search_params());
   ASSERT_EQ(h.search.status, SearchStatus::Found);
   // The corridor's other way round (or a wider corridor, or the full search) finds it.
   EXPECT_NEAR(h.search.cost, full.cost, 0.01 * full.cost);

@@ -20,6 +20,21 @@ TEST(OccupancyGrid, WorldToCellAndBack) {
   EXPECT_DOUBLE_EQ(c.x, 2.0 + 3.5 * 0.5);
   EXPECT_DOUBLE_EQ(c.y, -1.0 + 2.5 * 0.5);
   EXPECT_EQ(g.cell_at(c), (Cell{3, 2}));
+  // Off the grid: no cell; the saturating conversion still gives its coordinates.
+  EXPECT_FALSE(g.cell_at({1.99, 0.0}).has_value());
+  EXPECT_FALSE(g.cell_at({7.0, 0.0}).has_value());
+  EXPECT_EQ(g.cell_towards({1.99, 0.0}), (Cell{-1, 2}));
+  EXPECT_EQ(g.cell_towards({7.0, 1.5}), (Cell{10, 5}));
+}
+
+TEST(OccupancyGrid, CellsWithinABoxAreClippedToTheGrid) {
+  const OccupancyGrid g(10, 5, 0.5, {2.0, -1.0});
+  const auto [x0, y0, x1, y1] = g.cells_within({2.6, -0.4}, {3.4, 0.1});
+  EXPECT_EQ(x0, 1); EXPECT_EQ(y0, 1); EXPECT_EQ(x1, 2); EXPECT_EQ(y1, 2);
+  const auto all = g.cells_within({-100, -100}, {100, 100});
+  EXPECT_EQ(all.x0, 0); EXPECT_EQ(all.y0, 0); EXPECT_EQ(all.x1, 9); EXPECT_EQ(all.y1, 4);
+  const auto none = g.cells_within({50, 50}, {60, 60});
+  EXPECT_GT(none.x0, none.x1);
 }
 
 // A point a million metres off a 0.1 mm grid is 1e10 cells away: past int, so the
@@ -29,11 +44,11 @@ TEST(OccupancyGrid, AFarPointOrNaNIsACellOutsideTheGrid) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (const Point2 p : {Point2{1e6, 0}, Point2{-1e6, 0}, Point2{0, 1e6}, Point2{0, -1e6}, Point2{nan, 0}, Point2{0, nan},
                          Point2{inf, 0}, Point2{-inf, 0}}) {
-    const Cell c = g.cell_at(p);
-    EXPECT_FALSE(g.contains(c)) << p.x << ", " << p.y;
+    EXPECT_FALSE(g.cell_at(p).has_value()) << p.x << ", " << p.y;
+    EXPECT_FALSE(g.contains(g.cell_towards(p))) << p.x << ", " << p.y;
   }
-  EXPECT_EQ(g.cell_at({1e6, -1e6}).x, 1000000000);
-  EXPECT_EQ(g.cell_at({1e6, -1e6}).y, -1000000000);
+  EXPECT_EQ(g.cell_towards({1e6, -1e6}).x, 1000000000);
+  EXPECT_EQ(g.cell_towards({1e6, -1e6}).y, -1000000000);
   EXPECT_EQ(g.cell_at({5.5e-4, 2.5e-4}), (Cell{5, 2}));
 }
 

@@ -40,7 +40,7 @@ TEST(PointClearance, MatchesTheDefinitionEverywhere) {
   std::uniform_real_distribution<double> ux(0.0, 5.0), uy(0.0, 3.5);
   for (int i = 0; i < 2000; ++i) {
     const Point2 p{ux(rng), uy(rng)};
-    const double want = m.grid.is_free(m.grid.cell_at(p)) ? brute_clearance(m.grid, p) : 0.0;
+    const double want = m.grid.is_free_at(p) ? brute_clearance(m.grid, p) : 0.0;
     EXPECT_NEAR(clearance_at(m.grid, d, p, 10.0), want, 1e-9) << p.x << "," << p.y;
     EXPECT_NEAR(clearance_at(m.grid, d, p, 0.3), std::min(want, 0.3), 1e-9);
   }

@@ -38,14 +38,14 @@ TEST(StaticObstacle, BurnsCirclesAndPolygons) {
   c.centre = {5, 5};
   c.radius = 1.0;
   burn_into(g, c);
-  EXPECT_FALSE(g.is_free(g.cell_at({5.1, 5.1})));
-  EXPECT_TRUE(g.is_free(g.cell_at({6.6, 5.0})));
+  EXPECT_FALSE(g.is_free_at({5.1, 5.1}));
+  EXPECT_TRUE(g.is_free_at({6.6, 5.0}));
   StaticObstacle p;
   p.is_polygon = true;
   p.polygon = {{1, 1}, {3, 1}, {3, 2}, {1, 2}};
   burn_into(g, p);
-  EXPECT_FALSE(g.is_free(g.cell_at({2.0, 1.5})));
-  EXPECT_TRUE(g.is_free(g.cell_at({2.0, 2.6})));
+  EXPECT_FALSE(g.is_free_at({2.0, 1.5}));
+  EXPECT_TRUE(g.is_free_at({2.0, 2.6}));
 }
 
 TEST(Obstacles, BadValuesAreRejected) {

@@ -104,7 +104,7 @@ TEST(Agents, AMinerHeadOnAndAVehicleAtAJunctionOnTheDemoRoute) {
   double closest_miner = 1e9;
   for (const Frame& f : r.frames) {
     for (const AgentState& a : f.agents) {
-      ASSERT_TRUE(map.grid().is_free(map.grid().cell_at({a.pose.x, a.pose.y}))) << a.id << " at t " << f.t;
+      ASSERT_TRUE(map.grid().is_free_at({a.pose.x, a.pose.y})) << a.id << " at t " << f.t;
       if (a.id == 1) closest_miner = std::min(closest_miner, std::hypot(a.pose.x - f.pose.x, a.pose.y - f.pose.y));
     }
   }
