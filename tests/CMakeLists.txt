@@ -14,6 +14,7 @@ target_compile_definitions(drift_test_support PUBLIC
 
 add_executable(drift_engine_tests
   engine/core/convex_polygon_test.cpp
+  engine/core/file_io_test.cpp
   engine/grid/occupancy_grid_test.cpp
   engine/grid/distance_field_test.cpp
   engine/grid/roadway_width_test.cpp

@@ -20,15 +20,20 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw EngineError(ErrorCode::NotFound, "cannot open '" + path + "': no such file");
   }
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw EngineError(ErrorCode::NotFound, "cannot read the size of '" + path + "'");
+  // The size of the file opened, not of the path: another process may replace the file
+  // (a write under a temporary name, renamed into place) between a look at the path and
+  // the read, and a size from one file with the bytes of another is a torn read.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw EngineError(ErrorCode::NotFound, "cannot open '" + path + "'");
+  const std::streamoff end = in.tellg();
+  if (end < 0) throw EngineError(ErrorCode::IoError, "cannot read the size of '" + path + "'");
+  const auto size = static_cast<std::uint64_t>(end);
   if (size > max_bytes) {
     throw EngineError(ErrorCode::TooLarge, "'" + path + "' is " + std::to_string(size) +
                                                " bytes, over the limit of " +
                                                std::to_string(max_bytes));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw EngineError(ErrorCode::NotFound, "cannot open '" + path + "'");
+  in.seekg(0);
   std::string bytes(size, '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (static_cast<std::uint64_t>(in.gcount()) != size) {
