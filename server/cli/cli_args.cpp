@@ -71,6 +71,12 @@ long long CliArgs::integer(const std::string& name, long long fallback) const {
   return *n;
 }
 
+long long CliArgs::integer_in(const std::string& name, long long fallback, long long lo, long long hi) const {
+  const long long v = integer(name, fallback);
+  if (v < lo || v > hi) throw UsageError("--" + name + " must be " + std::to_string(lo) + " to " + std::to_string(hi));
+  return v;
+}
+
 std::vector<double> CliArgs::numbers(const std::string& name, char separator) const {
   const auto v = get(name);
   if (!v) return {};

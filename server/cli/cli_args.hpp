@@ -29,6 +29,8 @@ class CliArgs {
   std::string get_or(const std::string& name, const std::string& fallback) const;
   double number(const std::string& name, double fallback) const;  // finite, else UsageError
   long long integer(const std::string& name, long long fallback) const;
+  // An integer from lo to hi, else UsageError saying so.
+  long long integer_in(const std::string& name, long long fallback, long long lo, long long hi) const;
   // "X,Y": two finite numbers.
   Point2 pair(const std::string& name) const;
   // "X,Y" or "X,Y,THETA" (theta 0 when left out).

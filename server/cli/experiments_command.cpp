@@ -36,10 +36,7 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 
 int checked_int(const CliArgs& a, const std::string& name, int fallback, int lo, int hi) {
-  const long long v = a.integer(name, fallback);
-  if (v < lo || v > hi)
-    throw UsageError("--" + name + " must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-  return static_cast<int>(v);
+  return static_cast<int>(a.integer_in(name, fallback, lo, hi));
 }
 
 // A bar redrawn in place on a terminal; on a pipe or a log, a line every 10 %.

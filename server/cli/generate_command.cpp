@@ -85,9 +85,7 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
       }
       cp.clutter = !a.has("no-clutter");
       cp.grade_deg = a.number("grade", cp.grade_deg);
-      const long long levels = a.integer("levels", cp.levels);
-      if (levels < 1 || levels > 4) throw UsageError("--levels must be 1 to 4");
-      cp.levels = static_cast<int>(levels);
+      cp.levels = static_cast<int>(a.integer_in("levels", cp.levels, 1, 4));
       const std::string enc = a.get_or("encoding", "binary_compressed");
       CloudEncoding encoding = CloudEncoding::PcdBinaryCompressed;
       if (cloud_path->ends_with(".ply")) encoding = CloudEncoding::Ply;

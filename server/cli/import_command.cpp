@@ -64,16 +64,12 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
     }
     params.keep_unknown = a.has("keep-unknown");
     params.up = a.get_or("up", params.up);
-    const long long level = a.integer("level", params.level);
-    if (level < -1 || level > 1000) throw UsageError("--level must be 0 to 1000");
-    params.level = static_cast<int>(level);
+    params.level = static_cast<int>(a.integer_in("level", params.level, -1, 1000));
     params.max_slope = a.number("max-slope", params.max_slope);
     params.max_step = a.number("max-step", params.max_step);
     params.level_floor = !a.has("no-level");
     params.max_speck_m2 = a.number("max-speck", params.max_speck_m2);
-    const long long neighbours = a.integer("neighbours", params.outlier_neighbours);
-    if (neighbours < 0 || neighbours > 26) throw UsageError("--neighbours must be 0 to 26");
-    params.outlier_neighbours = static_cast<int>(neighbours);
+    params.outlier_neighbours = static_cast<int>(a.integer_in("neighbours", params.outlier_neighbours, 0, 26));
     const std::string image = a.get_or("image", "png");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
     StderrProgress progress(err);
