@@ -4,34 +4,38 @@
 # engine and server suites again under ASan + UBSan, and each fuzz target for a short time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Each stage says when it starts (seconds since the start), so a log shows where time goes.
+stage() { echo "== [$SECONDS s] $*"; }
+stage "packages"
 scripts/install-deps.sh
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 
-echo "== release build"
+stage "release build"
 scripts/build.sh release
-echo "== release tests"
+stage "release tests"
 ctest --test-dir build/release --output-on-failure -j 2
 
-echo "== browser tests (playwright-core, headless chromium)"
+stage "browser tests (playwright-core, headless chromium)"
 npm ci --no-audit --no-fund
 npm run -s test:web
-echo "== Foxglove and MCAP tests (@foxglove/ws-protocol's client, @mcap/core's reader)"
+stage "Foxglove and MCAP tests (@foxglove/ws-protocol's client, @mcap/core's reader)"
 npm run -s test:foxglove
-echo "== replicas behind nginx (docs/deploy.md's configuration, 3 servers on one data dir)"
+stage "replicas behind nginx (docs/deploy.md's configuration, 3 servers on one data dir)"
 npm run -s test:deploy
 
-echo "== soak (20 s: planners, simulations and uploads at once)"
+stage "soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
 
-echo "== sanitizer build (clang, ASan + UBSan, with the fuzz targets)"
+stage "sanitizer build (clang, ASan + UBSan, with the fuzz targets)"
 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai fuzz_cloud_import \
   fuzz_rest_json fuzz_ws_command fuzz_http_target
-echo "== sanitizer tests"
+stage "sanitizer tests"
 # The mine_a / mine_b instances of the parameterised engine tests repeat their demo
 # instance's code on larger maps (minutes under ASan); they run in the release suite.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j 2 -E '/"mine_[ab]"$'
 
 
-echo "== fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
+stage "fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
 scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"
+stage "all passed"
