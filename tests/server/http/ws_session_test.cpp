@@ -70,6 +70,69 @@ TEST(WsSession, PlanStreamsSearchBatchesSmoothingAndTheResult) {
   EXPECT_EQ(rest.json()["smoothed_path"], r["result"]["smoothed_path"]);
 }
 
+// Timings differ from one run to the next; everything else must not.
+void drop_timings(json& j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      if (it.key().ends_with("time_ms")) it = j.erase(it);
+      else drop_timings(*it++);
+    }
+  } else if (j.is_array()) {
+    for (json& v : j) drop_timings(v);
+  }
+}
+
+// REST and the WebSocket encode the same data with the same encoders (codec/points_json,
+// sim_json): a plan's result, and a run's route and every frame, are the same values to the
+// last digit either way.
+TEST(WsSession, APlanAndARunCarryWhatRestGivesForTheSameRequest) {
+  TestServer s;
+  const json plan = {{"map", "demo"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}};
+  const HttpReply rest_plan = http_post_json(s.port(), "/api/v1/plan", plan);
+  ASSERT_EQ(rest_plan.status, 200) << rest_plan.body;
+  WsClient ws(s.port());
+  ASSERT_EQ(ws.read().type(), "hello");
+  json command = plan;
+  command["type"] = "plan";
+  ws.send(command);
+  json live = ws.read_until("plan_result", [](const WsMessage&) {}).json()["result"];
+  json rest = rest_plan.json();
+  drop_timings(live);
+  drop_timings(rest);
+  EXPECT_EQ(live, rest);
+  ASSERT_FALSE(rest["smoothed_path"].empty());
+  ws.read_until("done", [](const WsMessage&) {});
+
+  const json run = {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}};
+  json with_frames = run;
+  with_frames["frames"] = true;
+  const HttpReply rest_run = http_post_json(s.port(), "/api/v1/simulate", with_frames);
+  ASSERT_EQ(rest_run.status, 200) << rest_run.body.substr(0, 300);
+  const json r = rest_run.json();
+  command = run;
+  command["type"] = "simulate";
+  command["speed"] = 50;
+  ws.send(command);
+  // The route in use at the end: the run's first, or the last replanned one.
+  json route = ws.read_until("simulation", [](const WsMessage&) {}).json()["path"];
+  int compared = 0, version = 0;
+  const WsMessage done = ws.read_until("done", [&](const WsMessage& m) {
+    if (m.type() == "path") route = m.json()["path"];
+    if (m.type() != "frame") return;
+    json f = m.json();
+    f.erase("type");
+    version = f["path_version"].get<int>();
+    const std::size_t step = f["step"].get<std::size_t>();
+    ASSERT_LT(step, r["frames"].size());
+    EXPECT_EQ(f, r["frames"][step]) << "step " << step;
+    ++compared;
+  });
+  EXPECT_EQ(route, r["path"]);
+  EXPECT_EQ(version, r["path_version"].get<int>());
+  EXPECT_EQ(done.json()["metrics"], r["metrics"]);
+  EXPECT_GT(compared, 100);
+}
+
 TEST(WsSession, SimulationStreamsFramesTakesObstaclesAndEndsDone) {
   TestServer s;
   WsClient ws(s.port());
