@@ -64,8 +64,11 @@ std::string smoothing_result_message(std::span<const Point2> path, bool smoothed
   return json_text({{"type", "smoothing"}, {"phase", "result"}, {"smoothed", smoothed}, {"points", points_json(path)}});
 }
 
-std::string plan_result_message(const std::string& ref, const json& result) {
-  return with_ref({{"type", "plan_result"}, {"result", result}}, ref);
+std::string plan_result_message(const std::string& ref, const std::string& result) {
+  std::string out = with_ref({{"type", "plan_result"}}, ref);
+  out.pop_back();  // the closing brace: the result follows
+  out.append(",\"result\":").append(result).append("}");
+  return out;
 }
 
 std::string plan_done_message(const std::string& ref, const std::string& status, const SearchCounters* counters) {

@@ -34,7 +34,8 @@ std::string plan_started_message(const std::string& map, const OccupancyGrid& gr
 std::string smoothing_raw_message(std::span<const Point2> raw);
 std::string smoothing_candidate_message(std::span<const Point2> curve, int degree, double s, bool within, bool free);
 std::string smoothing_result_message(std::span<const Point2> path, bool smoothed);
-std::string plan_result_message(const std::string& ref, const nlohmann::json& result);
+// result: the plan result as REST writes it (plan_result_text), embedded byte for byte.
+std::string plan_result_message(const std::string& ref, const std::string& result);
 std::string plan_done_message(const std::string& ref, const std::string& status, const SearchCounters* counters);
 
 // A simulation's stream: its start, frames, replanned routes, obstacle edits, its end.

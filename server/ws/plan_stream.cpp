@@ -65,7 +65,7 @@ std::string run_plan(http::ServerContext& ctx, const std::string& session_id, co
             std::string("plan: ") + to_string(route.search.status));
     if (found) {
       fox.plan_result(route);
-      out.send(codec::plan_result_message(ref, codec::plan_result_json(route, pr.options.search, mp)));
+      out.send(codec::plan_result_message(ref, codec::plan_result_text(route, pr.options.search, mp)));
     } else {
       out.send(codec::error_message(ref, to_string(route.search.status),
                                     app::search_status_message(route.search, pr.options.search, mp)));
