@@ -26,4 +26,9 @@ class EngineError : public std::runtime_error {
   ErrorCode code_;
 };
 
+// Throws EngineError(InvalidArgument, what) unless ok.
+inline void require_argument(bool ok, const std::string& what) {
+  if (!ok) throw EngineError(ErrorCode::InvalidArgument, what);
+}
+
 }  // namespace drift

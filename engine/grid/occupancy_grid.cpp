@@ -62,7 +62,6 @@ Point2 OccupancyGrid::centre_of(Cell c) const {
   return {origin_.x + (c.x + 0.5) * resolution_, origin_.y + (c.y + 0.5) * resolution_};
 }
 
-
 std::int64_t OccupancyGrid::count(CellState s) const {
   return std::count(cells_.begin(), cells_.end(), s);
 }

@@ -14,19 +14,15 @@ namespace {
 // does depends on clearances beyond it.
 constexpr double kFieldReach = 10.0;
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw EngineError(ErrorCode::InvalidArgument, what);
-}
-
 // An obstacle must stand on the map: a circle's centre, a polygon's first vertex, a moving
 // obstacle's position.
 void require_on_map(const OccupancyGrid& grid, const StaticObstacle& o) {
   const Point2 at = o.is_polygon ? o.polygon.front() : o.centre;
-  require(grid.contains_point(at), "obstacle " + std::to_string(o.id) + " is outside the map");
+  require_argument(grid.contains_point(at), "obstacle " + std::to_string(o.id) + " is outside the map");
 }
 
 void require_on_map(const OccupancyGrid& grid, const MovingObstacle& o) {
-  require(grid.contains_point(o.start), "obstacle " + std::to_string(o.id) + " is outside the map");
+  require_argument(grid.contains_point(o.start), "obstacle " + std::to_string(o.id) + " is outside the map");
 }
 
 void require_room(std::size_t count, int max_count) {
@@ -57,7 +53,7 @@ void ObstacleWorld::populate(const Scenario& scenario, int max_count) {
   for (const AgentSpec& a : scenario.agents) ids.push_back(a.id);
   for (std::size_t i = 0; i < ids.size(); ++i) {
     for (std::size_t j = i + 1; j < ids.size(); ++j) {
-      require(ids[i] != ids[j], "obstacle and agent ids must be unique, " + std::to_string(ids[i]) + " repeats");
+      require_argument(ids[i] != ids[j], "obstacle and agent ids must be unique, " + std::to_string(ids[i]) + " repeats");
     }
   }
   statics_ = scenario.statics;
@@ -70,8 +66,8 @@ AgentRouter ObstacleWorld::router() const { return AgentRouter(grid_, clearance_
 
 void ObstacleWorld::check_new_id(int id) const {
   require_room(statics_.size() + movers_.size() + 1, max_count_);
-  for (const auto& s : statics_) require(s.id != id, "obstacle id " + std::to_string(id) + " is taken");
-  require(!movers_.has(id), "obstacle id " + std::to_string(id) + " is taken");
+  for (const auto& s : statics_) require_argument(s.id != id, "obstacle id " + std::to_string(id) + " is taken");
+  require_argument(!movers_.has(id), "obstacle id " + std::to_string(id) + " is taken");
 }
 
 void ObstacleWorld::rebuild() {
@@ -108,7 +104,7 @@ void ObstacleWorld::add_agent(const AgentSpec& a, double t) {
 }
 
 void ObstacleWorld::move(int id, Point2 position, double t) {
-  require(std::isfinite(position.x) && std::isfinite(position.y) && std::abs(position.x) <= 1e6 && std::abs(position.y) <= 1e6,
+  require_argument(std::isfinite(position.x) && std::isfinite(position.y) && std::abs(position.x) <= 1e6 && std::abs(position.y) <= 1e6,
           "an obstacle's position must be finite");
   for (const MovingObstacle& c : movers_.scripted()) {
     if (c.id != id) continue;

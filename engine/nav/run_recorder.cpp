@@ -7,7 +7,6 @@ namespace drift {
 
 namespace {
 
-constexpr double kGapCap = 5.0;       // gaps beyond this do not matter to the metrics [m]
 constexpr double kFaultWindow = 0.5;  // a contact is the robot's fault if it moved this recently [s]
 constexpr double kMovedSpeed = 0.05;  // ... faster than this [m/s]
 constexpr double kMovedTurn = 0.1;    // ... or turned faster than this [rad/s]

@@ -14,6 +14,9 @@ namespace drift {
 
 class RunRecorder {
  public:
+  // Gaps beyond this do not matter, to the metrics or the contact test [m].
+  static constexpr double kGapCap = 5.0;
+
   // One control period driven: from `before` to the state after it, `deviation` [m] off the
   // route there.
   void drove(Point2 before, const RobotState& after, double deviation, double dt);

@@ -13,14 +13,10 @@ namespace drift {
 
 namespace {
 
-constexpr double kGapCap = 5.0;  // gaps beyond this do not matter [m]
+constexpr double kGapCap = RunRecorder::kGapCap;
 constexpr double kStandingSpeed = 0.05;  // a robot slower than this is standing [m/s]
 
 double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw EngineError(ErrorCode::InvalidArgument, what);
-}
 
 }  // namespace
 
@@ -40,12 +36,8 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
 
 std::vector<Point2> Simulation::plan_global_route(const PlanningMap& map, const Scenario& scenario,
                                                   const SimulationParams& params) {
-  params.validate();
-  if (!map.grid().contains_point({scenario.start.x, scenario.start.y}) || !map.grid().contains_point(scenario.goal)) {
-    return {};  // the constructor reports it
-  }
   RoutePlanner planner(map);
-  return plan_run_route(planner, {scenario.start.x, scenario.start.y}, scenario.goal, params);
+  return plan_global_route(planner, scenario, params);
 }
 
 std::vector<Point2> Simulation::plan_global_route(RoutePlanner& planner, const Scenario& scenario,
@@ -53,7 +45,7 @@ std::vector<Point2> Simulation::plan_global_route(RoutePlanner& planner, const S
   params.validate();
   const PlanningMap& map = planner.map();
   if (!map.grid().contains_point({scenario.start.x, scenario.start.y}) || !map.grid().contains_point(scenario.goal)) {
-    return {};
+    return {};  // the constructor reports it
   }
   return plan_run_route(planner, {scenario.start.x, scenario.start.y}, scenario.goal, params);
 }
@@ -67,19 +59,19 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
       goal_(scenario.goal),
       world_(map, params.robot.footprint) {
   params_.validate();
-  require(map.params().footprint == params_.robot.footprint && map.params().margin == params_.robot.margin,
+  require_argument(map.params().footprint == params_.robot.footprint && map.params().margin == params_.robot.margin,
           "the planning map was made for another footprint or margin than the robot's");
   const OccupancyGrid& grid = map.grid();
   const Pose2 s = scenario.start;
-  require(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta) && std::abs(s.theta) < 1e6,
+  require_argument(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta) && std::abs(s.theta) < 1e6,
           "start pose must be finite numbers");
-  require(grid.contains_point({s.x, s.y}), "start is outside the map");
-  require(grid.contains_point(goal_), "goal is outside the map");
+  require_argument(grid.contains_point({s.x, s.y}), "start is outside the map");
+  require_argument(grid.contains_point(goal_), "goal is outside the map");
   world_.populate(scenario, params_.max_obstacles);
   const double margin = params_.robot.margin;
-  require(map.checker().fits(s, margin),
+  require_argument(map.checker().fits(s, margin),
           "start: the robot's footprint does not fit there, keeping its margin of " + std::to_string(margin) + " m");
-  require(map.checker().fits_some_heading(goal_, margin),
+  require_argument(map.checker().fits_some_heading(goal_, margin),
           "goal: the robot's footprint does not fit there at any heading, keeping its margin of " +
               std::to_string(margin) + " m");
   state_.pose = s;

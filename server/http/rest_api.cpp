@@ -14,6 +14,8 @@ using app::ApiError;
 namespace {
 
 bool is_api(const HttpTarget& t) { return t.segments.size() >= 2 && t.segments[0] == "api" && t.segments[1] == "v1"; }
+// What the route table serves: the API, and /metrics; everything else is a static file.
+bool is_routed(const HttpTarget& t) { return is_api(t) || (t.segments.size() == 1 && t.segments[0] == "metrics"); }
 
 // Matches "/api/v1/maps/{id}" against the segments; fills the {...} parts in order.
 // Walks the pattern's segments in place: no allocation per route per request.
@@ -47,7 +49,7 @@ std::string route_pattern(const std::string& method, const HttpTarget& t) {
   for (const RouteSpec& r : api_routes()) {
     if (matches(r.pattern, t, nullptr)) return r.pattern;
   }
-  if (!is_api(t) && !(t.segments.size() == 1 && t.segments[0] == "metrics")) return "static";
+  if (!is_routed(t)) return "static";
   return "unknown";
 }
 
@@ -65,8 +67,7 @@ void RestApi::handle(ApiRequest req, const Reply& reply) {
   guarded(reply, [&] {
     const HttpTarget& t = req.target;
     const std::string& m = req.method;
-    const bool metrics = t.segments.size() == 1 && t.segments[0] == "metrics";
-    if (!is_api(t) && !metrics) {
+    if (!is_routed(t)) {
       if (m != "GET" && m != "HEAD") throw ApiError(405, "method_not_allowed", "static files take GET");
       return reply(serve_static(config_.web_dir, t, req.if_none_match));
     }

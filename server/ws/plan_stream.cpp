@@ -1,6 +1,5 @@
 #include "server/ws/plan_stream.hpp"
 
-#include "server/app/api_error.hpp"
 #include "server/app/planner_cache.hpp"
 #include "server/codec/ws_messages.hpp"
 #include "server/foxglove/foxglove_hub.hpp"
@@ -72,8 +71,7 @@ std::string run_plan(http::ServerContext& ctx, const std::string& session_id, co
     }
     return codec::plan_done_message(ref, to_string(route.search.status), &route.search.counters);
   } catch (...) {
-    const app::ApiError e = app::current_api_error();
-    out.send(codec::error_message(ref, e.code(), e.what()));
+    out.send(current_error_message(ref));
     return codec::plan_done_message(ref, "error", nullptr);
   }
 }

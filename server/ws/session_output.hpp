@@ -5,6 +5,8 @@
 #include <string>
 
 #include "engine/core/geometry.hpp"
+#include "server/app/api_error.hpp"
+#include "server/codec/ws_messages.hpp"
 
 namespace drift::ws {
 
@@ -19,5 +21,12 @@ class SessionOutput {
  protected:
   ~SessionOutput() = default;
 };
+
+// The failure being handled as the session's error message, with the code the REST API
+// would give (app::current_api_error, the one boundary; call inside a catch block).
+inline std::string current_error_message(const std::string& ref) {
+  const app::ApiError a = app::current_api_error();
+  return codec::error_message(ref, a.code(), a.what());
+}
 
 }  // namespace drift::ws

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "server/app/api_error.hpp"
 #include "server/codec/ws_messages.hpp"
 
 namespace drift::ws {
@@ -79,8 +78,7 @@ void SimRun::edit(const WsCommand& c, SessionOutput& out) {
     }
     out.send(codec::obstacles_message(c.ref, sim.static_obstacles(), sim.moving_obstacles(), sim.agents().specs()));
   } catch (...) {
-    const app::ApiError e = app::current_api_error();
-    out.send(codec::error_message(c.ref, e.code(), e.what()));
+    out.send(current_error_message(c.ref));
   }
 }
 

@@ -29,13 +29,6 @@ using Clock = SimPacer::Clock;
 
 namespace {
 
-// The failure being handled as its error message, with the code the REST API would give
-// (call inside a catch block).
-std::string current_error_message(const std::string& ref) {
-  const app::ApiError a = app::current_api_error();
-  return codec::error_message(ref, a.code(), a.what());
-}
-
 class WsSession : public http::Connection, public SessionOutput, public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(tcp::socket socket, http::ServerContext& ctx)
