@@ -68,6 +68,7 @@ add_library(drift_engine STATIC
   cloud/level_plane.cpp
   cloud/height_bands.cpp
   cloud/cloud_raster.cpp
+  cloud/raster_cleanup.cpp
   cloud/voxel_thinning.cpp
   cloud/ground_map.cpp
   cloud/up_axis.cpp

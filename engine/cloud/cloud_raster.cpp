@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "engine/cloud/raster_cleanup.hpp"
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
@@ -44,17 +45,22 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   }
   const int w = static_cast<int>(wx), h = static_cast<int>(wy);
   const Point2 origin{x0 - res, y0 - res};
-  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0));
+  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0)), head_hits(h, w, CV_32S, cv::Scalar(0)),
+      above_hits(h, w, CV_32S, cv::Scalar(0));
   auto bin = [&](const ScanPoint& q, cv::Mat& m) {
     const int cx = static_cast<int>((q.x - origin.x) / res), cy = static_cast<int>((q.y - origin.y) / res);
     if (cx >= 0 && cy >= 0 && cx < w && cy < h) ++m.at<int>(cy, cx);
   };
   for (const ScanPoint& q : bands.floor) bin(q, floor_hits);
   for (const ScanPoint& q : bands.walls) bin(q, wall_hits);
+  for (const ScanPoint& q : bands.head) bin(q, head_hits);
+  for (const ScanPoint& q : bands.above) bin(q, above_hits);
   if (report.evidence_radius_cells > 0) {
     const int k = 2 * report.evidence_radius_cells + 1;
     cv::boxFilter(floor_hits, floor_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
     cv::boxFilter(wall_hits, wall_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    cv::boxFilter(head_hits, head_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    cv::boxFilter(above_hits, above_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
   }
   // The wall threshold follows the density: a wall through a cell (and the cells round it
   // that count for it) leaves about `expected` points in the wall band; a fifth of that
@@ -86,70 +92,17 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
       if (interior) free_mask.at<std::uint8_t>(y, x) = 255;
     }
   }
-  // Clean-up: drop small occupied islands standing alone in free space (touching nothing
-  // unknown), then close small holes in free space. On the real handheld scans the islands
-  // were thin vertical returns in pairs of scan lines, 0.4-1.5 m up, strung along the
-  // drift: the person carrying the scanner, seen at each step, which otherwise closed the
-  // drift to the robot. What stands for longer, or is larger, is kept.
-  if (params.max_speck_m2 > 0.0) {
-    // Small pockets of nothing seen inside free space (the floor in the shadow of what
-    // stood there) are floor: only the unknown beyond the scan counts as outside.
-    {
-      cv::Mat unknown = (wall_mask == 0) & (free_mask == 0), labels, stats, centroids;
-      const int n = cv::connectedComponentsWithStats(unknown, labels, stats, centroids, 4, CV_32S);
-      const double pocket = params.max_speck_m2 / (res * res);
-      // A pocket among walls is rock, not floor: only those bordered more by free cells.
-      std::vector<int> free_side(static_cast<std::size_t>(n), 0), wall_side(static_cast<std::size_t>(n), 0);
-      for (int y = 1; y + 1 < h; ++y) {
-        for (int x = 1; x + 1 < w; ++x) {
-          const int l = labels.at<int>(y, x);
-          if (l <= 0) continue;
-          const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
-          for (int k = 0; k < 4; ++k) {
-            free_side[static_cast<std::size_t>(l)] += free_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
-            wall_side[static_cast<std::size_t>(l)] += wall_mask.at<std::uint8_t>(ny[k], nx[k]) != 0;
-          }
-        }
-      }
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          const int l = labels.at<int>(y, x);
-          if (l <= 0 || l >= n || stats.at<int>(l, cv::CC_STAT_AREA) > pocket) continue;
-          if (free_side[static_cast<std::size_t>(l)] <= wall_side[static_cast<std::size_t>(l)]) continue;
-          if (stats.at<int>(l, cv::CC_STAT_LEFT) == 0 || stats.at<int>(l, cv::CC_STAT_TOP) == 0 ||
-              stats.at<int>(l, cv::CC_STAT_LEFT) + stats.at<int>(l, cv::CC_STAT_WIDTH) == w ||
-              stats.at<int>(l, cv::CC_STAT_TOP) + stats.at<int>(l, cv::CC_STAT_HEIGHT) == h) continue;
-          free_mask.at<std::uint8_t>(y, x) = 255;
-        }
-      }
-    }
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
-    std::vector<bool> touches(static_cast<std::size_t>(n), false);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (wall_mask.at<std::uint8_t>(y, x) || free_mask.at<std::uint8_t>(y, x)) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx, ny = y + dy;
-            if (nx >= 0 && ny >= 0 && nx < w && ny < h) touches[static_cast<std::size_t>(labels.at<int>(ny, nx))] = true;
-          }
-        }
-      }
-    }
-    // Measured on the cells before the sparse-cloud widening added round each.
-    const double cells = params.max_speck_m2 / (res * res) + 4.0 * report.evidence_radius_cells * std::sqrt(params.max_speck_m2) / res;
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int l = labels.at<int>(y, x);
-        if (l > 0 && l < n && !touches[static_cast<std::size_t>(l)] && stats.at<int>(l, cv::CC_STAT_AREA) <= cells) {
-          wall_mask.at<std::uint8_t>(y, x) = 0;
-          free_mask.at<std::uint8_t>(y, x) = 255;
-          ++report.speck_cells;
-        }
-      }
-    }
+  // Clean-up (engine/cloud/raster_cleanup): unseen pockets inside free space are floor; the
+  // people seen as the scanner went by, and small islands standing alone in free space, go.
+  // On the real handheld scans both were thin vertical returns 0.3-1.7 m up, strung along
+  // the drift at each step of the person carrying the scanner, which otherwise closed the
+  // drift to the robot. What hides its floor, reaches higher or is larger is kept.
+  const CleanupGeometry geometry{res, report.evidence_radius_cells};
+  if (params.max_speck_m2 > 0.0) fill_unseen_pockets(wall_mask, free_mask, params.max_speck_m2, geometry);
+  if (params.max_passer_m2 > 0.0) {
+    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_hits, above_hits, params.max_passer_m2, geometry);
   }
+  if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, above_hits, params.max_speck_m2, geometry);
   if (params.close_holes > 0) {
     const int k = 2 * params.close_holes + 1;
     cv::morphologyEx(free_mask, free_mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));

@@ -4,6 +4,12 @@
 
 namespace drift {
 
+namespace {
+// A standing person's shoulders [m]: what stands in the roadway lower (a belt conveyor, a
+// trolley) is not taken for a person.
+constexpr double kHeadHeight = 1.4;
+}  // namespace
+
 HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMap& ground, const ImportParams& params) {
   HeightBands b;
   const GroundLevel& chosen = ground.levels[static_cast<std::size_t>(ground.chosen)];
@@ -25,6 +31,9 @@ HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMa
       }
     } else if (h >= params.wall_min && h <= params.wall_max) {
       b.walls.push_back(q);
+      if (h >= kHeadHeight) b.head.push_back(q);
+    } else if (h > params.wall_max + 0.3 && h <= params.wall_max + 1.3) {
+      b.above.push_back(q);
     }
   }
   std::int64_t held = 0, on_ground = 0;

@@ -43,6 +43,7 @@ void ImportParams::validate() const {
   require(min_wall_points >= 1 && min_wall_points <= 1000, "min_wall_points must be in 1..1000");
   require(close_holes >= 0 && close_holes <= 10, "close_holes must be in 0..10");
   require(std::isfinite(max_speck_m2) && max_speck_m2 >= 0.0 && max_speck_m2 <= 4.0, "max_speck_m2 must be in [0, 4] m^2");
+  require(std::isfinite(max_passer_m2) && max_passer_m2 >= 0.0 && max_passer_m2 <= 20.0, "max_passer_m2 must be in [0, 20] m^2");
   require(max_cells >= 1 && max_points >= 1, "limits must be positive");
 }
 

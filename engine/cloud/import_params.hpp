@@ -35,6 +35,8 @@ struct ImportParams {
   int min_wall_points = 3;          // wall points that make a cell occupied at the least (raised with density)
   int close_holes = 2;              // morphological closing of free space, radius in cells
   double max_speck_m2 = 0.3;        // occupied islands this small alone in free space go [m^2]; 0 = keep all
+  double max_passer_m2 = 8.0;       // people seen as the scanner went by (floor seen under, nothing over
+                                    //   wall_max), up to this size, go [m^2]; 0 = keep them
   bool keep_unknown = false;        // false: unknown cells become occupied (closed)
   std::int64_t max_cells = kDefaultMaxCells;
   std::int64_t max_points = 60'000'000;
@@ -79,6 +81,7 @@ struct ImportReport {
   int evidence_radius_cells = 0;    // cells round each cell whose points count for it (sparse clouds)
   int wall_threshold = 0;           // wall-band points that made a cell occupied, after the density
   std::int64_t speck_cells = 0;     // occupied cells of small islands alone in free space, made free
+  std::int64_t passer_cells = 0;    // occupied cells of people seen as the scanner went by, made free
   double grade_p50_deg = 0.0, grade_p95_deg = 0.0, grade_max_deg = 0.0;
   std::int64_t steep_patches = 0;   // ground steeper than max_slope
   std::vector<ImportLevel> levels;

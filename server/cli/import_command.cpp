@@ -19,15 +19,17 @@ using nlohmann::json;
 constexpr const char* kUsage =
     "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml [--resolution M] [--voxel M]\n"
     "                    [--up auto|x|y|z|-x|-y|-z] [--level N] [--max-slope DEG] [--max-step M]\n"
-    "                    [--no-level] [--max-speck M2] [--wall-band MIN,MAX] [--keep-unknown]\n"
-    "                    [--image pgm|png] [--quiet]\n"
+    "                    [--no-level] [--max-speck M2] [--max-passer M2] [--wall-band MIN,MAX]\n"
+    "                    [--keep-unknown] [--image pgm|png] [--quiet]\n"
     "  --up          the cloud's up axis (default: found from its floors and roofs)\n"
     "  --level N     where floors pass over one another, the level to import, 0 the lowest\n"
     "                (default: the one with the most floor)\n"
     "  --max-slope   steeper ground is not free (default 15 deg); --max-step: a step (0.2 m)\n"
     "  --no-level    keep the cloud's frame as it is (by default the largest floor plane, when\n"
     "                it holds a tenth of the scan, is turned level: a tilted scanner)\n"
-    "  --max-speck   occupied islands this small alone in free space are dropped (0.3 m^2)\n";
+    "  --max-speck   occupied islands this small alone in free space are dropped (0.3 m^2)\n"
+    "  --max-passer  people seen as the scanner went by (floor seen under them, a person's\n"
+    "                height and no higher, no wider) up to this size are dropped (8 m^2; 0 keeps them)\n";
 
 // Progress on stderr, one line a stage, so a long import shows it is moving.
 class StderrProgress : public ImportObserver {
@@ -45,7 +47,7 @@ class StderrProgress : public ImportObserver {
 
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("import", kUsage, err, [&]() -> int {
-    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "neighbours"},
+    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "max-passer", "neighbours"},
                     {"keep-unknown", "help", "quiet", "no-level"});
     if (a.has("help")) {
       out << kUsage;
@@ -69,6 +71,7 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
     params.max_step = a.number("max-step", params.max_step);
     params.level_floor = !a.has("no-level");
     params.max_speck_m2 = a.number("max-speck", params.max_speck_m2);
+    params.max_passer_m2 = a.number("max-passer", params.max_passer_m2);
     params.outlier_neighbours = static_cast<int>(a.integer_in("neighbours", params.outlier_neighbours, 0, 26));
     const std::string image = a.get_or("image", "png");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");

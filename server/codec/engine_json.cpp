@@ -100,6 +100,7 @@ json to_json(const ImportReport& r) {
           {"evidence_radius_cells", r.evidence_radius_cells},
           {"wall_threshold", r.wall_threshold},
           {"speck_cells", r.speck_cells},
+          {"passer_cells", r.passer_cells},
           {"grade_deg", {{"p50", r.grade_p50_deg}, {"p95", r.grade_p95_deg}, {"max", r.grade_max_deg}}},
           {"steep_patches", r.steep_patches},
           {"levels", std::move(levels)},

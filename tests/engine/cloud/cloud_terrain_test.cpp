@@ -1,9 +1,10 @@
 // The import on synthetic clouds with known truth that are not one level plane: a ramp,
-// two levels crossing, a lattice finer than the grid, another up axis, stray returns far
-// away, and an extent over a kilometre.
+// two levels crossing, a lattice finer than the grid, another up axis, people seen as the
+// scanner went by, stray returns far away, and an extent over a kilometre.
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <random>
 #include <unistd.h>
 
 #include <algorithm>
@@ -240,6 +241,113 @@ TEST_F(CloudTerrain, AYUpCloudIsFoundOrGivenAndAWrongAxisRefused) {
   const std::string e = error_of(file("yup.pcd"), wrong);
   std::printf("[ numbers  ] with z up: %s\n", e.c_str());
   EXPECT_NE(e.find("--up"), std::string::npos) << e;
+}
+
+// People seen as a handheld scanner went by (the floor seen under them at other moments,
+// a person's height and no higher, no wider than a person) are not obstacles; a cabinet or a
+// pallet hiding its floor, a prop reaching the roof, a rail on legs, a belt conveyor's tail
+// end and a stack wider than a person stay.
+TEST_F(CloudTerrain, PeopleSeenAsTheScannerWentByGoAndWhatHidesItsFloorOrReachesHigherStays) {
+  RoadwayCloud cloud = small_cloud(80, false);
+  const PlanningMap truth(cloud.scanned_truth, {});
+  // Places in the open, 6 m apart, by the truth's clearance.
+  std::vector<Point2> open;
+  for (int y = 0; y < truth.grid().height(); y += 5) {
+    for (int x = 0; x < truth.grid().width(); x += 5) {
+      const Point2 p = truth.grid().centre_of({x, y});
+      if (truth.clearance().at({x, y}) < 2.0) continue;
+      if (std::all_of(open.begin(), open.end(), [&](Point2 q) { return std::hypot(p.x - q.x, p.y - q.y) > 6.0; })) open.push_back(p);
+    }
+  }
+  ASSERT_GE(open.size(), 11u);
+  auto add = [&](float x, float y, float z) { cloud.points.push_back({x, y, z, 0.0f}); };
+  // A person walking past a handheld scanner: returns from 0.3 m to 1.75 m up within 0.25 m
+  // of them, seen at each of five steps 0.3 m apart (a trail, as the real scans hold them).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto person = [&](Point2 at) {
+    for (int step = 0; step < 5; ++step) {
+      for (int k = 0; k < 400; ++k) {
+        const double a = 2.0 * M_PI * unit(rng), d = 0.25 * std::sqrt(unit(rng)), z = 0.3 + 1.45 * unit(rng);
+        add(static_cast<float>(at.x - 0.6 + 0.3 * step + d * std::cos(a)), static_cast<float>(at.y + d * std::sin(a)), static_cast<float>(z));
+      }
+    }
+  };
+  // A box standing on the floor from z0 to z1, half sizes hx, hy, its sides and its top;
+  // `hides` takes the floor's returns from under it.
+  auto box = [&](Point2 at, double hx, double hy, double z0, double z1, bool hides) {
+    if (hides) {
+      std::erase_if(cloud.points, [&](const CloudPoint& q) {
+        return std::abs(q.x - at.x) < hx && std::abs(q.y - at.y) < hy && q.z < 0.2f;
+      });
+    }
+    for (double u = -1.0; u <= 1.0; u += 0.02) {
+      for (double z = z0; z <= z1; z += 0.02) {
+        add(static_cast<float>(at.x + u * hx), static_cast<float>(at.y - hy), static_cast<float>(z));
+        add(static_cast<float>(at.x + u * hx), static_cast<float>(at.y + hy), static_cast<float>(z));
+        add(static_cast<float>(at.x - hx), static_cast<float>(at.y + u * hy), static_cast<float>(z));
+        add(static_cast<float>(at.x + hx), static_cast<float>(at.y + u * hy), static_cast<float>(z));
+      }
+      for (double v = -1.0; v <= 1.0; v += 0.02) add(static_cast<float>(at.x + u * hx), static_cast<float>(at.y + v * hy), static_cast<float>(z1));
+    }
+  };
+  const std::vector<Point2> people(open.begin(), open.begin() + 5);
+  for (const Point2& p : people) person(p);
+  const Point2 cabinet = open[5], prop = open[6], barrier = open[7], tail = open[8];
+  box(cabinet, 0.4, 0.4, 0.0, 1.2, true);
+  box(prop, 0.125, 0.125, 0.0, 3.4, true);  // a timber prop to the roof: the floor is seen round it
+  box(barrier, 1.5, 0.05, 0.5, 1.1, false);  // a rail on legs, 3 m long: thin, the floor seen under it
+  box(tail, 1.5, 0.4, 0.6, 1.0, false);      // a belt conveyor's tail end, 3 x 0.8 m, on legs
+  const Point2 pallet = open[9], wide = open[10];
+  // Returns a person's height filling sx by sy, the floor seen under them or not.
+  auto stack = [&](Point2 at, double sx, double sy, bool hides) {
+    if (hides) {
+      std::erase_if(cloud.points, [&](const CloudPoint& q) {
+        return std::abs(q.x - at.x) < 0.5 * sx && std::abs(q.y - at.y) < 0.5 * sy && q.z < 0.2f;
+      });
+    }
+    for (int k = 0; k < static_cast<int>(4000 * sx * sy); ++k) {
+      add(static_cast<float>(at.x + sx * (unit(rng) - 0.5)), static_cast<float>(at.y + sy * (unit(rng) - 0.5)), static_cast<float>(0.3 + 1.45 * unit(rng)));
+    }
+  };
+  stack(pallet, 1.0, 0.5, true);  // a stack of mesh sheets as tall as a person, 1.0 x 0.5 m: its floor hidden
+  stack(wide, 1.2, 1.2, false);   // 1.2 m square, the floor seen under it: wider than a person
+  write_cloud(file("people.pcd"), cloud.points, CloudEncoding::PcdBinary);
+
+  const ImportResult r = import_cloud(file("people.pcd"), {});
+  ImportParams keep;
+  keep.max_passer_m2 = 0.0;
+  const ImportResult kept = import_cloud(file("people.pcd"), keep);
+  const PlanningMap got(r.grid, {});
+  int cleared = 0;
+  for (const Point2& p : people) {
+    EXPECT_FALSE(kept.grid.is_free_at(p)) << "without the rule a person is an obstacle (" << p.x << ", " << p.y << ")";
+    cleared += r.grid.is_free_at(p) && got.clearance().at(*r.grid.cell_at(p)) > 0.5;
+  }
+  std::printf("[ numbers  ] %d of %zu people cleared (%lld cells); IoU %.4f (%.4f kept)\n", cleared, people.size(),
+              static_cast<long long>(r.report.passer_cells), test::free_iou(cloud.scanned_truth, r.grid),
+              test::free_iou(cloud.scanned_truth, kept.grid));
+  EXPECT_EQ(cleared, static_cast<int>(people.size()));
+  EXPECT_GT(r.report.passer_cells, 0);
+  // Something occupied within a cell of p (the hollow inside of a box's returns may close as free,
+  // walled in).
+  auto stands = [&](Point2 p) {
+    for (double dy = -0.1; dy <= 0.1001; dy += 0.05) {
+      for (double dx = -0.1; dx <= 0.1001; dx += 0.05) {
+        if (!r.grid.is_free_at({p.x + dx, p.y + dy})) return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(stands(cabinet));
+  EXPECT_TRUE(stands({prop.x + 0.125, prop.y}));
+  EXPECT_TRUE(stands(pallet));
+  EXPECT_TRUE(stands(wide));
+  for (double along : {-1.0, 0.0, 1.0}) EXPECT_TRUE(stands({barrier.x + along, barrier.y}));
+  // The belt's frame (its sides; a flat belt leaves one point a cell, too few for a wall).
+  for (double along : {-1.0, 0.0, 1.0}) EXPECT_TRUE(stands({tail.x + along, tail.y + 0.4}));
+  // The generator's own clutter (a parked vehicle, ore heaps) stays as it was.
+  EXPECT_GE(test::free_iou(cloud.scanned_truth, r.grid), test::free_iou(cloud.scanned_truth, kept.grid) - 0.002);
 }
 
 TEST_F(CloudTerrain, StrayPointsAHundredMetresAwayAreDroppedAndCounted) {

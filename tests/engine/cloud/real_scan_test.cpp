@@ -49,16 +49,17 @@ struct Scored {
   double iou = 0.0;
   bool joined = false;
   double rise = 0.0;  // the imported level's floor, lowest to highest [m]
+  ImportReport report;
 };
 
 // IoU of free space against the outline, over the cells within `window` m of the outline:
 // the outlines close side openings across their mouths, and what lies beyond them is not
 // judged.
 // `ends`: where to drive between, on the outline's centre line; the outline's own when null.
-Scored score(const std::string& name, double window, const Point2* ends = nullptr) {
+Scored score(const std::string& name, double window, const Point2* ends = nullptr, const ImportParams& params = {}) {
   Outline o = read_outline(name);
   if (ends) o.ends[0] = ends[0], o.ends[1] = ends[1];
-  const ImportResult r = import_cloud(kData + name + ".pcd", {});
+  const ImportResult r = import_cloud(kData + name + ".pcd", params);
   const OccupancyGrid& g = r.grid;
   OccupancyGrid reference(g.width(), g.height(), g.resolution(), g.origin(), CellState::Occupied);
   for (int y = 0; y < g.height(); ++y) {
@@ -85,17 +86,21 @@ Scored score(const std::string& name, double window, const Point2* ends = nullpt
     }
   }
   Scored s;
+  s.report = r.report;
   s.iou = static_cast<double>(both) / static_cast<double>(both + ref_only + imported_only);
   const PlanningMap map(g, {});
   RoutePlanner planner(map);
   const Route route = planner.plan(o.ends[0], o.ends[1], RouteOptions{});
   s.joined = route.search.status == SearchStatus::Found;
   s.rise = r.report.levels[static_cast<std::size_t>(r.report.level)].z_max - r.report.levels[static_cast<std::size_t>(r.report.level)].z_min;
-  std::printf("[ numbers  ] %s: IoU %.3f within %.1f m of the outline (%lld both, %lld outline only, %lld imported only); "
-              "ends %s, %.1f m; grade p50 %.1f p95 %.1f deg; floor %.1f to %.1f m; %lld stray, %lld isolated\n",
-              name.c_str(), s.iou, window, both, ref_only, imported_only, s.joined ? "joined" : "NOT joined", route.search.length_m,
-              r.report.grade_p50_deg, r.report.grade_p95_deg, r.report.levels[0].z_min, r.report.levels[0].z_max,
-              static_cast<long long>(r.report.stray_points), static_cast<long long>(r.report.isolated_points));
+  std::printf("[ numbers  ] %s (max slope %.0f deg): IoU %.3f within %.1f m of the outline (%lld both, %lld outline only, %lld imported only); "
+              "ends %s, %.1f m; grade p50 %.1f p95 %.1f deg, %lld steep patches; floor %.1f to %.1f m; %lld stray, %lld isolated; "
+              "%lld cells of people passing, %lld of specks cleared\n",
+              name.c_str(), params.max_slope, s.iou, window, both, ref_only, imported_only, s.joined ? "joined" : "NOT joined",
+              route.search.length_m, r.report.grade_p50_deg, r.report.grade_p95_deg, static_cast<long long>(r.report.steep_patches),
+              r.report.levels[0].z_min, r.report.levels[0].z_max, static_cast<long long>(r.report.stray_points),
+              static_cast<long long>(r.report.isolated_points), static_cast<long long>(r.report.passer_cells),
+              static_cast<long long>(r.report.speck_cells));
   return s;
 }
 
@@ -106,17 +111,22 @@ TEST(RealScan, AGentleGradeDriftWithCrosscutsJoinsItsEndsAndMatchesItsOutline) {
   const Point2 ends[2] = {{10.0, -0.80}, {66.0, -11.36}};
   const Scored s = score("2025-04-21-11-04-46", 1.0, ends);
   EXPECT_TRUE(s.joined);
-  EXPECT_GE(s.iou, 0.7);
+  EXPECT_GE(s.iou, 0.75);
 }
 
 TEST(RealScan, ADriftUpARampIsFollowedAndMatchesItsOutline) {
   const Scored s = score("2025-05-13-10-25-38", 1.0);
   // The floor climbs the ramp and stays one level (one plane lost it: a third of the drift).
   EXPECT_GE(s.rise, 20.0);
-  EXPECT_GE(s.iou, 0.6);
-  // Not asserted, and not met: the ends joined. The scan is dusty on the ramp (returns
-  // spread through the whole air column, about 100 per cubic metre) and at this point
-  // spacing (0.17 m) a cell of dust holds as many wall-band points as a cell of wall.
+  // The people seen along the drift as the scanner went by are cleared (with them it was
+  // IoU 0.64).
+  EXPECT_GE(s.iou, 0.75);
+  EXPECT_GT(s.report.passer_cells, 10000);
+  // Not asserted, and not met: the ends joined for the chassis. At x = 114-116 m the ramp
+  // pitches up 0.44 m in 1.1 m, which the import reads as steeper than the 15 degree limit
+  // wall to wall; with a 20 degree limit the drift is still closed near x = 168 m by low
+  // returns hiding their floor (rocks, or someone crouching) and, at the west end, by the
+  // operator standing where the scan begins.
 }
 
 }  // namespace

@@ -46,6 +46,11 @@ TEST(ImportCommand, BadArgumentsAndFiles) {
   EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--neighbours", "4294967297"}, out, e4), 2) << e4.str();
   EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--max-slope", "80"}, out, e3), 0);
   EXPECT_NE(e3.str().find("max_slope"), std::string::npos) << e3.str();
+  for (const char* bad : {"-1", "nan", "25"}) {
+    std::ostringstream e5;
+    EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--max-passer", bad}, out, e5), 0) << bad;
+    EXPECT_TRUE(e5.str().find("max_passer_m2") != std::string::npos || e5.str().find("--max-passer") != std::string::npos) << bad << ": " << e5.str();
+  }
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "-o", "/tmp/x.yaml"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--resolution", "0"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--wall-band", "2,1"}, out, err), 1);

@@ -1,0 +1,159 @@
+#include "engine/cloud/raster_cleanup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace drift {
+
+namespace {
+
+constexpr std::uint8_t kSet = 255;
+// At most this wide, a person's shoulders: a belt conveyor, a trolley or a cabinet is wider [m].
+constexpr double kPasserWidth = 0.6;
+
+bool set(const cv::Mat& m, int x, int y) { return m.at<std::uint8_t>(y, x) != 0; }
+
+// An island of `m2` as the mask holds it: the sparse-cloud widening adds a ring of
+// evidence_radius cells round what was there.
+double island_cells(double m2, const CleanupGeometry& g) {
+  return m2 / (g.resolution * g.resolution) + 4.0 * g.evidence_radius * std::sqrt(m2) / g.resolution;
+}
+
+bool touches_edge(const cv::Mat& stats, int l, int w, int h) {
+  const int left = stats.at<int>(l, cv::CC_STAT_LEFT), top = stats.at<int>(l, cv::CC_STAT_TOP);
+  return left == 0 || top == 0 || left + stats.at<int>(l, cv::CC_STAT_WIDTH) == w || top + stats.at<int>(l, cv::CC_STAT_HEIGHT) == h;
+}
+
+// Clears every cell of the labelled parts marked in `clear`; returns the cells.
+std::int64_t clear_parts(const cv::Mat& labels, const std::vector<char>& clear, cv::Mat& wall_mask, cv::Mat& free_mask) {
+  std::int64_t cleared = 0;
+  for (int y = 0; y < labels.rows; ++y) {
+    for (int x = 0; x < labels.cols; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l <= 0 || !clear[static_cast<std::size_t>(l)]) continue;
+      wall_mask.at<std::uint8_t>(y, x) = 0;
+      free_mask.at<std::uint8_t>(y, x) = kSet;
+      ++cleared;
+    }
+  }
+  return cleared;
+}
+
+// Cells with something over them (a point of the band above the walls) within two cells: a
+// wall leans and a roof comes down, so what stands beside such points reaches higher too.
+cv::Mat reaching_over(const cv::Mat& above_hits) {
+  cv::Mat over = above_hits > 0, near;
+  cv::dilate(over, near, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  return near;
+}
+
+}  // namespace
+
+void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double max_m2, const CleanupGeometry& g) {
+  const int w = wall_mask.cols, h = wall_mask.rows;
+  cv::Mat unknown = (wall_mask == 0) & (free_mask == 0), labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(unknown, labels, stats, centroids, 4, CV_32S);
+  const double pocket = max_m2 / (g.resolution * g.resolution);
+  // A pocket among walls is rock, not floor: only those bordered more by free cells.
+  std::vector<int> free_side(static_cast<std::size_t>(n), 0), wall_side(static_cast<std::size_t>(n), 0);
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l <= 0) continue;
+      const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+      for (int k = 0; k < 4; ++k) {
+        free_side[static_cast<std::size_t>(l)] += set(free_mask, nx[k], ny[k]);
+        wall_side[static_cast<std::size_t>(l)] += set(wall_mask, nx[k], ny[k]);
+      }
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l <= 0 || l >= n || stats.at<int>(l, cv::CC_STAT_AREA) > pocket) continue;
+      if (free_side[static_cast<std::size_t>(l)] <= wall_side[static_cast<std::size_t>(l)] || touches_edge(stats, l, w, h)) continue;
+      free_mask.at<std::uint8_t>(y, x) = kSet;
+    }
+  }
+}
+
+std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_hits,
+                              const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g) {
+  const int w = wall_mask.cols, h = wall_mask.rows;
+  // Wall cells that reach over a person's height are kept; the rest are candidates, in parts
+  // joined side to side (so that people beside a wall part from it).
+  cv::Mat candidate = wall_mask & ~reaching_over(above_hits), labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 4, CV_32S);
+  // The floor seen within a cell (0.3 m at the least: at a cell a point a dense cloud leaves
+  // a third of the cells of bare floor without one).
+  cv::Mat floor_near = floor_hits;
+  if (g.evidence_radius == 0) cv::boxFilter(floor_hits, floor_near, CV_32S, {3, 3}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  // Free beside it: a free cell within one (the floor's points leave single cells unseen).
+  cv::Mat free_near;
+  cv::dilate(free_mask, free_near, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  std::vector<std::int64_t> seen(static_cast<std::size_t>(n), 0), head(static_cast<std::size_t>(n), 0), free_side(static_cast<std::size_t>(n), 0),
+      unknown_side(static_cast<std::size_t>(n), 0);
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l <= 0) continue;
+      seen[static_cast<std::size_t>(l)] += floor_near.at<int>(y, x) > 0;
+      head[static_cast<std::size_t>(l)] += head_hits.at<int>(y, x) > 0;
+      const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+      for (int k = 0; k < 4; ++k) {
+        if (set(wall_mask, nx[k], ny[k])) continue;  // its own cells, or the anchored wall it leans on
+        ++(set(free_near, nx[k], ny[k]) ? free_side : unknown_side)[static_cast<std::size_t>(l)];
+      }
+    }
+  }
+  // How thick each part is: the depth of its deepest cell, widening included.
+  cv::Mat depth;
+  cv::distanceTransform(candidate, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<float> deepest(static_cast<std::size_t>(n), 0.0f);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l > 0) deepest[static_cast<std::size_t>(l)] = std::max(deepest[static_cast<std::size_t>(l)], depth.at<float>(y, x));
+    }
+  }
+  const double most = island_cells(max_m2, g);
+  const double thickest = 0.5 * kPasserWidth / g.resolution + g.evidence_radius + 0.5;
+  std::vector<char> passer(static_cast<std::size_t>(n), 0);
+  for (int l = 1; l < n; ++l) {
+    const auto i = static_cast<std::size_t>(l);
+    const double area = stats.at<int>(l, cv::CC_STAT_AREA);
+    const double open = static_cast<double>(free_side[i] + unknown_side[i]);
+    passer[i] = area <= most && deepest[i] <= thickest && !touches_edge(stats, l, w, h) && static_cast<double>(seen[i]) >= 0.8 * area &&
+                static_cast<double>(head[i]) >= 0.3 * area && open > 0 &&
+                static_cast<double>(unknown_side[i]) <= 0.15 * open;
+  }
+  return clear_parts(labels, passer, wall_mask, free_mask);
+}
+
+std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g) {
+  const int w = wall_mask.cols, h = wall_mask.rows;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
+  std::vector<char> alone(static_cast<std::size_t>(n), 1);
+  const cv::Mat over = reaching_over(above_hits);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (set(wall_mask, x, y) && set(over, x, y)) alone[static_cast<std::size_t>(labels.at<int>(y, x))] = 0;  // a prop to the roof
+      if (set(wall_mask, x, y) || set(free_mask, x, y)) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < w && ny < h) alone[static_cast<std::size_t>(labels.at<int>(ny, nx))] = 0;
+        }
+      }
+    }
+  }
+  const double most = island_cells(max_m2, g);
+  alone[0] = 0;
+  for (int l = 1; l < n; ++l) alone[static_cast<std::size_t>(l)] &= stats.at<int>(l, cv::CC_STAT_AREA) <= most;
+  return clear_parts(labels, alone, wall_mask, free_mask);
+}
+
+}  // namespace drift
