@@ -295,7 +295,7 @@ TEST_F(CloudTerrain, PeopleSeenAsTheScannerWentByGoAndWhatHidesItsFloorOrReaches
   for (const Point2& p : people) person(p);
   const Point2 cabinet = open[5], prop = open[6], barrier = open[7], tail = open[8];
   box(cabinet, 0.4, 0.4, 0.0, 1.2, true);
-  box(prop, 0.125, 0.125, 0.0, 3.4, true);  // a timber prop to the roof: the floor is seen round it
+  box(prop, 0.05, 0.05, 0.0, 3.4, true);  // a steel prop to the roof, 0.1 m: the floor is seen round it
   box(barrier, 1.5, 0.05, 0.5, 1.1, false);  // a rail on legs, 3 m long: thin, the floor seen under it
   box(tail, 1.5, 0.4, 0.6, 1.0, false);      // a belt conveyor's tail end, 3 x 0.8 m, on legs
   const Point2 pallet = open[9], wide = open[10];
@@ -340,7 +340,7 @@ TEST_F(CloudTerrain, PeopleSeenAsTheScannerWentByGoAndWhatHidesItsFloorOrReaches
     return false;
   };
   EXPECT_TRUE(stands(cabinet));
-  EXPECT_TRUE(stands({prop.x + 0.125, prop.y}));
+  EXPECT_TRUE(stands(prop));
   EXPECT_TRUE(stands(pallet));
   EXPECT_TRUE(stands(wide));
   for (double along : {-1.0, 0.0, 1.0}) EXPECT_TRUE(stands({barrier.x + along, barrier.y}));
