@@ -45,22 +45,31 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   }
   const int w = static_cast<int>(wx), h = static_cast<int>(wy);
   const Point2 origin{x0 - res, y0 - res};
-  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0)), head_hits(h, w, CV_32S, cv::Scalar(0)),
-      above_hits(h, w, CV_32S, cv::Scalar(0));
+  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0));
+  // Where a person's head could be and where something stands higher: a byte a cell is
+  // enough (whether any point is there), which keeps a kilometre's grid small.
+  cv::Mat head_seen(h, w, CV_8U, cv::Scalar(0)), above_seen(h, w, CV_8U, cv::Scalar(0));
+  auto cell_of = [&](const ScanPoint& q) {
+    return std::pair{static_cast<int>((q.x - origin.x) / res), static_cast<int>((q.y - origin.y) / res)};
+  };
+  auto inside = [&](std::pair<int, int> c) { return c.first >= 0 && c.second >= 0 && c.first < w && c.second < h; };
   auto bin = [&](const ScanPoint& q, cv::Mat& m) {
-    const int cx = static_cast<int>((q.x - origin.x) / res), cy = static_cast<int>((q.y - origin.y) / res);
-    if (cx >= 0 && cy >= 0 && cx < w && cy < h) ++m.at<int>(cy, cx);
+    if (const auto c = cell_of(q); inside(c)) ++m.at<int>(c.second, c.first);
+  };
+  auto mark = [&](const ScanPoint& q, cv::Mat& m) {
+    if (const auto c = cell_of(q); inside(c)) m.at<std::uint8_t>(c.second, c.first) = 255;
   };
   for (const ScanPoint& q : bands.floor) bin(q, floor_hits);
   for (const ScanPoint& q : bands.walls) bin(q, wall_hits);
-  for (const ScanPoint& q : bands.head) bin(q, head_hits);
-  for (const ScanPoint& q : bands.above) bin(q, above_hits);
+  for (const ScanPoint& q : bands.head) mark(q, head_seen);
+  for (const ScanPoint& q : bands.above) mark(q, above_seen);
   if (report.evidence_radius_cells > 0) {
     const int k = 2 * report.evidence_radius_cells + 1;
     cv::boxFilter(floor_hits, floor_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
     cv::boxFilter(wall_hits, wall_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
-    cv::boxFilter(head_hits, head_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
-    cv::boxFilter(above_hits, above_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
+    cv::dilate(head_seen, head_seen, square);
+    cv::dilate(above_seen, above_seen, square);
   }
   // The wall threshold follows the density: a wall through a cell (and the cells round it
   // that count for it) leaves about `expected` points in the wall band; a fifth of that
@@ -100,9 +109,9 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   const CleanupGeometry geometry{res, report.evidence_radius_cells};
   if (params.max_speck_m2 > 0.0) fill_unseen_pockets(wall_mask, free_mask, params.max_speck_m2, geometry);
   if (params.max_passer_m2 > 0.0) {
-    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_hits, above_hits, params.max_passer_m2, geometry);
+    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, above_seen, params.max_passer_m2, geometry);
   }
-  if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, above_hits, params.max_speck_m2, geometry);
+  if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, above_seen, params.max_speck_m2, geometry);
   if (params.close_holes > 0) {
     const int k = 2 * params.close_holes + 1;
     cv::morphologyEx(free_mask, free_mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));

@@ -43,9 +43,9 @@ std::int64_t clear_parts(const cv::Mat& labels, const std::vector<char>& clear, 
 
 // Cells with something over them (a point of the band above the walls) within two cells: a
 // wall leans and a roof comes down, so what stands beside such points reaches higher too.
-cv::Mat reaching_over(const cv::Mat& above_hits) {
-  cv::Mat over = above_hits > 0, near;
-  cv::dilate(over, near, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+cv::Mat reaching_over(const cv::Mat& above_seen) {
+  cv::Mat near;
+  cv::dilate(above_seen, near, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   return near;
 }
 
@@ -79,17 +79,17 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
   }
 }
 
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_hits,
-                              const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g) {
+std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
+                              const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   // Wall cells that reach over a person's height are kept; the rest are candidates, in parts
   // joined side to side (so that people beside a wall part from it).
-  cv::Mat candidate = wall_mask & ~reaching_over(above_hits), labels, stats, centroids;
+  cv::Mat candidate = wall_mask & ~reaching_over(above_seen), labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 4, CV_32S);
   // The floor seen within a cell (0.3 m at the least: at a cell a point a dense cloud leaves
   // a third of the cells of bare floor without one).
-  cv::Mat floor_near = floor_hits;
-  if (g.evidence_radius == 0) cv::boxFilter(floor_hits, floor_near, CV_32S, {3, 3}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::Mat floor_near = floor_hits > 0;
+  if (g.evidence_radius == 0) cv::dilate(floor_near, floor_near, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   // Free beside it: a free cell within one (the floor's points leave single cells unseen).
   cv::Mat free_near;
   cv::dilate(free_mask, free_near, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
@@ -99,8 +99,8 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
     for (int x = 1; x + 1 < w; ++x) {
       const int l = labels.at<int>(y, x);
       if (l <= 0) continue;
-      seen[static_cast<std::size_t>(l)] += floor_near.at<int>(y, x) > 0;
-      head[static_cast<std::size_t>(l)] += head_hits.at<int>(y, x) > 0;
+      seen[static_cast<std::size_t>(l)] += set(floor_near, x, y);
+      head[static_cast<std::size_t>(l)] += set(head_seen, x, y);
       const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
       for (int k = 0; k < 4; ++k) {
         if (set(wall_mask, nx[k], ny[k])) continue;  // its own cells, or the anchored wall it leans on
@@ -108,36 +108,36 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
       }
     }
   }
-  // How thick each part is: the depth of its deepest cell, widening included.
-  cv::Mat depth;
-  cv::distanceTransform(candidate, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  std::vector<float> deepest(static_cast<std::size_t>(n), 0.0f);
+  // Thicker than a person (widening included): a disc that wide fits in the part, so some
+  // of it is left after eroding by that disc.
+  const int thickest = static_cast<int>(std::lround(0.5 * kPasserWidth / g.resolution)) + g.evidence_radius;
+  cv::Mat core;
+  cv::erode(candidate, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * thickest + 1, 2 * thickest + 1}));
+  std::vector<char> thick(static_cast<std::size_t>(n), 0);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const int l = labels.at<int>(y, x);
-      if (l > 0) deepest[static_cast<std::size_t>(l)] = std::max(deepest[static_cast<std::size_t>(l)], depth.at<float>(y, x));
+      if (set(core, x, y)) thick[static_cast<std::size_t>(labels.at<int>(y, x))] = 1;
     }
   }
   const double most = island_cells(max_m2, g);
-  const double thickest = 0.5 * kPasserWidth / g.resolution + g.evidence_radius + 0.5;
   std::vector<char> passer(static_cast<std::size_t>(n), 0);
   for (int l = 1; l < n; ++l) {
     const auto i = static_cast<std::size_t>(l);
     const double area = stats.at<int>(l, cv::CC_STAT_AREA);
     const double open = static_cast<double>(free_side[i] + unknown_side[i]);
-    passer[i] = area <= most && deepest[i] <= thickest && !touches_edge(stats, l, w, h) && static_cast<double>(seen[i]) >= 0.8 * area &&
+    passer[i] = area <= most && !thick[i] && !touches_edge(stats, l, w, h) && static_cast<double>(seen[i]) >= 0.8 * area &&
                 static_cast<double>(head[i]) >= 0.3 * area && open > 0 &&
                 static_cast<double>(unknown_side[i]) <= 0.15 * open;
   }
   return clear_parts(labels, passer, wall_mask, free_mask);
 }
 
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g) {
+std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
   std::vector<char> alone(static_cast<std::size_t>(n), 1);
-  const cv::Mat over = reaching_over(above_hits);
+  const cv::Mat over = reaching_over(above_seen);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       if (set(wall_mask, x, y) && set(over, x, y)) alone[static_cast<std::size_t>(labels.at<int>(y, x))] = 0;  // a prop to the roof

@@ -33,12 +33,13 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
 // form candidate parts (4-connected); a part of at most max_m2 and at most 0.6 m thick, with
 // the floor seen under at least 80 % of its cells and a head's height in at least 30 % of
 // them, bordered by free space (at most 15 % of its open border unknown), is cleared to
-// free. The hits are points a cell (CV_32S), widened as the walls are. Returns the cells cleared.
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_hits,
-                              const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g);
+// free. floor_hits are points a cell (CV_32S); head_seen and above_seen where any point of
+// those bands is (8-bit), widened as the walls are. Returns the cells cleared.
+std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
+                              const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g);
 
 // Occupied islands of at most max_m2 that touch no unknown cell and have nothing over them
 // become free. Returns the cells.
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_hits, double max_m2, const CleanupGeometry& g);
+std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g);
 
 }  // namespace drift
