@@ -31,7 +31,7 @@ bool fit_level_plane(const std::vector<ScanPoint>& points, const ImportParams& p
   std::vector<Eigen::Vector4d> planes;
   std::vector<std::size_t> sizes;
   Cloud::Ptr rest(new Cloud);
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / 200000);
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 50000);
   for (std::size_t i = 0; i < points.size(); i += stride) rest->push_back({points[i].x, points[i].y, points[i].z});
   for (int round = 0; round < 2 && rest->size() > 100; ++round) {
     pcl::PointIndices::Ptr inliers(new pcl::PointIndices);

@@ -6,6 +6,8 @@
 #include <string>
 #include <unordered_map>
 
+#include <boost/sort/spreadsort/integer_sort.hpp>
+
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
@@ -15,6 +17,7 @@ namespace {
 constexpr int kBits = 21;
 constexpr std::int64_t kSpan = std::int64_t{1} << kBits;
 constexpr std::uint64_t kMask = static_cast<std::uint64_t>(kSpan - 1);
+constexpr std::size_t kAhead = 16;  // points gathered ahead of their use
 
 std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return (static_cast<std::uint64_t>(z) << (2 * kBits)) | (static_cast<std::uint64_t>(y) << kBits) | static_cast<std::uint64_t>(x);
@@ -103,6 +106,7 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
   };
   std::vector<Keyed> keyed;
   keyed.reserve(static_cast<std::size_t>(seen));
+  const double per_leaf = 1.0 / leaf;
   for (std::int64_t i = 0; i < raw.count; ++i) {
     float v[3];
     read_xyz(raw, i, v);
@@ -118,7 +122,7 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
     std::int64_t idx[3];
     bool ok = true;
     for (int k = 0; k < 3; ++k) {
-      idx[k] = static_cast<std::int64_t>(std::floor((v[k] - out.origin[k]) / leaf));
+      idx[k] = static_cast<std::int64_t>(std::floor((v[k] - out.origin[k]) * per_leaf));
       ok = ok && idx[k] >= 2 && idx[k] <= kSpan - 3;
     }
     if (!ok) {
@@ -128,11 +132,15 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
     keyed.push_back({pack(idx[0], idx[1], idx[2]), static_cast<std::uint32_t>(i)});
   }
   c.kept = static_cast<std::int64_t>(keyed.size());
-  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+  // Boost's spreadsort (a radix and comparison hybrid, in place) for the 63-bit keys.
+  boost::sort::spreadsort::integer_sort(keyed.begin(), keyed.end(), [](const Keyed& a, unsigned shift) { return a.key >> shift; },
+                                        [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
   for (std::size_t i = 0; i < keyed.size();) {
     std::size_t j = i;
     double sum[3] = {0, 0, 0};
     for (; j < keyed.size() && keyed[j].key == keyed[i].key; ++j) {
+      // The points are gathered out of the file's order: ask for the ones a little ahead now.
+      if (j + kAhead < keyed.size()) __builtin_prefetch(raw.data + keyed[j + kAhead].index * static_cast<std::size_t>(raw.step));
       float v[3];
       read_xyz(raw, keyed[j].index, v);
       for (int k = 0; k < 3; ++k) sum[k] += v[k];
