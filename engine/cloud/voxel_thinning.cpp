@@ -17,7 +17,6 @@ namespace {
 constexpr int kBits = 21;
 constexpr std::int64_t kSpan = std::int64_t{1} << kBits;
 constexpr std::uint64_t kMask = static_cast<std::uint64_t>(kSpan - 1);
-constexpr std::size_t kAhead = 16;  // points gathered ahead of their use
 
 std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return (static_cast<std::uint64_t>(z) << (2 * kBits)) | (static_cast<std::uint64_t>(y) << kBits) | static_cast<std::uint64_t>(x);
@@ -100,9 +99,12 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
     // Keys run 2 .. 2^21 - 3, so a neighbour's key never wraps.
     out.origin[k] = std::floor(*mid / leaf) * leaf - static_cast<double>(kSpan / 2) * leaf;
   }
+  // A point as its voxel's key and where in the voxel it lies (in 1/65536ths of the leaf):
+  // the centroids then come from the sorted keys alone, read in order, and the raw points
+  // are never gathered out of the file's order (a cache miss each).
   struct Keyed {
     std::uint64_t key;
-    std::uint32_t index;
+    std::uint16_t at[3];
   };
   std::vector<Keyed> keyed;
   keyed.reserve(static_cast<std::size_t>(seen));
@@ -120,16 +122,19 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
       continue;
     }
     std::int64_t idx[3];
+    std::uint16_t at[3];
     bool ok = true;
     for (int k = 0; k < 3; ++k) {
-      idx[k] = static_cast<std::int64_t>(std::floor((v[k] - out.origin[k]) * per_leaf));
+      const double u = (v[k] - out.origin[k]) * per_leaf, whole = std::floor(u);
+      idx[k] = static_cast<std::int64_t>(whole);
+      at[k] = static_cast<std::uint16_t>(std::min(65535.0, (u - whole) * 65536.0));
       ok = ok && idx[k] >= 2 && idx[k] <= kSpan - 3;
     }
     if (!ok) {
       ++c.out_of_range;
       continue;
     }
-    keyed.push_back({pack(idx[0], idx[1], idx[2]), static_cast<std::uint32_t>(i)});
+    keyed.push_back({pack(idx[0], idx[1], idx[2]), {at[0], at[1], at[2]}});
   }
   c.kept = static_cast<std::int64_t>(keyed.size());
   // Boost's spreadsort (a radix and comparison hybrid, in place) for the 63-bit keys.
@@ -137,17 +142,19 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
                                         [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
   for (std::size_t i = 0; i < keyed.size();) {
     std::size_t j = i;
-    double sum[3] = {0, 0, 0};
+    std::uint64_t sum[3] = {0, 0, 0};
     for (; j < keyed.size() && keyed[j].key == keyed[i].key; ++j) {
-      // The points are gathered out of the file's order: ask for the ones a little ahead now.
-      if (j + kAhead < keyed.size()) __builtin_prefetch(raw.data + keyed[j + kAhead].index * static_cast<std::size_t>(raw.step));
-      float v[3];
-      read_xyz(raw, keyed[j].index, v);
-      for (int k = 0; k < 3; ++k) sum[k] += v[k];
+      for (int k = 0; k < 3; ++k) sum[k] += keyed[j].at[k];
     }
     const double n = static_cast<double>(j - i);
-    out.keys.push_back(keyed[i].key);
-    out.points.push_back({static_cast<float>(sum[0] / n), static_cast<float>(sum[1] / n), static_cast<float>(sum[2] / n)});
+    const std::uint64_t key = keyed[i].key;
+    const std::uint64_t idx[3] = {key & kMask, (key >> kBits) & kMask, key >> (2 * kBits)};
+    float centre[3];
+    for (int k = 0; k < 3; ++k) {
+      centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(sum[k]) / n + 0.5) / 65536.0) * leaf);
+    }
+    out.keys.push_back(key);
+    out.points.push_back({centre[0], centre[1], centre[2]});
     out.counts.push_back(static_cast<std::uint32_t>(j - i));
     i = j;
   }
