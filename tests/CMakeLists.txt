@@ -67,7 +67,7 @@ if(NOT DRIFT_SANITIZE)
   # One process for the suite: its fixture runs the experiments once (30 s) for every test,
   # where a process per test would run them nine times.
   add_test(NAME ExperimentsTest COMMAND drift_experiments_tests)
-  set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300)
+  set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300 COST 30)  # started first: see slowest_first.cmake
 endif()
 
 # The one loopback HTTP and WebSocket client: the server tests' and bench/'s load and soak clients'.
@@ -118,3 +118,6 @@ if(DRIFT_NODE)
   set_tests_properties(Layering.EachBreachIsCaught PROPERTIES PASS_REGULAR_EXPRESSION
     "engine/core/reaches_the_server.hpp:2: includes \"server/app/map_store.hpp\".*engine/global/search_with_smoothing.cpp:2: includes \"engine/smooth/bspline.hpp\".*engine/global/search_with_smoothing.cpp:3: includes <nlohmann/json.hpp>.*server/http/reaches_the_cli.cpp:2: includes \"server/cli/commands.hpp\".*experiments/reaches_the_server.cpp:2: includes \"server/app/map_store.hpp\".*web/js/a.js -> web/js/b.js -> web/js/a.js.*layering: 6 breach")
 endif()
+
+# The slowest discovered tests start first in a parallel run (tests/slowest_first.cmake).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/slowest_first.cmake)
