@@ -6,8 +6,12 @@
 set(drift_costs
   [=[LargeMaps/ControllerComparison.ImprovedDeviatesLessAndPredictionCutsCollisions/"mine_b"]=] 90
   [=[LargeMaps/ControllerComparison.ImprovedDeviatesLessAndPredictionCutsCollisions/"mine_a"]=] 76
-  [=[CorridorSearch.CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLevels]=] 75
-  [=[CrashSafety.KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent]=] 20
+  [=[ExperimentsCommand.WritesTheReportAndShowsProgress]=] 41
+  [=[CrashSafety.KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent]=] 37
+  [=[BundledMaps/AcceptedStarts.TheRobotAlwaysDrivesAway/"demo"]=] 36
+  [=[CorridorSearch.CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLevels]=] 34
+  [=[CloudTerrain.AnExtentOverAKilometreImports]=] 28
+  [=[BundledMaps/AgainstBgl.SamePathCostOnRandomPairs/"demo"]=] 17
   [=[BundledMaps/AgainstBgl.SamePathCostOnRandomPairs/"mine_b"]=] 12
   [=[BundledMaps/AgainstBgl.SamePathCostOnRandomPairs/"mine_a"]=] 10
 )

@@ -1,6 +1,6 @@
 #pragma once
 // Which sanitizer this test binary is built with, for the few checks that read resident
-// memory: AddressSanitizer keeps freed memory in its quarantine (up to 256 MB), and
+// memory and the sample sizes of the slowest statistical tests: AddressSanitizer keeps freed memory in its quarantine (up to 256 MB), and
 // ThreadSanitizer keeps shadow memory beside every byte the program touches (its docs give
 // 5-10 x), so the process's RSS means something else there.
 #if defined(__SANITIZE_ADDRESS__)
@@ -32,6 +32,17 @@ constexpr std::size_t rss_allowance(std::size_t bound) {
   return 2 * bound + (std::size_t{256} << 20);
 #else
   return bound;
+#endif
+}
+
+// How many of a statistical test's samples to draw in this build: all of them in release,
+// where the statistics are checked; a quarter under a sanitizer, whose run is there for
+// memory and undefined behaviour on the same code paths, at 3-10 x the time a sample.
+constexpr int samples(int release) {
+#if defined(DRIFT_UNDER_ASAN) || defined(DRIFT_UNDER_TSAN)
+  return (release + 3) / 4;
+#else
+  return release;
 #endif
 }
 

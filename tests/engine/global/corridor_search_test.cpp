@@ -16,6 +16,7 @@
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/nav/random_pairs.hpp"
+#include "tests/support/sanitizer_build.hpp"
 
 namespace drift {
 namespace {
@@ -61,7 +62,7 @@ TEST(CorridorSearch, CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLeve
   Agreement a;
   for (const char* id : {"demo", "mine_a", "mine_b"}) {
     const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + id + ".yaml"), PlanningMapParams{});
-    compare(map, 40, 7, a, id);
+    compare(map, test::samples(40), 7, a, id);
   }
   for (std::uint64_t seed = 40; seed < 44; ++seed) {
     RoadwayGeneratorParams p;
@@ -69,7 +70,7 @@ TEST(CorridorSearch, CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLeve
     p.extent_y_m = 140;
     p.seed = seed;
     const PlanningMap map(rasterize_layout(generate_roadway_layout(p), 0.1), PlanningMapParams{});
-    compare(map, 20, seed, a, "face " + std::to_string(seed));
+    compare(map, test::samples(20), seed, a, "face " + std::to_string(seed));
   }
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     MineLevelParams p;
@@ -77,9 +78,9 @@ TEST(CorridorSearch, CostsWhatTheFullSearchCostsOnTheBundledMapsAndGeneratedLeve
     p.extent_y_m = 200;
     p.seed = seed;
     const PlanningMap map(rasterize_layout(generate_mine_level(p), 0.1), PlanningMapParams{});
-    compare(map, 20, seed, a, "mine level " + std::to_string(seed));
+    compare(map, test::samples(20), seed, a, "mine level " + std::to_string(seed));
   }
-  ASSERT_GE(a.excess.size(), 240u);
+  ASSERT_GE(a.excess.size(), static_cast<std::size_t>(test::samples(240)));  // 240 in release
   std::vector<double> e = a.excess;
   std::sort(e.begin(), e.end());
   double mean = 0;
