@@ -86,8 +86,8 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
   // joined side to side (so that people beside a wall part from it).
   cv::Mat candidate = wall_mask & ~reaching_over(above_seen), labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 4, CV_32S);
-  // The floor seen within a cell (0.3 m at the least: at a cell a point a dense cloud leaves
-  // a third of the cells of bare floor without one).
+  // The floor seen at a cell: within its 3 x 3 cells at the least, since at about a point a
+  // cell a dense cloud leaves a third of the bare floor's cells without one.
   cv::Mat floor_near = floor_hits > 0;
   if (g.evidence_radius == 0) cv::dilate(floor_near, floor_near, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   // Free beside it: a free cell within one (the floor's points leave single cells unseen).
