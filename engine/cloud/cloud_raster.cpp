@@ -108,10 +108,12 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   // drift to the robot. What hides its floor, reaches higher or is larger is kept.
   const CleanupGeometry geometry{res, report.evidence_radius_cells};
   if (params.max_speck_m2 > 0.0) fill_unseen_pockets(wall_mask, free_mask, params.max_speck_m2, geometry);
+  // What reaches over a person's height, for both rules below (one dilation of the grid).
+  const cv::Mat over = params.max_passer_m2 > 0.0 || params.max_speck_m2 > 0.0 ? reaching_over(above_seen) : cv::Mat();
   if (params.max_passer_m2 > 0.0) {
-    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, above_seen, params.max_passer_m2, geometry);
+    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, over, params.max_passer_m2, geometry);
   }
-  if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, above_seen, params.max_speck_m2, geometry);
+  if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, over, params.max_speck_m2, geometry);
   if (params.close_holes > 0) {
     const int k = 2 * params.close_holes + 1;
     cv::morphologyEx(free_mask, free_mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));

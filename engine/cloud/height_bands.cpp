@@ -8,6 +8,9 @@ namespace {
 // A standing person's shoulders [m]: what stands in the roadway lower (a belt conveyor, a
 // trolley) is not taken for a person.
 constexpr double kHeadHeight = 1.4;
+// The band over the walls that no person reaches: from this far over wall_max (a raised
+// arm, a helmet, the scanner held high) and this deep [m].
+constexpr double kAboveGap = 0.3, kAboveDepth = 1.0;
 }  // namespace
 
 HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMap& ground, const ImportParams& params) {
@@ -32,7 +35,7 @@ HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMa
     } else if (h >= params.wall_min && h <= params.wall_max) {
       b.walls.push_back(q);
       if (h >= kHeadHeight) b.head.push_back(q);
-    } else if (h > params.wall_max + 0.3 && h <= params.wall_max + 1.3) {
+    } else if (h > params.wall_max + kAboveGap && h <= params.wall_max + kAboveGap + kAboveDepth) {
       b.above.push_back(q);
     }
   }

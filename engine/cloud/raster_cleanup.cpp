@@ -41,15 +41,13 @@ std::int64_t clear_parts(const cv::Mat& labels, const std::vector<char>& clear, 
   return cleared;
 }
 
-// Cells with something over them (a point of the band above the walls) within two cells: a
-// wall leans and a roof comes down, so what stands beside such points reaches higher too.
+}  // namespace
+
 cv::Mat reaching_over(const cv::Mat& above_seen) {
   cv::Mat near;
   cv::dilate(above_seen, near, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   return near;
 }
-
-}  // namespace
 
 void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
@@ -80,11 +78,11 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
 }
 
 std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
-                              const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g) {
+                              const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   // Wall cells that reach over a person's height are kept; the rest are candidates, in parts
   // joined side to side (so that people beside a wall part from it).
-  cv::Mat candidate = wall_mask & ~reaching_over(above_seen), labels, stats, centroids;
+  cv::Mat candidate = wall_mask & ~over, labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 4, CV_32S);
   // The floor seen at a cell: within its 3 x 3 cells at the least, since at about a point a
   // cell a dense cloud leaves a third of the bare floor's cells without one.
@@ -132,12 +130,11 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
   return clear_parts(labels, passer, wall_mask, free_mask);
 }
 
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g) {
+std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
   std::vector<char> alone(static_cast<std::size_t>(n), 1);
-  const cv::Mat over = reaching_over(above_seen);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       if (set(wall_mask, x, y) && set(over, x, y)) alone[static_cast<std::size_t>(labels.at<int>(y, x))] = 0;  // a prop to the roof

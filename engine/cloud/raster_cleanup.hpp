@@ -25,21 +25,25 @@ struct CleanupGeometry {
   int evidence_radius = 0;   // cells round each cell whose points count for it (sparse clouds)
 };
 
+// Cells with something over them (a point of the band above the walls, 8-bit) within two
+// cells: a wall leans and a roof comes down, so what stands beside such points reaches
+// higher too. What the two rules below take as `over`.
+cv::Mat reaching_over(const cv::Mat& above_seen);
+
 // Small pockets of nothing seen (at most max_m2), bordered more by free cells than by walls
 // and away from the grid's edge, become free.
 void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double max_m2, const CleanupGeometry& g);
 
-// Wall cells with nothing over them (no point of the band above the walls within two cells)
-// form candidate parts (4-connected); a part of at most max_m2 and at most 0.6 m thick, with
+// Wall cells not `over` (reaching_over) form candidate parts (4-connected); a part of at most max_m2 and at most 0.6 m thick, with
 // the floor seen under at least 80 % of its cells and a head's height in at least 30 % of
 // them, bordered by free space (at most 15 % of its open border unknown), is cleared to
-// free. floor_hits are points a cell (CV_32S); head_seen and above_seen where any point of
-// those bands is (8-bit), widened as the walls are. Returns the cells cleared.
+// free. floor_hits are points a cell (CV_32S); head_seen where any point of that band is
+// (8-bit), widened as the walls are. Returns the cells cleared.
 std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
-                              const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g);
+                              const cv::Mat& over, double max_m2, const CleanupGeometry& g);
 
-// Occupied islands of at most max_m2 that touch no unknown cell and have nothing over them
-// become free. Returns the cells.
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& above_seen, double max_m2, const CleanupGeometry& g);
+// Occupied islands of at most max_m2 that touch no unknown cell and no cell `over` become
+// free. Returns the cells.
+std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g);
 
 }  // namespace drift

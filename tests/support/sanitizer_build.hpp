@@ -1,8 +1,9 @@
 #pragma once
 // Which sanitizer this test binary is built with, for the few checks that read resident
-// memory and the sample sizes of the slowest statistical tests: AddressSanitizer keeps freed memory in its quarantine (up to 256 MB), and
-// ThreadSanitizer keeps shadow memory beside every byte the program touches (its docs give
-// 5-10 x), so the process's RSS means something else there.
+// memory and the sample sizes of the slowest statistical tests. AddressSanitizer keeps freed
+// memory in its quarantine (up to 256 MB), and ThreadSanitizer keeps shadow memory beside
+// every byte the program touches (its docs give 5-10 x), so the process's RSS means
+// something else there.
 #if defined(__SANITIZE_ADDRESS__)
 #define DRIFT_UNDER_ASAN 1
 #endif

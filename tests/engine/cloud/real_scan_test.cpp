@@ -56,10 +56,10 @@ struct Scored {
 // the outlines close side openings across their mouths, and what lies beyond them is not
 // judged.
 // `ends`: where to drive between, on the outline's centre line; the outline's own when null.
-Scored score(const std::string& name, double window, const Point2* ends = nullptr, const ImportParams& params = {}) {
+Scored score(const std::string& name, double window, const Point2* ends = nullptr) {
   Outline o = read_outline(name);
   if (ends) o.ends[0] = ends[0], o.ends[1] = ends[1];
-  const ImportResult r = import_cloud(kData + name + ".pcd", params);
+  const ImportResult r = import_cloud(kData + name + ".pcd", {});
   const OccupancyGrid& g = r.grid;
   OccupancyGrid reference(g.width(), g.height(), g.resolution(), g.origin(), CellState::Occupied);
   for (int y = 0; y < g.height(); ++y) {
@@ -93,10 +93,10 @@ Scored score(const std::string& name, double window, const Point2* ends = nullpt
   const Route route = planner.plan(o.ends[0], o.ends[1], RouteOptions{});
   s.joined = route.search.status == SearchStatus::Found;
   s.rise = r.report.levels[static_cast<std::size_t>(r.report.level)].z_max - r.report.levels[static_cast<std::size_t>(r.report.level)].z_min;
-  std::printf("[ numbers  ] %s (max slope %.0f deg): IoU %.3f within %.1f m of the outline (%lld both, %lld outline only, %lld imported only); "
+  std::printf("[ numbers  ] %s: IoU %.3f within %.1f m of the outline (%lld both, %lld outline only, %lld imported only); "
               "ends %s, %.1f m; grade p50 %.1f p95 %.1f deg, %lld steep patches; floor %.1f to %.1f m; %lld stray, %lld isolated; "
               "%lld cells of people passing, %lld of specks cleared\n",
-              name.c_str(), params.max_slope, s.iou, window, both, ref_only, imported_only, s.joined ? "joined" : "NOT joined",
+              name.c_str(), s.iou, window, both, ref_only, imported_only, s.joined ? "joined" : "NOT joined",
               route.search.length_m, r.report.grade_p50_deg, r.report.grade_p95_deg, static_cast<long long>(r.report.steep_patches),
               r.report.levels[0].z_min, r.report.levels[0].z_max, static_cast<long long>(r.report.stray_points),
               static_cast<long long>(r.report.isolated_points), static_cast<long long>(r.report.passer_cells),
