@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kSideGap = 0.25;      // an agent keeping to a side stays this far off the wall [m]
 constexpr double kSideSmoothing = 1.0;  // the shift is averaged over this much path either way [m]
+constexpr double kPathSmoothing = 0.6;  // people and vehicles round a cell path's staircase over this much either way [m]
 constexpr double kWindows[] = {15.0, 40.0, 120.0, 1e9};  // search windows around a leg [m]
 
 // The free distance from p along (dx, dy) to the first non-free cell, up to `limit` [m].
@@ -146,7 +147,25 @@ std::vector<Point2> AgentRouter::route(const AgentSpec& agent, int index) const 
     }
     path.insert(path.end(), l.begin() + 1, l.end());
   }
-  return to_side(std::move(path), agent);
+  return smoothed(to_side(std::move(path), agent), agent);
+}
+
+std::vector<Point2> AgentRouter::smoothed(std::vector<Point2> path, const AgentSpec& agent) const {
+  // A moving average over the path (people and vehicles do not walk a cell path's 45-degree
+  // staircase), kept only where the agent still fits; the ends stay.
+  const int n = static_cast<int>(path.size());
+  const int half = std::max(1, static_cast<int>(kPathSmoothing / world_->resolution()));
+  if (n < 3) return path;
+  std::vector<Point2> out(path);
+  for (int i = 1; i + 1 < n; ++i) {
+    const int lo = std::max(0, i - half), hi = std::min(n - 1, i + half);
+    const int reach = std::min(i - lo, hi - i);  // symmetric, so the ends do not pull it
+    Point2 sum{0.0, 0.0};
+    for (int j = i - reach; j <= i + reach; ++j) sum.x += path[j].x, sum.y += path[j].y;
+    const Point2 q{sum.x / (2 * reach + 1), sum.y / (2 * reach + 1)};
+    if (fits(agent, q)) out[i] = q;
+  }
+  return out;
 }
 
 }  // namespace drift

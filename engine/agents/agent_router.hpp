@@ -31,6 +31,7 @@ class AgentRouter {
  private:
   std::vector<Point2> leg(Point2 from, Point2 to, double half_width, bool& found) const;
   std::vector<Point2> to_side(std::vector<Point2> path, const AgentSpec& agent) const;
+  std::vector<Point2> smoothed(std::vector<Point2> path, const AgentSpec& agent) const;
   const OccupancyGrid* world_;
   const DistanceField* clearance_;
   std::span<const float> penalty_;

@@ -17,17 +17,34 @@ constexpr double kMinerLook = 3.0;      // a yielding miner stops for a robot th
 constexpr double kHeadwayGap = 3.0;     // a yielding vehicle keeps this much room to the robot [m]
 constexpr double kHeadwayTime = 2.0;    // and this many seconds of its speed [s]
 
-// The pose at arc length s along the path (binary search on the arc lengths).
-Pose2 pose_at(const std::vector<Point2>& path, const std::vector<double>& arc, double s) {
-  if (path.size() < 2) return {path.front().x, path.front().y, 0.0};
+constexpr double kMinerChord = 0.3;     // a person faces along the path over this much either way [m]
+
+// The point at arc length s along the path (binary search on the arc lengths).
+Point2 point_at(const std::vector<Point2>& path, const std::vector<double>& arc, double s) {
+  if (path.size() < 2) return path.front();
   const auto it = std::upper_bound(arc.begin(), arc.end(), s);
   std::size_t i = it == arc.begin() ? 0 : static_cast<std::size_t>(it - arc.begin()) - 1;
   i = std::min(i, path.size() - 2);
   const double seg = arc[i + 1] - arc[i];
   const double u = seg > 0.0 ? std::clamp((s - arc[i]) / seg, 0.0, 1.0) : 0.0;
   const Point2 a = path[i], b = path[i + 1];
-  return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), std::atan2(b.y - a.y, b.x - a.x)};
+  return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)};
 }
+
+// The pose at arc length s, facing along the chord from `half` behind to `half` ahead: a
+// vehicle's body lies between its axles on the path and turns as it drives round a bend, not
+// on the spot at a corner of the path.
+Pose2 pose_at(const std::vector<Point2>& path, const std::vector<double>& arc, double s, double half) {
+  const Point2 p = point_at(path, arc, s);
+  if (path.size() < 2) return {p.x, p.y, 0.0};
+  const double end = arc.back();
+  double lo = std::clamp(s - half, 0.0, end), hi = std::clamp(s + half, 0.0, end);
+  if (hi - lo < 1e-6) lo = std::max(0.0, hi - 1e-3), hi = std::min(end, lo + 1e-3);
+  const Point2 a = point_at(path, arc, lo), b = point_at(path, arc, hi);
+  return {p.x, p.y, std::atan2(b.y - a.y, b.x - a.x)};
+}
+
+double chord_half(const AgentSpec& a) { return a.kind == AgentKind::Vehicle ? 0.5 * a.length : kMinerChord; }
 
 }  // namespace
 
@@ -49,7 +66,7 @@ AgentSet::Walker AgentSet::make(const AgentSpec& spec, std::vector<Point2> path)
 }
 
 void AgentSet::place(Walker& w) {
-  w.state.pose = pose_at(w.path, w.arc, w.s);
+  w.state.pose = pose_at(w.path, w.arc, w.s, chord_half(w.spec));
   w.state.finished = w.s >= w.arc.back() - 1e-9;
 }
 
@@ -146,7 +163,7 @@ AgentState AgentSet::carried_on(std::size_t i, double t, double ahead) const {
   const double speed = t < w.spec.start_time ? w.spec.speed : w.state.speed;
   const double s = std::min(w.arc.back(), w.s + speed * moving);
   AgentState out = w.state;
-  out.pose = pose_at(w.path, w.arc, s);
+  out.pose = pose_at(w.path, w.arc, s, chord_half(w.spec));
   out.finished = s >= w.arc.back() - 1e-9;
   out.speed = out.finished ? 0.0 : speed;
   return out;

@@ -151,7 +151,7 @@ AgentSpec miner_head_on(const PlanningMap& map, std::span<const Point2> route, d
 }
 
 AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> route, double arc, double robot_speed,
-                              int id, AgentBehaviour behaviour) {
+                              int id, AgentBehaviour behaviour, double park_arc) {
   AgentSpec a;
   a.id = id;
   a.kind = AgentKind::Vehicle;
@@ -190,15 +190,17 @@ AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> ro
   const auto [right_ok, right] = side_point(-1.0);
   const double approach = a.speed;
   if (left_ok || right_ok) {
-    // Across to the other side roadway, or, at a T, turning onto the route away from the robot.
+    // Across to the other side roadway, or, at a T, turning onto the route towards the robot
+    // and on past it (a vehicle that parked on the route ahead would close the roadway).
     const Point2 from = left_ok ? left : right;
-    const Point2 to = left_ok && right_ok ? right : on_route(std::min(len, arc + 10.0));
-    a.route = {from, p, to};
+    a.route = {from, p};
+    a.route.push_back(left_ok && right_ok ? right : on_route(std::min(park_arc, arc)));
     a.start_time = std::max(0.0, arc / robot_speed - std::hypot(from.x - p.x, from.y - p.y) / approach);
   } else {
-    // No side roadway: it comes down the route, from 15 m beyond the meeting point.
+    // No side roadway: it comes down the route, from 15 m beyond the meeting point, and on
+    // past the robot.
     const double from_arc = std::min(len, arc + 15.0);
-    a.route = {on_route(from_arc), p};
+    a.route = {on_route(from_arc), p, on_route(std::min(park_arc, arc))};
     a.start_time = std::max(0.0, arc / robot_speed - (from_arc - arc) / approach);
   }
   return a;
@@ -214,7 +216,7 @@ Scenario random_agent_scenario(const PlanningMap& map, std::span<const Point2> r
   AgentSpec miner = miner_head_on(map, route, uniform(rng, 0.45, 0.7) * len, uniform(rng, 0.5, 1.5), 2, behaviour);
   // The vehicle meets the robot well clear of the ore (the vehicle's route must not run into it).
   const double cross = widest_point(map, route, std::max(0.15 * len, ore + 8.0), 0.85 * len);
-  AgentSpec vehicle = vehicle_at_junction(map, route, cross, uniform(rng, 0.7, 0.9), 3, behaviour);
+  AgentSpec vehicle = vehicle_at_junction(map, route, cross, uniform(rng, 0.7, 0.9), 3, behaviour, ore + 5.0);
   // Each agent must find its way round the ore as the simulation will route it: where the
   // ore leaves a miner no way past, the miner turns back short of it; a vehicle that cannot
   // make its way is left out.

@@ -38,10 +38,12 @@ Scenario random_obstacle_scenario(const PlanningMap& map, std::span<const Point2
 AgentSpec miner_head_on(const PlanningMap& map, std::span<const Point2> route, double arc, double speed, int id,
                         AgentBehaviour behaviour = AgentBehaviour::NonReactive);
 // a 4 m x 2 m vehicle coming out of the side roadway at the junction nearest `arc` and
-// crossing the route, timed to be there when a robot at robot_speed [m/s] arrives (when the
-// route has no side roadway there, it comes down the route towards the robot instead).
+// crossing the route, timed to be there when a robot at robot_speed [m/s] arrives (at a T it
+// turns onto the route towards the robot; when the route has no side roadway there, it comes
+// down the route towards the robot instead); either way it drives on past the robot to
+// `park_arc` along the route, so that it does not park in the roadway ahead of it.
 AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> route, double arc, double robot_speed,
-                              int id, AgentBehaviour behaviour = AgentBehaviour::NonReactive);
+                              int id, AgentBehaviour behaviour = AgentBehaviour::NonReactive, double park_arc = 6.0);
 // A seeded mix of agents on a route: one ore heap, one miner head-on and one vehicle at a
 // junction, all with the given behaviour.
 Scenario random_agent_scenario(const PlanningMap& map, std::span<const Point2> route, std::uint64_t seed,

@@ -47,6 +47,38 @@ TEST(Agents, AMinerWalksTheRoadwayNeverThroughRock) {
   EXPECT_GT(t, 80.0 / a.speed);  // the roadway is longer than the straight line
 }
 
+TEST(Agents, TurnAsPeopleAndVehiclesDoNotOnTheSpot) {
+  // From the lower roadway up the switchbacks to the upper one: a cell path turns in
+  // 45-degree steps; a person's heading changes smoothly and a vehicle's body swings round
+  // between its axles, a little each step, and neither leaves the free cells.
+  AgentSpec miner;
+  miner.id = 1;
+  miner.route = {{4, 11.5}, {76, 31.5}};
+  AgentSpec vehicle;
+  vehicle.id = 2;
+  vehicle.kind = AgentKind::Vehicle;
+  vehicle.speed = 2.0;
+  vehicle.width = 1.2, vehicle.length = 2.4;  // a utility car, for the demo's narrow roadways
+  vehicle.route = miner.route;
+  AgentSet set({miner, vehicle}, router());
+  const OccupancyGrid& g = demo().grid();
+  int jerks[2] = {0, 0};  // steps that turn it by more than half a radian
+  Pose2 last[2] = {set.state(0).pose, set.state(1).pose};
+  for (int k = 0; k < 1200 && !(set.state(0).finished && set.state(1).finished); ++k) {
+    set.step(k * 0.1, 0.1, {0, 0, 0});
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Pose2 p = set.state(i).pose;
+      ASSERT_TRUE(g.is_free_at({p.x, p.y})) << i << ": " << p.x << ", " << p.y;
+      jerks[i] += std::abs(std::remainder(p.theta - last[i].theta, 2 * M_PI)) > 0.5;
+      last[i] = p;
+    }
+  }
+  EXPECT_TRUE(set.state(0).finished && set.state(1).finished);
+  // A hairpin or two turns that fast, not a staircase's every other step.
+  EXPECT_LE(jerks[0], 6) << "the miner";
+  EXPECT_LE(jerks[1], 2) << "the vehicle";
+}
+
 TEST(Agents, KeepToTheirSide) {
   // Along the lower roadway eastwards, keeping right (south); then the same to the left.
   AgentSpec right;
