@@ -43,6 +43,7 @@ add_executable(drift_engine_tests
   engine/local/obstacles_test.cpp
   engine/local/dwa_planner_test.cpp
   engine/local/safety_layer_test.cpp
+  engine/local/prediction_test.cpp
   engine/agents/agent_set_test.cpp
   engine/nav/simulation_test.cpp
   engine/nav/chassis_scenarios_test.cpp

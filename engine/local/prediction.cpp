@@ -13,6 +13,9 @@ namespace drift {
 namespace {
 constexpr double kBendStep = 10.0 * std::numbers::pi / 180.0;  // a predicted track bends in these steps [rad]
 constexpr double kMaxBend = 0.5 * std::numbers::pi;            // and at most this much at once [rad]
+constexpr double kMaxTurnRate = 1.0;                            // a turn rate fitted is held to this [rad/s]
+constexpr double kMaxSwing = 0.5 * std::numbers::pi;             // and turns a track at most this far [rad]
+constexpr double kStill = 0.05;                                 // a mover slower than this stands [m/s]
 }  // namespace
 
 void PredictionParams::validate() const {
@@ -75,15 +78,33 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
         vy = (n * sty - st * sy) / den;
       }
     }
+    // A turn rate over the same sightings, from their headings unwrapped (constant turn rate
+    // and velocity: a vehicle swinging out of a side roadway keeps swinging for a while).
+    double turn_rate = 0.0, lag = 0.0;  // lag: how far back the fitted velocity's heading is from now [s]
+    {
+      double st = 0, sh = 0, stt = 0, sth = 0, h = track.back().pose.theta, prev = h;
+      int n = 0;
+      for (auto it = track.rbegin(); it != track.rend() && track.back().t - it->t <= p.history + 1e-9; ++it) {
+        h += std::remainder(it->pose.theta - prev, 2.0 * std::numbers::pi);
+        prev = it->pose.theta;
+        const double t = it->t - track.back().t;
+        st += t, sh += h, stt += t * t, sth += t * h;
+        ++n;
+      }
+      const double den = n * stt - st * st;
+      if (n >= 3 && den > 1e-12) turn_rate = std::clamp((n * sth - st * sh) / den, -kMaxTurnRate, kMaxTurnRate);
+      if (n > 0) lag = -st / n;  // a fit over the window gives the velocity at its middle
+    }
     const Sighting& last = track.back();
     const double age = now - last.t;
     const double heading = std::hypot(vx, vy) > 0.05 ? std::atan2(vy, vx) : last.pose.theta;
-    // The track: straight on; where the leading edge would leave the roadway it bends, by the
+    // The track: on at the fitted speed, turning at the fitted rate (by at most a right angle
+    // in all); where the leading edge would leave the roadway it bends, by the
     // least turn that keeps it on free cells (a person or a vehicle follows the roadway round
     // a bend), and holds where no turn within a right angle does (a dead end).
     std::vector<Pose2> poses(static_cast<std::size_t>(steps));
     const double speed = std::hypot(vx, vy);
-    const double dir0 = std::atan2(vy, vx);
+    const double dir0 = std::atan2(vy, vx) + turn_rate * lag;  // the heading of the motion now
     double dir = dir0;
     Pose2 held{last.pose.x + vx * age, last.pose.y + vy * age, last.rectangle ? last.pose.theta : heading};
     // The leading edge: a disc's radius, or half a vehicle's length, along the motion.
@@ -98,6 +119,7 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
           const Pose2 n = next_at(a);
           return free_at({n.x + std::cos(a) * edge, n.y + std::sin(a) * edge});
         };
+        if (std::abs(dir + turn_rate * dt - dir0) <= kMaxSwing) dir += turn_rate * dt;
         if (p.keep_to_roadway && world && !front_free(dir)) {
           bool turned = false;
           for (double turn = kBendStep; turn <= kMaxBend + 1e-9 && !turned; turn += kBendStep) {
@@ -117,6 +139,10 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
       }
       poses[k] = held;
     }
+    // A mover seen standing still is predicted standing, no bigger than it is seen: its
+    // uncertainty grows from when it moves (the next sighting), and a roadway it half blocks
+    // stays open past it.
+    const bool still = speed < kStill;
     const Pose2 at_now{last.pose.x + vx * age, last.pose.y + vy * age, held.theta};
     const auto now_discs = covering_discs(last, at_now);
     for (std::size_t d = 0; d < now_discs.size(); ++d) {
@@ -129,7 +155,7 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
       for (int k = 0; k < steps; ++k) {
         const auto discs = covering_discs(last, poses[k]);
         pd.at[k] = discs[d].first;
-        pd.radius[k] = discs[d].second + std::min(p.max_growth, p.growth * (age + (k + 1) * dt));
+        pd.radius[k] = discs[d].second + std::min(p.max_growth, p.growth * (age + (still ? 0.0 : (k + 1) * dt)));
       }
       out.push_back(std::move(pd));
     }
