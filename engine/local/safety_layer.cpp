@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/local/diff_drive.hpp"
 #include "engine/local/rollout.hpp"
 #include "engine/robot/footprint_gap.hpp"
 
@@ -26,6 +27,7 @@ void SafetyParams::validate() const {
   require(std::isfinite(horizon) && horizon > 0.0 && horizon <= 30.0, "horizon must be in (0, 30] s");
   require(std::isfinite(stop_margin) && stop_margin >= 0.0 && stop_margin <= horizon,
           "stop_margin must be in [0, horizon] s");
+  require(std::isfinite(spread) && spread >= 0.0 && spread <= 5.0, "spread must be in [0, 5]");
   require(std::isfinite(slow_ttc) && slow_ttc >= 0.0 && slow_ttc <= horizon, "slow_ttc must be in [0, horizon] s");
   require(std::isfinite(approach_distance) && approach_distance >= 0.0 && approach_distance <= 20.0,
           "approach_distance must be in [0, 20] m");
@@ -38,31 +40,92 @@ SafetyLayer::SafetyLayer(const RobotParams& robot, const SafetyParams& params) :
   params_.validate();
 }
 
+namespace {
+
+// The movers as the footprint meets them from where the robot stands. A mover whose
+// predicted disc the robot is already in (the room around people and vehicles is bigger than
+// the robot's margin) counts at its present size, and only as the robot comes closer to it:
+// moving away, or standing, is not a collision with it (closer_than with the robot's margin,
+// the rule shared with the DWA, so that the two agree on what the DWA may choose). With a
+// spread, each disc grows by that share of the mover's predicted speed every second: a
+// vehicle swinging out of a side roadway, or a person turning, leaves a straight track.
+class MoverContact {
+ public:
+  MoverContact(const Footprint& fp, Pose2 here, const std::vector<PredictedDisc>& movers, double margin,
+               double spread = 0.0)
+      : fp_(fp), movers_(movers), floor_(movers.size()), growth_(movers.size(), 0.0) {
+    for (std::size_t o = 0; o < movers.size(); ++o) {
+      const PredictedDisc& d = movers[o];
+      floor_[o] = closer_than(fp, here, d, margin);
+      // The spread per period: the share of the distance the disc moves in one.
+      if (d.at.size() > 1) growth_[o] = spread * std::hypot(d.at[1].x - d.at[0].x, d.at[1].y - d.at[0].y);
+    }
+  }
+  // Whether the footprint at `pose` (cos c, sin s) meets a mover `k` periods ahead.
+  bool meets(Pose2 pose, double c, double s, int k) const {
+    for (std::size_t o = 0; o < movers_.size(); ++o) {
+      const PredictedDisc& d = movers_[o];
+      if (d.at.empty()) continue;
+      const std::size_t i = std::min(static_cast<std::size_t>(k), d.at.size() - 1);
+      const double r = (std::isinf(floor_[o]) ? d.radius[i] : d.radius_now) + growth_[o] * (k + 1);
+      const double g = gap_to_disc(fp_, pose, c, s, d.at[i], r, 1e-9);
+      if (g <= 0.0 && std::hypot(d.at[i].x - pose.x, d.at[i].y - pose.y) < floor_[o]) return true;
+    }
+    return false;
+  }
+  // Whether a robot that moves to `end` gets clear of every mover it is already within the
+  // room of: turning on the spot, or edging along one, while a person is that close is how
+  // the robot comes to touch them moving.
+  bool gets_clear(Pose2 end) const {
+    for (std::size_t o = 0; o < movers_.size(); ++o) {
+      if (std::isinf(floor_[o])) continue;
+      const Point2 at = movers_[o].now;
+      if (std::hypot(at.x - end.x, at.y - end.y) < floor_[o] + kAway) return false;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr double kAway = 0.005;  // further from it than now by this, braked [m]
+  const Footprint& fp_;
+  const std::vector<PredictedDisc>& movers_;
+  std::vector<double> floor_;
+  std::vector<double> growth_;  // [m per period]
+};
+
+}  // namespace
+
 double SafetyLayer::time_to_collision(const RobotState& state, double v, double w, const FootprintChecker& world,
                                       const std::vector<PredictedDisc>& movers) const {
   const int steps = std::max(1, static_cast<int>(std::lround(params_.horizon / robot_.dt)));
-  const Footprint& fp = robot_.footprint;
-  // A mover whose predicted disc the robot is already in (the room around people and
-  // vehicles is bigger than the robot's margin) counts at its present size, and only as the
-  // robot comes closer to it: moving away, or standing, is not a collision with it.
-  // (closer_than, the rule shared with the DWA.)
-  std::vector<double> floor(movers.size());
-  for (std::size_t o = 0; o < movers.size(); ++o) floor[o] = closer_than(fp, state.pose, movers[o], 0.0);
+  const MoverContact contact(robot_.footprint, state.pose, movers, robot_.margin);
   Rollout roll(robot_, state.pose, state.v, state.w, v, w);
   for (int k = 0; k < steps; ++k) {
     const RolloutPoint q = roll.next();
     const Pose2 pose{q.x, q.y, q.theta};
-    const double t = (k + 1) * robot_.dt;
-    if (!world.fits(pose, 0.0, q.c, q.s)) return t;
-    for (std::size_t o = 0; o < movers.size(); ++o) {
-      const PredictedDisc& d = movers[o];
-      if (d.at.empty()) continue;
-      const std::size_t i = std::min(static_cast<std::size_t>(k), d.at.size() - 1);
-      const double g = gap_to_disc(fp, pose, q.c, q.s, d.at[i], std::isinf(floor[o]) ? d.radius[i] : d.radius_now, 1e-9);
-      if (g <= 0.0 && std::hypot(d.at[i].x - q.x, d.at[i].y - q.y) < floor[o]) return t;
-    }
+    if (!world.fits(pose, 0.0, q.c, q.s) || contact.meets(pose, q.c, q.s, k)) return (k + 1) * robot_.dt;
   }
   return params_.horizon;
+}
+
+bool SafetyLayer::passively_safe(const RobotState& state, double v, double w, const FootprintChecker& world,
+                                 const std::vector<PredictedDisc>& movers) const {
+  const int steps = std::max(1, static_cast<int>(std::lround(params_.horizon / robot_.dt)));
+  const MoverContact contact(robot_.footprint, state.pose, movers, robot_.margin, params_.spread);
+  const double dv = robot_.a_brake * robot_.dt, dw = robot_.a_w * robot_.dt;
+  Pose2 pose = state.pose;
+  const bool moves = !at_rest(v, w);
+  double at_rest_from = -1.0;  // the time from which the robot stands [s]
+  for (int k = 0; k < steps; ++k) {
+    if (k > 0) brake_along_arc(v, w, dv, dw, v, w);
+    if (at_rest_from < 0.0 && at_rest(v, w)) at_rest_from = k * robot_.dt;
+    if (at_rest_from >= 0.0 && k * robot_.dt >= at_rest_from + params_.stop_margin) return !moves || contact.gets_clear(pose);
+    pose = advance(pose, v, w, robot_.dt);
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    if (contact.meets(pose, c, s, k)) return false;
+    if (at_rest_from < 0.0 && !world.fits(pose, 0.0, c, s)) return false;
+  }
+  return at_rest_from >= 0.0 && (!moves || contact.gets_clear(pose));
 }
 
 SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, const FootprintChecker& world,
@@ -80,19 +143,27 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
   // away, turning off) is never blocked.
   const double brake_ttc = time_to_collision(state, 0.0, 0.0, world, movers);
   const bool escaping = out.ttc > brake_ttc + 1e-9;
-  const double stop_below = std::abs(state.v) / robot_.a_v + params_.stop_margin;
+  const double stop_below = std::abs(state.v) / robot_.a_brake + params_.stop_margin;
   const bool hit_standing = brake_ttc < params_.horizon;
-  if (!escaping && (out.ttc < stop_below || (hit_standing && out.ttc < params_.slow_ttc))) {
+  double brake_v = 0.0, brake_w = 0.0;
+  brake_along_arc(state.v, state.w, robot_.a_brake * robot_.dt, dw, brake_v, brake_w);
+  auto stop = [&] {
     out.action = SafetyAction::Stop;
-    brake_along_arc(state.v, state.w, dv, dw, out.v, out.w);
+    out.v = brake_v;
+    out.w = brake_w;
     out.ttc = brake_ttc;
     return out;
-  }
+  };
+  // Passive safety first; a command that gets clear of everything over the horizon passes
+  // when braking would not keep the rule either (a vehicle closing in from behind).
+  if (!passively_safe(state, out.v, out.w, world, movers)) return stop();
+  if (!escaping && (out.ttc < stop_below || (hit_standing && out.ttc < params_.slow_ttc))) return stop();
   if (!escaping && out.ttc < params_.slow_ttc) {
     out.action = SafetyAction::Slow;
     const double scale = std::clamp((out.ttc - stop_below) / (params_.slow_ttc - stop_below), 0.0, 1.0);
     // v and w scaled alike: the same arc the DWA checked against the walls, driven slower.
     pass(v * scale, w * scale);
+    if (!passively_safe(state, out.v, out.w, world, movers)) return stop();
     out.ttc = time_to_collision(state, v * scale, w * scale, world, movers);
     return out;
   }
@@ -105,6 +176,7 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
     out.action = SafetyAction::Approach;
     const double scale = params_.approach_speed / std::abs(v);
     pass(v * scale, w * scale);
+    if (!passively_safe(state, out.v, out.w, world, movers)) return stop();
     out.ttc = time_to_collision(state, v * scale, w * scale, world, movers);
   }
   return out;

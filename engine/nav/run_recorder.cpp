@@ -8,8 +8,6 @@ namespace drift {
 namespace {
 
 constexpr double kFaultWindow = 0.5;  // a contact is the robot's fault if it moved this recently [s]
-constexpr double kMovedSpeed = 0.05;  // ... faster than this [m/s]
-constexpr double kMovedTurn = 0.1;    // ... or turned faster than this [rad/s]
 
 }  // namespace
 
@@ -40,7 +38,7 @@ bool RunRecorder::contacts(const std::vector<Movers::Gap>& gaps, const RobotStat
     c.robot_v = state.v;
     c.robot_w = state.w;
     c.mover_speed = g.speed;
-    for (const auto& [v, w] : recent_) c.at_fault = c.at_fault || std::abs(v) > kMovedSpeed || std::abs(w) > kMovedTurn;
+    for (const auto& [v, w] : recent_) c.at_fault = c.at_fault || !at_rest(v, w);
     at_fault = at_fault || c.at_fault;
     contacts_.push_back(c);
   }

@@ -14,7 +14,6 @@ namespace drift {
 namespace {
 
 constexpr double kGapCap = RunRecorder::kGapCap;
-constexpr double kStandingSpeed = 0.05;  // a robot slower than this is standing [m/s]
 
 double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
@@ -250,7 +249,7 @@ void Simulation::drive(double v, double w) {
 
 void Simulation::watch_progress(const Blockage& blockage, bool admissible) {
   const FusionParams& f = params_.fusion;
-  const bool for_movers = blockage.by_moving && !blockage.by_static && std::abs(state_.v) < kStandingSpeed;
+  const bool for_movers = blockage.by_moving && !blockage.by_static && std::abs(state_.v) < kRestSpeed;
   if (progress_.update(admissible, route_.remaining({state_.pose.x, state_.pose.y}), for_movers, t_, f)) {
     recorder_.waited(params_.robot.dt);
   }

@@ -22,6 +22,7 @@ struct RobotParams {
   double v_max = 1.0;              // [m/s]
   double w_max = 1.0;              // [rad/s]
   double a_v = 0.5;                // linear acceleration = deceleration limit [m/s^2]
+  double a_brake = 1.0;            // emergency deceleration, the safety layer's stop [m/s^2], >= a_v
   double a_w = 1.5;                // angular acceleration limit [rad/s^2]
   double dt = 0.1;                 // control period [s]
 
@@ -43,5 +44,11 @@ struct RobotParams {
   // speeds, each held to the track limit, turned into body rates on the plant's ground.
   void plant_rates(double v, double w, double& v_out, double& w_out) const;
 };
+
+// Standing, as the fault rule counts it: a robot slower than this, and turning slower than
+// this, is not moving (a contact then is the mover's doing).
+inline constexpr double kRestSpeed = 0.05;  // [m/s]
+inline constexpr double kRestTurn = 0.1;    // [rad/s]
+inline bool at_rest(double v, double w) { return (v < 0 ? -v : v) <= kRestSpeed && (w < 0 ? -w : w) <= kRestTurn; }
 
 }  // namespace drift

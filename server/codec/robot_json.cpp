@@ -1,5 +1,6 @@
 #include "server/codec/robot_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <nlohmann/json.hpp>
@@ -52,7 +53,7 @@ Footprint footprint_from(const JsonReader& r) {
 
 void robot_from(const JsonReader& r, RobotParams& b) {
   r.only({"footprint", "margin", "gauge", "track_speed_max", "slip", "plant_slip", "v_min", "v_max", "w_max", "a_v",
-          "a_w", "dt"});
+          "a_brake", "a_w", "dt"});
   if (r.has("footprint")) b.footprint = footprint_from(r.child("footprint"));
   b.margin = r.number_or("margin", b.margin, 0.0, 2.0);
   b.gauge = r.number_or("gauge", b.gauge, 0.01, 10.0);
@@ -63,6 +64,8 @@ void robot_from(const JsonReader& r, RobotParams& b) {
   b.v_max = r.number_or("v_max", b.v_max, 0.01, 20.0);
   b.w_max = r.number_or("w_max", b.w_max, 0.01, 10.0);
   b.a_v = r.number_or("a_v", b.a_v, 0.01, 50.0);
+  // Unless given, the emergency deceleration is at least the ordinary one.
+  b.a_brake = r.number_or("a_brake", std::max(b.a_brake, b.a_v), 0.01, 50.0);
   b.a_w = r.number_or("a_w", b.a_w, 0.01, 50.0);
   b.dt = r.number_or("dt", b.dt, 0.01, 1.0);
   at_path(r, [&] {
@@ -85,7 +88,7 @@ json to_json(const RobotParams& b) {
   return {{"footprint", to_json(b.footprint)}, {"margin", b.margin},   {"gauge", b.gauge},
           {"track_speed_max", b.track_speed_max}, {"slip", b.slip}, {"plant_slip", b.plant_slip},
           {"v_min", b.v_min},   {"v_max", b.v_max},   {"w_max", b.w_max},
-          {"a_v", b.a_v},       {"a_w", b.a_w},       {"dt", b.dt}};
+          {"a_v", b.a_v},       {"a_brake", b.a_brake}, {"a_w", b.a_w},     {"dt", b.dt}};
 }
 
 json fits_json(const FootprintChecker& checker, const RobotParams& robot, Pose2 pose, bool has_heading) {

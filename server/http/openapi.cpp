@@ -73,7 +73,7 @@ json footprint_schema() {
 // The chassis (server/codec/robot_json.hpp); every field optional.
 json robot_schema() {
   json props = {{"footprint", footprint_schema()}};
-  const char* numbers[] = {"margin", "gauge", "track_speed_max", "slip", "plant_slip", "v_min", "v_max", "w_max", "a_v", "a_w", "dt"};
+  const char* numbers[] = {"margin", "gauge", "track_speed_max", "slip", "plant_slip", "v_min", "v_max", "w_max", "a_v", "a_brake", "a_w", "dt"};
   for (const char* n : numbers) props[n] = {{"type", "number"}};
   props["slip"]["minimum"] = 1;
   props["plant_slip"]["minimum"] = 1;
@@ -215,7 +215,7 @@ std::string openapi_document() {
              {"options",
               {{"type", "object"},
                {"description", "robot, dwa, mode (classic | improved), predict, prediction (sensing | oracle), "
-                               "safety {enabled, stop_margin, slow_ttc, approach_distance, approach_speed}, max_time"},
+                               "safety {enabled, stop_margin, spread, slow_ttc, approach_distance, approach_speed}, max_time"},
                {"properties", {{"robot", robot_schema()}}}}},
              {"frames", {{"type", "boolean"}}},
              {"candidates", {{"type", "boolean"}}}}}});

@@ -349,12 +349,13 @@ export class MapView {
     }
   }
 
-  // The safety layer's zone round the chassis: as far as the robot needs to stop, plus the
-  // layer's margin, coloured by what the layer did.
+  // The safety layer's zone round the chassis: as far as the robot needs to stop at its
+  // emergency deceleration (a_brake, 1 m/s^2 by default), plus half a metre, coloured by what
+  // the layer did.
   safetyZone(pose, footprint, safety, speed) {
     const o = outline(footprint, pose);
     const size = o.circle ?? Math.hypot(footprint.length || 1, footprint.width || 0.6) / 2;
-    const reach = size + 0.5 + speed * speed / (2 * 0.5);
+    const reach = size + 0.5 + speed * speed / (2 * 1.0);
     const { ctx } = this, [sx, sy] = this.toScreen(pose.x, pose.y);
     ctx.beginPath();
     ctx.arc(sx, sy, Math.max(reach * this.scale, 9 * this.dpr), 0, 2 * Math.PI);

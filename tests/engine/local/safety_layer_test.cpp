@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "engine/core/engine_error.hpp"
 
 namespace drift {
@@ -35,8 +37,9 @@ TEST(SafetyLayer, StopsACommandThatRunsIntoAPredictedMover) {
   const std::vector<PredictedDisc> person = {moving_disc({5 + 0.5 + 1.5, 4.0}, {0, 1.0}, 0.35, 60, 0.1)};
   const SafetyResult res = layer.filter(s, 1.0, 0.0, w.checker, person);
   EXPECT_EQ(res.action, SafetyAction::Stop);
-  EXPECT_NEAR(res.v, 1.0 - r.a_v * r.dt, 1e-12);
-  // It meets the person in about 1.2 s; braking from 1 m/s takes 2 s.
+  EXPECT_NEAR(res.v, 1.0 - r.a_brake * r.dt, 1e-12);  // an emergency stop
+  // It meets the person in about 1.2 s; braking from 1 m/s takes 1 s, and the robot must
+  // stand 0.8 s before.
   EXPECT_LT(layer.time_to_collision(s, 1.0, 0.0, w.checker, person), 1.5);
   // Nothing in the way: the command passes.
   const SafetyResult free = layer.filter(s, 1.0, 0.0, w.checker, {});
@@ -81,6 +84,57 @@ TEST(SafetyLayer, SlowsInTheSlowZoneAndApproachesPeopleSlowly) {
   EXPECT_LE(near.v, 0.5);
 }
 
+TEST(SafetyLayer, PassesOnlyWhatLeavesTheRobotStandingBeforeAContact) {
+  // Passive safety: a command is passed on only if braking straight after it brings the
+  // robot to rest stop_margin before any predicted contact.
+  const World w;
+  const RobotParams r;
+  const SafetyLayer layer(r, {});
+  // A vehicle (three discs) closing in from behind at 2 m/s, 2.5 m behind the robot's back,
+  // on a robot driving on at 0.6 m/s.
+  const RobotState driving{{15, 5, 0}, 0.6, 0.0};
+  std::vector<PredictedDisc> behind;
+  for (int i = -1; i <= 1; ++i) behind.push_back(moving_disc({15 - 0.5 - 2.5 - 2.0 + i * 1.33, 5}, {2.0, 0}, 1.2, 60, 0.1));
+  // Driving on meets it later than braking does (the old rule let such a command through as
+  // an escape), but the robot would still be moving when it is hit: stopped.
+  EXPECT_GT(layer.time_to_collision(driving, 0.6, 0.0, w.checker, behind),
+            layer.time_to_collision(driving, 0.0, 0.0, w.checker, behind));
+  EXPECT_FALSE(layer.passively_safe(driving, 0.6, 0.0, w.checker, behind));
+  EXPECT_EQ(layer.filter(driving, 0.6, 0.0, w.checker, behind).action, SafetyAction::Stop);
+  // Far enough behind (9 m), braking would stand in time: the command passes.
+  std::vector<PredictedDisc> far;
+  for (int i = -1; i <= 1; ++i) far.push_back(moving_disc({15 - 0.5 - 9.0 - 2.0 + i * 1.33, 5}, {2.0, 0}, 1.2, 60, 0.1));
+  EXPECT_TRUE(layer.passively_safe(driving, 0.6, 0.0, w.checker, far));
+  EXPECT_NE(layer.filter(driving, 0.6, 0.0, w.checker, far).action, SafetyAction::Stop);
+
+  // A person standing right at the robot's side (within the robot's margin of the room kept
+  // round them): turning on the spot, or edging along them, is not passed; moving straight
+  // away from them is.
+  const RobotState standing{{10, 5, 0}, 0.0, 0.0};
+  const std::vector<PredictedDisc> beside = {moving_disc({10, 5 + 0.3 + 0.35 + 0.02}, {0, 0}, 0.35, 60, 0.1)};
+  EXPECT_EQ(layer.filter(standing, 0.0, 1.0, w.checker, beside).action, SafetyAction::Stop);
+  EXPECT_EQ(layer.filter(standing, 0.0, 1.0, w.checker, beside).w, 0.0);
+  EXPECT_FALSE(layer.passively_safe(standing, 0.1, 0.0, w.checker, beside));
+  const RobotState facing_away{{10, 5, -std::numbers::pi / 2}, 0.0, 0.0};
+  EXPECT_TRUE(layer.passively_safe(facing_away, 0.1, 0.0, w.checker, beside));
+}
+
+TEST(SafetyLayer, TheSpreadAllowsForAMoverLeavingItsTrack) {
+  // A vehicle coming head-on at 2 m/s from 4 m ahead, predicted to pass 1.2 m beside the robot's lane: with
+  // no spread the robot drives on; with the default spread (half its speed every second) the
+  // vehicle might swing into the lane, and the robot stops for it.
+  const World w;
+  const RobotParams r;
+  const RobotState s{{5, 5, 0}, 1.0, 0.0};
+  std::vector<PredictedDisc> vehicle;
+  for (int i = -1; i <= 1; ++i) vehicle.push_back(moving_disc({5 + 0.5 + 4.0 + 2.0 + i * 1.33, 5 + 0.3 + 1.2 + 1.2}, {-2.0, 0}, 1.2, 60, 0.1));
+  SafetyParams none;
+  none.spread = 0.0;
+  EXPECT_TRUE(SafetyLayer(r, none).passively_safe(s, 1.0, 0.0, w.checker, vehicle));
+  EXPECT_FALSE(SafetyLayer(r, {}).passively_safe(s, 1.0, 0.0, w.checker, vehicle));
+  EXPECT_EQ(SafetyLayer(r, {}).filter(s, 1.0, 0.0, w.checker, vehicle).action, SafetyAction::Stop);
+}
+
 TEST(SafetyLayer, BadParametersAreRejected) {
   SafetyParams p;
   p.slow_ttc = 4.0;  // beyond the horizon
@@ -88,6 +142,12 @@ TEST(SafetyLayer, BadParametersAreRejected) {
   p = {};
   p.approach_speed = 0;
   EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
+  p = {};
+  p.spread = -0.1;
+  EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
+  RobotParams weak_brake;
+  weak_brake.a_brake = 0.4;  // below the ordinary deceleration
+  EXPECT_THROW(SafetyLayer(weak_brake, {}), EngineError);
 }
 
 }  // namespace
