@@ -28,6 +28,14 @@ PredictedDisc moving_disc(Point2 at, Point2 velocity, double radius, int steps, 
   return d;
 }
 
+// A 4 m x 2 m vehicle centred at `at`, driving along x at `vx`: three discs along its body,
+// as the tracker covers one.
+std::vector<PredictedDisc> vehicle_discs(Point2 at, double vx) {
+  std::vector<PredictedDisc> out;
+  for (int i = -1; i <= 1; ++i) out.push_back(moving_disc({at.x + i * 1.33, at.y}, {vx, 0}, 1.2, 60, 0.1));
+  return out;
+}
+
 TEST(SafetyLayer, StopsACommandThatRunsIntoAPredictedMover) {
   const World w;
   const RobotParams r;
@@ -54,8 +62,7 @@ TEST(SafetyLayer, NeverBlocksBackingAwayFromAVehicleClosingIn) {
   const SafetyLayer layer(r, {});
   const RobotState stopped{{10, 5, 0}, 0.0, 0.0};
   // A 4 m x 2 m vehicle (three discs) 3 m ahead, coming at 2 m/s.
-  std::vector<PredictedDisc> vehicle;
-  for (int i = -1; i <= 1; ++i) vehicle.push_back(moving_disc({10 + 0.5 + 3.0 + 2.0 + i * 1.33, 5}, {-2.0, 0}, 1.2, 60, 0.1));
+  const std::vector<PredictedDisc> vehicle = vehicle_discs({10 + 0.5 + 3.0 + 2.0, 5}, -2.0);
   const double standing = layer.time_to_collision(stopped, 0.0, 0.0, w.checker, vehicle);
   // Reversing at full speed (-0.3 m/s): passed on, one acceleration step of it this period.
   const SafetyResult back = layer.filter(stopped, r.v_min, 0.0, w.checker, vehicle);
@@ -93,8 +100,7 @@ TEST(SafetyLayer, PassesOnlyWhatLeavesTheRobotStandingBeforeAContact) {
   // A vehicle (three discs) closing in from behind at 2 m/s, 2.5 m behind the robot's back,
   // on a robot driving on at 0.6 m/s.
   const RobotState driving{{15, 5, 0}, 0.6, 0.0};
-  std::vector<PredictedDisc> behind;
-  for (int i = -1; i <= 1; ++i) behind.push_back(moving_disc({15 - 0.5 - 2.5 - 2.0 + i * 1.33, 5}, {2.0, 0}, 1.2, 60, 0.1));
+  const std::vector<PredictedDisc> behind = vehicle_discs({15 - 0.5 - 2.5 - 2.0, 5}, 2.0);
   // Driving on meets it later than braking does (the old rule let such a command through as
   // an escape), but the robot would still be moving when it is hit: stopped.
   EXPECT_GT(layer.time_to_collision(driving, 0.6, 0.0, w.checker, behind),
@@ -102,8 +108,7 @@ TEST(SafetyLayer, PassesOnlyWhatLeavesTheRobotStandingBeforeAContact) {
   EXPECT_FALSE(layer.passively_safe(driving, 0.6, 0.0, w.checker, behind));
   EXPECT_EQ(layer.filter(driving, 0.6, 0.0, w.checker, behind).action, SafetyAction::Stop);
   // Far enough behind (9 m), braking would stand in time: the command passes.
-  std::vector<PredictedDisc> far;
-  for (int i = -1; i <= 1; ++i) far.push_back(moving_disc({15 - 0.5 - 9.0 - 2.0 + i * 1.33, 5}, {2.0, 0}, 1.2, 60, 0.1));
+  const std::vector<PredictedDisc> far = vehicle_discs({15 - 0.5 - 9.0 - 2.0, 5}, 2.0);
   EXPECT_TRUE(layer.passively_safe(driving, 0.6, 0.0, w.checker, far));
   EXPECT_NE(layer.filter(driving, 0.6, 0.0, w.checker, far).action, SafetyAction::Stop);
 
@@ -126,8 +131,7 @@ TEST(SafetyLayer, TheSpreadAllowsForAMoverLeavingItsTrack) {
   const World w;
   const RobotParams r;
   const RobotState s{{5, 5, 0}, 1.0, 0.0};
-  std::vector<PredictedDisc> vehicle;
-  for (int i = -1; i <= 1; ++i) vehicle.push_back(moving_disc({5 + 0.5 + 4.0 + 2.0 + i * 1.33, 5 + 0.3 + 1.2 + 1.2}, {-2.0, 0}, 1.2, 60, 0.1));
+  const std::vector<PredictedDisc> vehicle = vehicle_discs({5 + 0.5 + 4.0 + 2.0, 5 + 0.3 + 1.2 + 1.2}, -2.0);
   SafetyParams none;
   none.spread = 0.0;
   EXPECT_TRUE(SafetyLayer(r, none).passively_safe(s, 1.0, 0.0, w.checker, vehicle));
