@@ -139,8 +139,8 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
   };
   pass(v, w);
   if (!params_.enabled) return out;
-  // A command that lengthens the time to collision over braking where the robot is (backing
-  // away, turning off) is never blocked.
+  // A passively safe command that lengthens the time to collision over braking where the
+  // robot is (backing away, turning off) is never blocked by the zones.
   const double brake_ttc = time_to_collision(state, 0.0, 0.0, world, movers);
   const bool escaping = out.ttc > brake_ttc + 1e-9;
   const double stop_below = std::abs(state.v) / robot_.a_brake + params_.stop_margin;
@@ -154,8 +154,9 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
     out.ttc = brake_ttc;
     return out;
   };
-  // Passive safety first; a command that gets clear of everything over the horizon passes
-  // when braking would not keep the rule either (a vehicle closing in from behind).
+  // Passive safety first: a command that braking straight after cannot make safe is not
+  // passed, however much later than braking it meets a mover (driving on in front of a
+  // vehicle that catches the robot moving is worse than standing).
   if (!passively_safe(state, out.v, out.w, world, movers)) return stop();
   if (!escaping && (out.ttc < stop_below || (hit_standing && out.ttc < params_.slow_ttc))) return stop();
   if (!escaping && out.ttc < params_.slow_ttc) {
