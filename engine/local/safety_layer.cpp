@@ -53,12 +53,14 @@ class MoverContact {
  public:
   MoverContact(const Footprint& fp, Pose2 here, const std::vector<PredictedDisc>& movers, double margin,
                double spread = 0.0)
-      : fp_(fp), movers_(movers), floor_(movers.size()), growth_(movers.size(), 0.0) {
+      : fp_(fp), movers_(movers), floor_(movers.size()), growth_(movers.size(), 0.0), moving_(movers.size(), false) {
     for (std::size_t o = 0; o < movers.size(); ++o) {
       const PredictedDisc& d = movers[o];
       floor_[o] = closer_than(fp, here, d, margin);
-      // The spread per period: the share of the distance the disc moves in one.
-      if (d.at.size() > 1) growth_[o] = spread * std::hypot(d.at[1].x - d.at[0].x, d.at[1].y - d.at[0].y);
+      if (d.at.size() < 2) continue;
+      const double step = std::hypot(d.at[1].x - d.at[0].x, d.at[1].y - d.at[0].y);
+      growth_[o] = spread * step;  // the spread per period: a share of the distance it moves in one
+      moving_[o] = step > 1e-6;
     }
   }
   // Whether the footprint at `pose` (cos c, sin s) meets a mover `k` periods ahead.
@@ -73,12 +75,13 @@ class MoverContact {
     }
     return false;
   }
-  // Whether a robot that moves to `end` gets clear of every mover it is already within the
-  // room of: turning on the spot, or edging along one, while a person is that close is how
-  // the robot comes to touch them moving.
+  // Whether a robot that moves to `end` gets clear of every moving mover it is already
+  // within the room of: turning on the spot, or edging along one, while a person walks that
+  // close is how the robot comes to touch them moving. (Beside one standing still, turning
+  // is checked as any move is; a robot that may not turn there would wait for good.)
   bool gets_clear(Pose2 end) const {
     for (std::size_t o = 0; o < movers_.size(); ++o) {
-      if (std::isinf(floor_[o])) continue;
+      if (std::isinf(floor_[o]) || !moving_[o]) continue;
       const Point2 at = movers_[o].now;
       if (std::hypot(at.x - end.x, at.y - end.y) < floor_[o] + kAway) return false;
     }
@@ -91,6 +94,7 @@ class MoverContact {
   const std::vector<PredictedDisc>& movers_;
   std::vector<double> floor_;
   std::vector<double> growth_;  // [m per period]
+  std::vector<bool> moving_;     // predicted to move at all
 };
 
 }  // namespace

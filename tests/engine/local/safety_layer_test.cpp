@@ -112,11 +112,14 @@ TEST(SafetyLayer, PassesOnlyWhatLeavesTheRobotStandingBeforeAContact) {
   EXPECT_TRUE(layer.passively_safe(driving, 0.6, 0.0, w.checker, far));
   EXPECT_NE(layer.filter(driving, 0.6, 0.0, w.checker, far).action, SafetyAction::Stop);
 
-  // A person standing right at the robot's side (within the robot's margin of the room kept
-  // round them): turning on the spot, or edging along them, is not passed; moving straight
-  // away from them is.
+  // A person walking slowly right at the robot's side (within the robot's margin of the room
+  // kept round them): turning on the spot, or edging along them, is not passed; moving
+  // straight away from them is. Beside a person standing still, turning on the spot is
+  // checked as any move is, and passes.
   const RobotState standing{{10, 5, 0}, 0.0, 0.0};
-  const std::vector<PredictedDisc> beside = {moving_disc({10, 5 + 0.3 + 0.35 + 0.02}, {0, 0}, 0.35, 60, 0.1)};
+  const std::vector<PredictedDisc> beside = {moving_disc({10, 5 + 0.3 + 0.35 + 0.02}, {0.3, 0}, 0.35, 60, 0.1)};
+  const std::vector<PredictedDisc> still = {moving_disc({10, 5 + 0.3 + 0.35 + 0.02}, {0, 0}, 0.35, 60, 0.1)};
+  EXPECT_TRUE(layer.passively_safe(standing, 0.0, 0.2, w.checker, still));
   EXPECT_EQ(layer.filter(standing, 0.0, 1.0, w.checker, beside).action, SafetyAction::Stop);
   EXPECT_EQ(layer.filter(standing, 0.0, 1.0, w.checker, beside).w, 0.0);
   EXPECT_FALSE(layer.passively_safe(standing, 0.1, 0.0, w.checker, beside));
