@@ -38,8 +38,7 @@ Pose2 pose_at(const std::vector<Point2>& path, const std::vector<double>& arc, d
   const Point2 p = point_at(path, arc, s);
   if (path.size() < 2) return {p.x, p.y, 0.0};
   const double end = arc.back();
-  double lo = std::clamp(s - half, 0.0, end), hi = std::clamp(s + half, 0.0, end);
-  if (hi - lo < 1e-6) lo = std::max(0.0, hi - 1e-3), hi = std::min(end, lo + 1e-3);
+  const double lo = std::clamp(s - half, 0.0, end), hi = std::clamp(s + half, 0.0, end);
   const Point2 a = point_at(path, arc, lo), b = point_at(path, arc, hi);
   return {p.x, p.y, std::atan2(b.y - a.y, b.x - a.x)};
 }

@@ -62,14 +62,21 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
   std::vector<PredictedDisc> out;
   for (const auto& [id, track] : tracks_) {
     if (track.empty() || now - track.back().t > p.forget) continue;
-    // A least-squares velocity over the recent sightings (none from a single one).
-    double vx = 0.0, vy = 0.0;
+    // Least-squares fits over the recent sightings, in one pass: the velocity (none from a
+    // single one), and a turn rate from their headings unwrapped (constant turn rate and
+    // velocity: a vehicle swinging out of a side roadway keeps swinging for a while).
+    double vx = 0.0, vy = 0.0, turn_rate = 0.0;
+    double lag = 0.0;  // how far back the fitted velocity's heading is from now [s]
     {
-      double st = 0, sx = 0, sy = 0, stt = 0, stx = 0, sty = 0;
+      double st = 0, sx = 0, sy = 0, sh = 0, stt = 0, stx = 0, sty = 0, sth = 0;
+      double h = track.back().pose.theta, prev = h;
       int n = 0;
       for (auto it = track.rbegin(); it != track.rend() && track.back().t - it->t <= p.history + 1e-9; ++it) {
         const double t = it->t - track.back().t;
-        st += t, sx += it->pose.x, sy += it->pose.y, stt += t * t, stx += t * it->pose.x, sty += t * it->pose.y;
+        h += std::remainder(it->pose.theta - prev, 2.0 * std::numbers::pi);
+        prev = it->pose.theta;
+        st += t, sx += it->pose.x, sy += it->pose.y, sh += h;
+        stt += t * t, stx += t * it->pose.x, sty += t * it->pose.y, sth += t * h;
         ++n;
       }
       const double den = n * stt - st * st;
@@ -77,21 +84,6 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
         vx = (n * stx - st * sx) / den;
         vy = (n * sty - st * sy) / den;
       }
-    }
-    // A turn rate over the same sightings, from their headings unwrapped (constant turn rate
-    // and velocity: a vehicle swinging out of a side roadway keeps swinging for a while).
-    double turn_rate = 0.0, lag = 0.0;  // lag: how far back the fitted velocity's heading is from now [s]
-    {
-      double st = 0, sh = 0, stt = 0, sth = 0, h = track.back().pose.theta, prev = h;
-      int n = 0;
-      for (auto it = track.rbegin(); it != track.rend() && track.back().t - it->t <= p.history + 1e-9; ++it) {
-        h += std::remainder(it->pose.theta - prev, 2.0 * std::numbers::pi);
-        prev = it->pose.theta;
-        const double t = it->t - track.back().t;
-        st += t, sh += h, stt += t * t, sth += t * h;
-        ++n;
-      }
-      const double den = n * stt - st * st;
       if (n >= 3 && den > 1e-12) turn_rate = std::clamp((n * sth - st * sh) / den, -kMaxTurnRate, kMaxTurnRate);
       if (n > 0) lag = -st / n;  // a fit over the window gives the velocity at its middle
     }

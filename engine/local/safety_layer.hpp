@@ -12,17 +12,17 @@
 // rest): this period's command is passed on only if braking along its arc straight after it
 // (at the chassis's emergency deceleration a_brake) brings the robot to rest at least
 // stop_margin before any predicted contact, without touching the world, and leaves any
-// mover it is already close to. For this check each mover's disc also grows by `spread`
-// times its speed every second. Else the robot
-// brakes, and a robot that stands stays standing until a command keeps the rule. Zones:
-//  - stop:     TTC below the time to brake (a_brake) from the current speed plus stop_margin (or the
-//              robot would be hit standing and the command does no better), or the command
-//              not passively safe: brake;
+// moving mover it is already close to. For this check each mover's disc also grows by
+// `spread` times its speed every second. Else the robot brakes, and a robot that stands
+// stays standing until a command keeps the rule. Zones:
+//  - stop:     TTC below the time to brake (a_brake) from the current speed plus stop_margin
+//              (or the robot would be hit standing and the command does no better), or the
+//              command not passively safe: brake;
 //  - slow:     TTC below slow_ttc: the target speed is scaled down in proportion;
 //  - approach: a mover nearer than approach_distance: |v| is held to approach_speed.
 // A passively safe command whose TTC is longer than that of braking where the robot is
-// (backing away from a vehicle closing in) is never blocked. The result is this period's command towards the
-// target passed on, and its TTC.
+// (backing away from a vehicle closing in) is never blocked. The result is this period's
+// command towards the target passed on, and its TTC.
 #include <vector>
 
 #include "engine/local/dwa_planner.hpp"

@@ -189,18 +189,18 @@ AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> ro
   const auto [left_ok, left] = side_point(1.0);
   const auto [right_ok, right] = side_point(-1.0);
   const double approach = a.speed;
+  const Point2 park = on_route(std::min(park_arc, arc));  // past the robot, clear of the roadway ahead
   if (left_ok || right_ok) {
     // Across to the other side roadway, or, at a T, turning onto the route towards the robot
     // and on past it (a vehicle that parked on the route ahead would close the roadway).
     const Point2 from = left_ok ? left : right;
-    a.route = {from, p};
-    a.route.push_back(left_ok && right_ok ? right : on_route(std::min(park_arc, arc)));
+    a.route = {from, p, left_ok && right_ok ? right : park};
     a.start_time = std::max(0.0, arc / robot_speed - std::hypot(from.x - p.x, from.y - p.y) / approach);
   } else {
     // No side roadway: it comes down the route, from 15 m beyond the meeting point, and on
     // past the robot.
     const double from_arc = std::min(len, arc + 15.0);
-    a.route = {on_route(from_arc), p, on_route(std::min(park_arc, arc))};
+    a.route = {on_route(from_arc), p, park};
     a.start_time = std::max(0.0, arc / robot_speed - (from_arc - arc) / approach);
   }
   return a;
