@@ -5,7 +5,6 @@
 # this file is read, has its cost in CMakeLists.txt.)
 set(drift_costs
   [=[LargeMaps/ControllerComparison.ImprovedDeviatesLessAndPredictionCutsCollisions/"mine_b"]=] 90
-  [=[LargeMaps/ControllerComparison.ImprovedDeviatesLessAndPredictionCutsCollisions/"mine_a"]=] 76
   [=[ExperimentsCommand.WritesTheReportAndShowsProgress]=] 41
   [=[CrashSafety.KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent]=] 37
   [=[BundledMaps/AcceptedStarts.TheRobotAlwaysDrivesAway/"demo"]=] 36

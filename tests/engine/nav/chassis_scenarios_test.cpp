@@ -127,7 +127,8 @@ class AcceptedStarts : public ::testing::TestWithParam<const char*> {};
 TEST_P(AcceptedStarts, TheRobotAlwaysDrivesAway) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + GetParam() + ".yaml"), {});
   SimulationParams p;
-  p.max_time = 20.0;
+  // The slowest of these 80 starts has driven 0.5 m after 9.3 s (most after 4-5 s).
+  p.max_time = 12.0;
   RoutePlanner planner(map);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);

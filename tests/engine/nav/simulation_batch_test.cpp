@@ -72,7 +72,9 @@ TEST_P(ControllerComparison, ImprovedDeviatesLessAndPredictionCutsCollisions) {
   EXPECT_LT(tally[2].moving_collisions, tally[1].moving_collisions);
 }
 
-INSTANTIATE_TEST_SUITE_P(LargeMaps, ControllerComparison, ::testing::Values("mine_a", "mine_b"));
+// One large map: 150 runs (90 s). The experiments run this comparison with agents that keep to
+// the roadways on all three maps (docs/experiments).
+INSTANTIATE_TEST_SUITE_P(LargeMaps, ControllerComparison, ::testing::Values("mine_b"));
 
 }  // namespace
 }  // namespace drift
