@@ -10,8 +10,11 @@ jobs=${DRIFT_JOBS:-2}
 case "$flavour" in
   release) cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null ;;
   # The sanitizer build (ASan + UBSan, clang) serves the test suites and the libFuzzer
-  # targets alike; it needs no benchmarks.
-  asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_SANITIZE=ON \
+  # targets alike; it needs no benchmarks. -O1 with line tables only (what ASan's reports
+  # need): most of its compile time is the optimiser on instrumented code, and its tests run
+  # as fast as at -O2 -g (README, the test command).
+  asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+          -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DDRIFT_SANITIZE=ON \
           -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
   # ThreadSanitizer, for the engine and server suites: not part of the test command (run it
   # with: scripts/build.sh tsan drift_engine_tests drift_server_tests && ctest --test-dir build/tsan -j2 -L 'engine|server').
