@@ -151,7 +151,7 @@ void AgentStep(benchmark::State& state) {
   double t = 0.0, ns = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    agents.step(t, 0.1, robot);
+    agents.step(t, 0.1, robot, router);
     ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     t += 0.1;
   }

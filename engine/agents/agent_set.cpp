@@ -18,6 +18,8 @@ constexpr double kHeadwayGap = 3.0;     // a yielding vehicle keeps this much ro
 constexpr double kHeadwayTime = 2.0;    // and this many seconds of its speed [s]
 
 constexpr double kMinerChord = 0.3;     // a person faces along the path over this much either way [m]
+constexpr double kAsideSpeed = 0.6;     // a miner steps aside, and back, at this speed [m/s]
+constexpr double kAsideMax = 1.5;       // and at most this far off their path [m]
 
 // The point at arc length s along the path (binary search on the arc lengths).
 Point2 point_at(const std::vector<Point2>& path, const std::vector<double>& arc, double s) {
@@ -45,6 +47,11 @@ Pose2 pose_at(const std::vector<Point2>& path, const std::vector<double>& arc, d
 
 double chord_half(const AgentSpec& a) { return a.kind == AgentKind::Vehicle ? 0.5 * a.length : kMinerChord; }
 
+// The pose `aside` metres to the left of `on` (negative: to the right).
+Pose2 stepped(Pose2 on, double aside) {
+  return {on.x - std::sin(on.theta) * aside, on.y + std::cos(on.theta) * aside, on.theta};
+}
+
 }  // namespace
 
 AgentSet::Walker AgentSet::make(const AgentSpec& spec, std::vector<Point2> path) {
@@ -65,7 +72,7 @@ AgentSet::Walker AgentSet::make(const AgentSpec& spec, std::vector<Point2> path)
 }
 
 void AgentSet::place(Walker& w) {
-  w.state.pose = pose_at(w.path, w.arc, w.s, chord_half(w.spec));
+  w.state.pose = stepped(pose_at(w.path, w.arc, w.s, chord_half(w.spec)), w.aside);
   w.state.finished = w.s >= w.arc.back() - 1e-9;
 }
 
@@ -128,7 +135,27 @@ void AgentSet::reroute(const AgentRouter& router, double now) {
   }
 }
 
-void AgentSet::step(double t, double dt, Pose2 robot) {
+void AgentSet::step_aside(Walker& w, bool make_way, bool robot_near, double robot_left, double dt,
+                          const AgentRouter& router) {
+  if (make_way && w.aside_dir == 0.0) {
+    // Away from the robot, or to their own side when it is straight ahead.
+    const double own = w.spec.side == AgentSide::Left ? 1.0 : -1.0;
+    w.aside_dir = std::abs(robot_left) < 0.1 ? own : (robot_left > 0.0 ? -1.0 : 1.0);
+  }
+  // Back only once the robot is well clear, not while it goes by beside them.
+  if (!make_way && robot_near) return;
+  const double goal = make_way ? w.aside_dir * kAsideMax : 0.0;
+  const double next = w.aside + std::clamp(goal - w.aside, -kAsideSpeed * dt, kAsideSpeed * dt);
+  const Pose2 there = stepped(pose_at(w.path, w.arc, w.s, chord_half(w.spec)), next);
+  if (router.fits(w.spec, {there.x, there.y})) {
+    w.aside = next;
+  } else if (make_way && w.aside == 0.0) {
+    w.aside_dir = -w.aside_dir;  // a wall that side: try the other
+  }
+  if (!make_way && w.aside == 0.0) w.aside_dir = 0.0;
+}
+
+void AgentSet::step(double t, double dt, Pose2 robot, const AgentRouter& router) {
   for (Walker& w : agents_) {
     AgentState& st = w.state;
     if (t + dt <= w.spec.start_time || st.finished) {
@@ -136,13 +163,18 @@ void AgentSet::step(double t, double dt, Pose2 robot) {
       continue;
     }
     double target = w.spec.speed;
+    bool make_way = false, robot_near = false;
+    double robot_left = 0.0;
     if (w.spec.behaviour == AgentBehaviour::Yielding) {
-      // The robot relative to the agent: ahead along its heading, and across.
+      // The robot relative to the agent: ahead along its heading, and across (to its left).
       const double c = std::cos(st.pose.theta), s = std::sin(st.pose.theta);
       const double dx = robot.x - st.pose.x, dy = robot.y - st.pose.y;
-      const double ahead = dx * c + dy * s, across = std::abs(-dx * s + dy * c);
+      const double ahead = dx * c + dy * s, left = -dx * s + dy * c, across = std::abs(left);
       if (w.spec.kind == AgentKind::Miner) {
-        if (ahead > 0.0 && std::hypot(dx, dy) < kMinerLook + w.spec.radius) target = 0.0;
+        robot_near = std::hypot(dx, dy) < kMinerLook + w.spec.radius;
+        make_way = ahead > 0.0 && robot_near;
+        if (make_way) target = 0.0;
+        robot_left = left;
       } else if (ahead > 0.0 && across < 0.5 * w.spec.width + 1.5) {
         const double room = ahead - 0.5 * w.spec.length - kHeadwayGap;
         target = std::clamp(room / kHeadwayTime, 0.0, w.spec.speed);
@@ -152,6 +184,9 @@ void AgentSet::step(double t, double dt, Pose2 robot) {
     const double down = (w.spec.kind == AgentKind::Miner ? kMinerAccel : kVehicleBrake) * dt;
     st.speed = std::clamp(target, st.speed - down, st.speed + up);
     w.s = std::min(w.arc.back(), w.s + st.speed * dt);
+    if (w.spec.behaviour == AgentBehaviour::Yielding && w.spec.kind == AgentKind::Miner) {
+      step_aside(w, make_way, robot_near, robot_left, dt, router);
+    }
     place(w);
   }
 }
@@ -162,7 +197,7 @@ AgentState AgentSet::carried_on(std::size_t i, double t, double ahead) const {
   const double speed = t < w.spec.start_time ? w.spec.speed : w.state.speed;
   const double s = std::min(w.arc.back(), w.s + speed * moving);
   AgentState out = w.state;
-  out.pose = pose_at(w.path, w.arc, s, chord_half(w.spec));
+  out.pose = stepped(pose_at(w.path, w.arc, s, chord_half(w.spec)), w.aside);
   out.finished = s >= w.arc.back() - 1e-9;
   out.speed = out.finished ? 0.0 : speed;
   return out;

@@ -1,8 +1,9 @@
 #pragma once
 // AgentSet: the agents of a run, each walking its routed path, stepped one control period at
 // a time and deterministically. A non-reactive agent keeps its speed whatever the robot does
-// (the worst case); a yielding miner stops while the robot is close ahead of them, and a
-// yielding vehicle brakes to keep its headway to the robot.
+// (the worst case); a yielding miner stops while the robot is close ahead of them and steps
+// aside, away from it, as far as the roadway allows (then back onto their path once it has
+// passed), and a yielding vehicle brakes to keep its headway to the robot.
 #include <vector>
 
 #include "engine/agents/agent.hpp"
@@ -25,8 +26,9 @@ class AgentSet {
   // Routes every agent again from where it is (a static obstacle came or went).
   void reroute(const AgentRouter& router, double now);
 
-  // One control period of dt [s] ending at t + dt; `robot` is where the robot is now.
-  void step(double t, double dt, Pose2 robot);
+  // One control period of dt [s] ending at t + dt; `robot` is where the robot is now, and
+  // `router` says where a miner stepping aside fits.
+  void step(double t, double dt, Pose2 robot, const AgentRouter& router);
 
   std::size_t size() const { return agents_.size(); }
   const AgentSpec& spec(std::size_t i) const { return agents_[i].spec; }
@@ -43,10 +45,15 @@ class AgentSet {
     std::vector<Point2> path;
     std::vector<double> arc;  // along path [m]
     double s = 0.0;           // how far along [m]
+    double aside = 0.0;       // stepped off the path to its left (negative: right) [m]
+    double aside_dir = 0.0;   // the way it steps aside this time (+1 left, -1 right; 0: on its path)
     AgentState state;
   };
   static Walker make(const AgentSpec& spec, std::vector<Point2> path);
-  static void place(Walker& w);  // the state's pose from s
+  static void place(Walker& w);  // the state's pose from s and aside
+  // A yielding miner making way for the robot steps aside; afterwards, back onto the path.
+  static void step_aside(Walker& w, bool make_way, bool robot_near, double robot_left, double dt,
+                         const AgentRouter& router);
   std::vector<Walker> agents_;
 };
 

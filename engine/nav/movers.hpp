@@ -27,7 +27,7 @@ class Movers {
   bool remove(int id);
 
   // Agents take one period (yielding ones seeing the robot); scripted ones are functions of time.
-  void step(double t, double dt, Pose2 robot) { agents_.step(t, dt, robot); }
+  void step(double t, double dt, Pose2 robot, const AgentRouter& router) { agents_.step(t, dt, robot, router); }
 
   // Every mover as it truly is at t.
   std::vector<Sighting> truth(double t) const;

@@ -218,12 +218,22 @@ void Simulation::command(Frame& frame, Point2 sub_goal, bool blocked, const std:
     override_with(v, w);
   } else {
     // The route starts behind the robot: turn on the spot or back up first; then the DWA.
-    // Either way the safety layer has the last word.
-    if (recovery_.command(world_.checker(), rp, state_, route_.path(), recovery)) {
+    // Either way the safety layer has the last word. A manoeuvre it holds back (a mover's room
+    // where the body would swing) ends, and the DWA, which sees the movers, drives on: it may
+    // find a move that makes room, where waiting for the turn would wait for good beside a
+    // vehicle that waits for the robot.
+    bool manoeuvre = recovery_.command(world_.checker(), rp, state_, route_.path(), recovery);
+    if (manoeuvre) {
+      safe = safety_.filter(state_, recovery.v, recovery.w, world_.checker(), predicted);
+      manoeuvre = !at_rest(safe.v, safe.w) || at_rest(recovery.v, recovery.w);
+      if (!manoeuvre) recovery_.stop();
+    }
+    if (manoeuvre) {
       override_with(recovery.v, recovery.w);
       choice.admissible = true;
+    } else {
+      safe = safety_.filter(state_, choice.best.v, choice.best.w, world_.checker(), predicted);
     }
-    safe = safety_.filter(state_, choice.best.v, choice.best.w, world_.checker(), predicted);
     choice.v = safe.v;
     choice.w = safe.w;
   }
@@ -239,7 +249,7 @@ void Simulation::command(Frame& frame, Point2 sub_goal, bool blocked, const std:
 void Simulation::drive(double v, double w) {
   const RobotParams& rp = params_.robot;
   const Pose2 before = state_.pose;
-  world_.movers().step(t_, rp.dt, before);
+  world_.movers().step(t_, rp.dt, before, world_.router());
   rp.plant_rates(v, w, state_.v, state_.w);
   state_.pose = advance(state_.pose, state_.v, state_.w, rp.dt);
   t_ += rp.dt;
@@ -304,12 +314,13 @@ void Simulation::describe(Frame& frame, std::size_t carrot, Point2 sub_goal, boo
 
 double Simulation::survivability() const {
   Movers movers = world_.movers();
+  const AgentRouter router = world_.router();
   const double dt = params_.robot.dt;
   for (double t = t_; t < params_.max_time; t += dt) {
     for (const Movers::Gap& g : movers.gaps(params_.robot.footprint, state_.pose, t, kGapCap)) {
       if (g.gap <= 0.0) return t - t_;
     }
-    movers.step(t, dt, state_.pose);
+    movers.step(t, dt, state_.pose, router);
   }
   return params_.max_time - t_;
 }

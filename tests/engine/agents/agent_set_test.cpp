@@ -41,7 +41,7 @@ TEST(Agents, AMinerWalksTheRoadwayNeverThroughRock) {
   }
   // It walks at its speed and arrives.
   double t = 0;
-  while (!set.state(0).finished && t < 200) set.step(t, 0.1, {0, 0, 0}), t += 0.1;
+  while (!set.state(0).finished && t < 200) set.step(t, 0.1, {0, 0, 0}, router()), t += 0.1;
   EXPECT_TRUE(set.state(0).finished);
   EXPECT_NEAR(set.state(0).pose.x, 76, 0.01);
   EXPECT_GT(t, 80.0 / a.speed);  // the roadway is longer than the straight line
@@ -65,7 +65,7 @@ TEST(Agents, TurnAsPeopleAndVehiclesDoNotOnTheSpot) {
   int jerks[2] = {0, 0};  // steps that turn it by more than half a radian
   Pose2 last[2] = {set.state(0).pose, set.state(1).pose};
   for (int k = 0; k < 1200 && !(set.state(0).finished && set.state(1).finished); ++k) {
-    set.step(k * 0.1, 0.1, {0, 0, 0});
+    set.step(k * 0.1, 0.1, {0, 0, 0}, router());
     for (std::size_t i = 0; i < 2; ++i) {
       const Pose2 p = set.state(i).pose;
       ASSERT_TRUE(g.is_free_at({p.x, p.y})) << i << ": " << p.x << ", " << p.y;
@@ -113,12 +113,49 @@ TEST(Agents, AYieldingMinerStopsForTheRobotAheadAndANonReactiveOneDoesNot) {
   AgentSet worst({a}, router()), polite({yielding}, router());
   const Pose2 robot{10, 11.0, M_PI};  // standing 6 m ahead of them
   for (int k = 0; k < 80; ++k) {
-    worst.step(k * 0.1, 0.1, robot);
-    polite.step(k * 0.1, 0.1, robot);
+    worst.step(k * 0.1, 0.1, robot, router());
+    polite.step(k * 0.1, 0.1, robot, router());
   }
   EXPECT_GT(worst.state(0).pose.x, 10.5);   // walked on through
   EXPECT_LT(polite.state(0).pose.x, 9.0);   // stopped short of the robot
   EXPECT_NEAR(polite.state(0).speed, 0.0, 1e-9);
+}
+
+// How far p is off the agent's path [m].
+double off_path(const AgentSet& set, std::size_t i, Point2 p) {
+  const std::vector<Point2>& path = set.path(i);
+  double best = 1e9;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) best = std::min(best, point_segment_distance(p, path[k], path[k + 1]));
+  return best;
+}
+
+TEST(Agents, AYieldingMinerStepsAsideAwayFromTheRobotAndBackOnceItHasPassed) {
+  AgentSpec a;
+  a.id = 1;
+  a.route = {{4, 11.5}, {14, 11.0}};  // the demo's lower roadway, eastwards
+  a.side = AgentSide::Centre;
+  a.behaviour = AgentBehaviour::Yielding;
+  AgentSet set({a}, router());
+  // The robot stands in the roadway ahead of them, a little to their left.
+  const Pose2 robot{10, 11.6, M_PI};
+  for (int k = 0; k < 80; ++k) set.step(k * 0.1, 0.1, robot, router());
+  const Pose2 waiting = set.state(0).pose;
+  EXPECT_NEAR(set.state(0).speed, 0.0, 1e-9);
+  EXPECT_GT(off_path(set, 0, {waiting.x, waiting.y}), 0.5);  // stepped aside
+  EXPECT_LT(waiting.y, 11.0);                                 // to their right, away from the robot
+  EXPECT_TRUE(router().fits(a, {waiting.x, waiting.y}));       // and still in the roadway
+  // The robot has gone by (it is behind them now): back onto the path, and on to its end.
+  const Pose2 passed{2, 11.5, M_PI};
+  for (int k = 80; k < 300; ++k) set.step(k * 0.1, 0.1, passed, router());
+  EXPECT_TRUE(set.state(0).finished);
+  EXPECT_LT(off_path(set, 0, {set.state(0).pose.x, set.state(0).pose.y}), 1e-6);
+  // A non-reactive miner never leaves the path.
+  a.behaviour = AgentBehaviour::NonReactive;
+  AgentSet worst({a}, router());
+  for (int k = 0; k < 80; ++k) {
+    worst.step(k * 0.1, 0.1, robot, router());
+    EXPECT_LT(off_path(worst, 0, {worst.state(0).pose.x, worst.state(0).pose.y}), 1e-6);
+  }
 }
 
 TEST(Agents, AYieldingVehicleKeepsItsHeadway) {
@@ -131,7 +168,7 @@ TEST(Agents, AYieldingVehicleKeepsItsHeadway) {
   v.route = {{30, 16.8}, {45, 19.0}};  // the demo's middle roadway, eastwards
   AgentSet set({v}, router());
   const Pose2 robot{42, 18.7, 0};
-  for (int k = 0; k < 200; ++k) set.step(k * 0.1, 0.1, robot);
+  for (int k = 0; k < 200; ++k) set.step(k * 0.1, 0.1, robot, router());
   const double gap = std::hypot(robot.x - set.state(0).pose.x, robot.y - set.state(0).pose.y) - 0.5 * v.length;
   EXPECT_GT(gap, 2.5);
   EXPECT_LT(set.state(0).speed, 0.1);
@@ -167,8 +204,8 @@ TEST(Agents, AreDeterministic) {
   AgentSet x({a}, router()), y({a}, router());
   for (int k = 0; k < 300; ++k) {
     const Pose2 robot{10 + 0.05 * k, 11.5, 0};
-    x.step(k * 0.1, 0.1, robot);
-    y.step(k * 0.1, 0.1, robot);
+    x.step(k * 0.1, 0.1, robot, router());
+    y.step(k * 0.1, 0.1, robot, router());
     ASSERT_EQ(x.state(0).pose.x, y.state(0).pose.x);
     ASSERT_EQ(x.state(0).pose.y, y.state(0).pose.y);
   }
