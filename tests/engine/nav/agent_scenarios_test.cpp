@@ -115,6 +115,38 @@ TEST(Agents, AMinerHeadOnAndAVehicleAtAJunctionOnTheDemoRoute) {
               r.metrics.collisions_at_fault, r.metrics.collisions_not_at_fault);
 }
 
+TEST(Agents, ARobotBesideAParkedYieldingVehicleTurnsAwaySlowlyAndArrives) {
+  // The Foxglove suite's demo run (tests/foxglove/data/agents.json): the robot comes to stand
+  // beside a vehicle parked at a junction until t = 70 s (then yielding, so it waits for the
+  // robot), and its new route starts behind it. The safety layer lets the turn on the spot
+  // creep round (slowed, not held back); treating that as held back left it standing for good.
+  Scenario s;
+  s.start = {4, 11.5, 0.0};
+  s.goal = {76, 31.5};
+  s.statics = {{1, false, {21.9, 14.4}, 0.25, {}}};
+  MovingObstacle heap;
+  heap.id = 2;
+  heap.start = {43.5, 33.4};
+  s.moving = {heap};
+  AgentSpec miner;
+  miner.id = 3;
+  miner.route = {{27.35, 28.05}, {54.55, 35.15}};
+  miner.speed = 0.8;
+  miner.behaviour = AgentBehaviour::Yielding;
+  miner.side = AgentSide::Left;
+  AgentSpec vehicle;
+  vehicle.id = 4;
+  vehicle.kind = AgentKind::Vehicle;
+  vehicle.route = {{27.35, 28.05}, {41.65, 34.15}};
+  vehicle.speed = 1.5;
+  vehicle.start_time = 70;
+  vehicle.behaviour = AgentBehaviour::Yielding;
+  s.agents = {miner, vehicle};
+  const RunResult r = run(map_named("demo"), s);
+  EXPECT_EQ(r.metrics.status, RunStatus::Reached) << to_string(r.metrics.status);
+  EXPECT_EQ(r.metrics.collisions_at_fault, 0);
+}
+
 TEST(Agents, AMinerWalkingIntoAStandingRobotIsNotItsFault) {
   // The robot's goal is where it stands (well, 0.35 m on): it barely moves; a non-reactive
   // miner walks through it.
