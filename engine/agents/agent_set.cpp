@@ -67,12 +67,14 @@ AgentSet::Walker AgentSet::make(const AgentSpec& spec, std::vector<Point2> path)
   w.state.radius = spec.kind == AgentKind::Miner ? spec.radius : 0.0;
   w.state.length = spec.kind == AgentKind::Vehicle ? spec.length : 0.0;
   w.state.width = spec.kind == AgentKind::Vehicle ? spec.width : 0.0;
-  place(w);
+  place(w, on_path(w, w.s));
   return w;
 }
 
-void AgentSet::place(Walker& w) {
-  w.state.pose = stepped(pose_at(w.path, w.arc, w.s, chord_half(w.spec)), w.aside);
+Pose2 AgentSet::on_path(const Walker& w, double s) { return pose_at(w.path, w.arc, s, chord_half(w.spec)); }
+
+void AgentSet::place(Walker& w, Pose2 on) {
+  w.state.pose = stepped(on, w.aside);
   w.state.finished = w.s >= w.arc.back() - 1e-9;
 }
 
@@ -135,7 +137,7 @@ void AgentSet::reroute(const AgentRouter& router, double now) {
   }
 }
 
-void AgentSet::step_aside(Walker& w, bool make_way, bool robot_near, double robot_left, double dt,
+void AgentSet::step_aside(Walker& w, Pose2 on, bool make_way, bool robot_near, double robot_left, double dt,
                           const AgentRouter& router) {
   if (make_way && w.aside_dir == 0.0) {
     // Away from the robot, or to their own side when it is straight ahead.
@@ -146,7 +148,7 @@ void AgentSet::step_aside(Walker& w, bool make_way, bool robot_near, double robo
   if (!make_way && robot_near) return;
   const double goal = make_way ? w.aside_dir * kAsideMax : 0.0;
   const double next = w.aside + std::clamp(goal - w.aside, -kAsideSpeed * dt, kAsideSpeed * dt);
-  const Pose2 there = stepped(pose_at(w.path, w.arc, w.s, chord_half(w.spec)), next);
+  const Pose2 there = stepped(on, next);
   if (router.fits(w.spec, {there.x, there.y})) {
     w.aside = next;
   } else if (make_way && w.aside == 0.0) {
@@ -184,10 +186,11 @@ void AgentSet::step(double t, double dt, Pose2 robot, const AgentRouter& router)
     const double down = (w.spec.kind == AgentKind::Miner ? kMinerAccel : kVehicleBrake) * dt;
     st.speed = std::clamp(target, st.speed - down, st.speed + up);
     w.s = std::min(w.arc.back(), w.s + st.speed * dt);
+    const Pose2 on = on_path(w, w.s);
     if (w.spec.behaviour == AgentBehaviour::Yielding && w.spec.kind == AgentKind::Miner) {
-      step_aside(w, make_way, robot_near, robot_left, dt, router);
+      step_aside(w, on, make_way, robot_near, robot_left, dt, router);
     }
-    place(w);
+    place(w, on);
   }
 }
 
@@ -197,7 +200,7 @@ AgentState AgentSet::carried_on(std::size_t i, double t, double ahead) const {
   const double speed = t < w.spec.start_time ? w.spec.speed : w.state.speed;
   const double s = std::min(w.arc.back(), w.s + speed * moving);
   AgentState out = w.state;
-  out.pose = stepped(pose_at(w.path, w.arc, s, chord_half(w.spec)), w.aside);
+  out.pose = stepped(on_path(w, s), w.aside);
   out.finished = s >= w.arc.back() - 1e-9;
   out.speed = out.finished ? 0.0 : speed;
   return out;

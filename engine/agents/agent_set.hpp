@@ -50,9 +50,11 @@ class AgentSet {
     AgentState state;
   };
   static Walker make(const AgentSpec& spec, std::vector<Point2> path);
-  static void place(Walker& w);  // the state's pose from s and aside
-  // A yielding miner making way for the robot steps aside; afterwards, back onto the path.
-  static void step_aside(Walker& w, bool make_way, bool robot_near, double robot_left, double dt,
+  static Pose2 on_path(const Walker& w, double s);  // the pose at s along its path
+  static void place(Walker& w, Pose2 on);           // the state's pose: `on` (at s), then aside
+  // A yielding miner making way for the robot steps aside from `on`, their pose on the path;
+  // afterwards, back onto it.
+  static void step_aside(Walker& w, Pose2 on, bool make_way, bool robot_near, double robot_left, double dt,
                          const AgentRouter& router);
   std::vector<Walker> agents_;
 };

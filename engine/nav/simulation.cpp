@@ -225,7 +225,8 @@ void Simulation::command(Frame& frame, Point2 sub_goal, bool blocked, const std:
     bool manoeuvre = recovery_.command(world_.checker(), rp, state_, route_.path(), recovery);
     if (manoeuvre) {
       safe = safety_.filter(state_, recovery.v, recovery.w, world_.checker(), predicted);
-      // Held back: less than a tenth of it passed (slowed, a turn still creeps round).
+      // Held back: less than a tenth of it passed (slowed, a turn still creeps round); a
+      // manoeuvre's own standing command, as it ends, is not.
       manoeuvre = std::abs(safe.v) > 0.1 * std::abs(recovery.v) || std::abs(safe.w) > 0.1 * std::abs(recovery.w) ||
                   at_rest(recovery.v, recovery.w);
       if (!manoeuvre) recovery_.stop();
