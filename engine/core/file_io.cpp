@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
-
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -42,20 +42,29 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes) {
   return bytes;
 }
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
+namespace {
+
+// Writes bytes to a temporary file beside path ("<path>.tmp-<writer tag>-<random>", which a
+// clean-up can tell from live work by its writer) and flushes it. Returns its name.
+std::string write_temporary(const std::string& path, const std::string& bytes) {
   std::random_device rd;
   const std::string tmp = path + ".tmp-" + writer_tag() + "-" + std::to_string(rd());
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (f == nullptr) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp + "'");
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
-                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) {
-      std::remove(tmp.c_str());
-      throw EngineError(ErrorCode::IoError, "cannot write '" + tmp + "'");
-    }
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp + "'");
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
+                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) {
+    std::remove(tmp.c_str());
+    throw EngineError(ErrorCode::IoError, "cannot write '" + tmp + "'");
   }
+  return tmp;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = write_temporary(path, bytes);
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
@@ -63,6 +72,18 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp + "' to '" + path + "': " +
                                               ec.message());
   }
+}
+
+bool create_file_exclusively(const std::string& path, const std::string& bytes) {
+  const std::string tmp = write_temporary(path, bytes);
+  // link(2) makes the name with its bytes in one step and fails when the name exists; an
+  // O_EXCL create and then a write would leave an empty file if the process died between.
+  const int linked = ::link(tmp.c_str(), path.c_str());
+  const int err = errno;
+  std::remove(tmp.c_str());
+  if (linked == 0) return true;
+  if (err == EEXIST) return false;
+  throw EngineError(ErrorCode::IoError, "cannot create '" + path + "': " + std::strerror(err));
 }
 
 namespace {

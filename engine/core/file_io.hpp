@@ -1,6 +1,6 @@
 #pragma once
-// Whole-file reads with a size cap, and atomic writes (temporary file + rename), so a crash
-// or a failed write never leaves a half-written file under the final name.
+// Whole-file reads with a size cap, and atomic writes (temporary file + rename or link), so a
+// crash or a failed write never leaves a half-written file under the final name.
 #include <cstdint>
 #include <string>
 
@@ -12,6 +12,11 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes);
 // Writes bytes to path + ".tmp-<writer tag>-<random>" in the same folder, flushes, then
 // renames over path. Throws EngineError(IoError) on failure and removes the temporary file.
 void write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Creates path holding bytes, whole, only if no file has that name: false when one has.
+// Whoever creates it first wins, across processes, and a crash never leaves it empty.
+// Throws EngineError(IoError) on any other failure.
+bool create_file_exclusively(const std::string& path, const std::string& bytes);
 
 // Who writes a temporary file, as part of its name: "<host>~<pid>". A clean-up in a folder
 // several processes share can then tell a dead writer's leftovers from a live one's work.

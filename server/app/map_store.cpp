@@ -1,11 +1,7 @@
 #include "server/app/map_store.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -275,18 +271,11 @@ void MapStore::reserve(const std::string& id) {
   // The claim other replicas see: whoever creates <id>.lock first writes the map.
   const fs::path claim = lock_path(id);
   for (int attempt = 0;; ++attempt) {
-    const int fd = ::open(claim.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      const std::string me = writer_tag();
-      const bool written = ::write(fd, me.data(), me.size()) == static_cast<ssize_t>(me.size());
-      ::close(fd);
-      if (!written) {
-        ::unlink(claim.c_str());
-        throw ApiError(500, "io_error", "cannot write " + claim.string());
-      }
-      break;
+    try {
+      if (create_file_exclusively(claim.string(), writer_tag())) break;
+    } catch (const EngineError& e) {
+      throw ApiError(500, "io_error", e.what());
     }
-    if (errno != EEXIST) throw ApiError(500, "io_error", "cannot create " + claim.string() + ": " + std::strerror(errno));
     // A claim whose writer died, or an old one, is a leftover: take it over once.
     if (attempt == 0 && is_leftover(claim, claim_holder(claim), kLeftoverAge)) {
       std::error_code ec;

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "engine/core/engine_error.hpp"
 #include "tests/support/scoped_dir.hpp"
@@ -54,6 +56,45 @@ TEST(FileIo, ALimitAndAMissingFileAreClearErrors) {
     ADD_FAILURE() << "read a missing file";
   } catch (const EngineError& e) {
     EXPECT_EQ(e.code(), ErrorCode::NotFound);
+  }
+}
+
+// Claims, as replicas make them: several writers race to create each name. Exactly one wins
+// each, and whoever loses reads the winner's whole bytes at once, never an empty file (what
+// an O_EXCL create and then a write shows between the two, and leaves behind on a crash).
+TEST(FileIo, ExactlyOneOfRacingCreatorsWinsAndTheFileIsNeverSeenEmpty) {
+  const test::ScopedDir dir("file_io_claims");
+  constexpr int kRounds = 2000, kWriters = 4;
+  std::vector<std::atomic<int>> winners(kRounds);
+  std::atomic<int> not_whole{0};
+  std::vector<std::thread> writers;
+  for (int w = 0; w < kWriters; ++w) {
+    writers.emplace_back([&, w] {
+      const std::string mine = "writer-" + std::to_string(w);
+      for (int r = 0; r < kRounds; ++r) {
+        const std::string path = dir.file("claim" + std::to_string(r) + ".lock");
+        if (create_file_exclusively(path, mine)) {
+          ++winners[r];
+        } else if (read_file(path, 64).rfind("writer-", 0) != 0) {
+          ++not_whole;
+        }
+      }
+    });
+  }
+  for (auto& t : writers) t.join();
+  for (int r = 0; r < kRounds; ++r) EXPECT_EQ(winners[r], 1) << "claim " << r;
+  EXPECT_EQ(not_whole, 0);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    ++files;
+  }
+  EXPECT_EQ(files, kRounds);
+  try {
+    create_file_exclusively(dir.file("no_such_dir/claim.lock"), "x");
+    ADD_FAILURE() << "created a file in a missing folder";
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::IoError);
   }
 }
 
