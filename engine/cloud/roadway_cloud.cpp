@@ -84,17 +84,6 @@ class ScanIndex {
   std::unordered_map<long, std::vector<std::size_t>> cells_;
 };
 
-bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int steps = static_cast<int>(len / (0.5 * g.resolution())) + 1;
-  for (int k = 1; k < steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
-    const Point2 q{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-    if (!g.is_free_at(q)) return false;
-  }
-  return true;
-}
-
 struct Clutter {
   bool box;           // vehicle, else an ore heap (a cone)
   Point2 centre;

@@ -28,6 +28,9 @@ struct Pose2 {
   double theta = 0.0;
 };
 
+// The distance [m] between two points.
+inline double distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
 // The distance [m] from p to the segment ab.
 inline double point_segment_distance(Point2 p, Point2 a, Point2 b) {
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;

@@ -10,6 +10,7 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/lazy_zero_array.hpp"
+#include "engine/grid/grid_directions.hpp"
 
 namespace drift {
 
@@ -53,9 +54,6 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
 }
 
 namespace {
-
-constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
 // A spread's budget per cell, kept between searches on this thread and invalidated by a new
 // generation instead of cleared: a search touches its corridor, not the whole map. Up to 6
@@ -110,7 +108,7 @@ CorridorSearch::Attachment CorridorSearch::attach(Cell c, double reach_m) const 
     const int d = depth[grid_.index(at)];
     if (d >= reach) continue;
     for (int k = 0; k < 8; ++k) {
-      const Cell n{at.x + kDx[k], at.y + kDy[k]};
+      const Cell n{at.x + kGridDx[k], at.y + kGridDy[k]};
       if (!grid_.is_free(n) || depth.count(grid_.index(n))) continue;
       depth[grid_.index(n)] = d + 1;
       todo.push_back(n);
@@ -234,7 +232,7 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
       if (b == 0) continue;
       const Cell c = grid_.cell_of_index(i);
       for (int d = 0; d < 8; ++d) {
-        const Cell n{c.x + kDx[d], c.y + kDy[d]};
+        const Cell n{c.x + kGridDx[d], c.y + kGridDy[d]};
         if (!grid_.is_free(n)) continue;
         const std::int64_t j = grid_.index(n);
         if (budgets.get(j) >= static_cast<int>(b - 1)) continue;

@@ -71,4 +71,8 @@ class OccupancyGrid {
   std::vector<CellState> cells_;
 };
 
+// True when nothing but free cells lies on the segment from a to b (sampled every half a
+// cell): a line of sight on the grid, for the robot seeing a mover or a scanner a wall.
+bool line_of_sight(const OccupancyGrid& grid, Point2 a, Point2 b);
+
 }  // namespace drift

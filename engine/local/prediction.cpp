@@ -39,17 +39,6 @@ std::vector<std::pair<Point2, double>> covering_discs(const Sighting& s, Pose2 a
   return out;
 }
 
-bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int steps = static_cast<int>(std::ceil(len / (0.5 * g.resolution())));
-  for (int k = 1; k < steps; ++k) {
-    const double u = static_cast<double>(k) / steps;
-    const Point2 q{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)};
-    if (!g.is_free_at(q)) return false;
-  }
-  return true;
-}
-
 void MoverTracker::observe(const Sighting& s) {
   std::vector<Sighting>& track = tracks_[s.id];
   track.push_back(s);

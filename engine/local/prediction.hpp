@@ -48,10 +48,6 @@ struct PredictionParams {
   void validate() const;       // throws EngineError(InvalidArgument)
 };
 
-// True when nothing but free cells lies on the segment from a to b (the robot's line of
-// sight on the grid).
-bool line_of_sight(const OccupancyGrid& grid, Point2 a, Point2 b);
-
 class MoverTracker {
  public:
   void observe(const Sighting& s);

@@ -15,7 +15,6 @@ namespace {
 
 constexpr double kGapCap = RunRecorder::kGapCap;
 
-double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 }  // namespace
 
@@ -168,7 +167,7 @@ Frame Simulation::step() {
 
   Frame frame;
   frame.step = step_;
-  if (dist(here, goal_) <= f.goal_tolerance) {
+  if (distance(here, goal_) <= f.goal_tolerance) {
     status_ = RunStatus::Reached;
     time_to_goal_ = t_;
     state_.v = state_.w = 0.0;

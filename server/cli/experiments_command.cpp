@@ -17,7 +17,7 @@ namespace drift::cli {
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kExperimentsUsage =
     "usage: drift experiments [--maps A,B,...] [--pairs N] [--scenarios N] [--seed S]\n"
     "                         [--threads N] [--out DIR] [--quiet]\n"
     "  maps: ROS .yaml, Moving AI .map, or a .pcd/.ply cloud to import\n"
@@ -67,10 +67,10 @@ class ProgressBar : public experiments::ProgressObserver {
 }  // namespace
 
 int run_experiments(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return run_command("experiments", kUsage, err, [&]() -> int {
+  return run_command("experiments", kExperimentsUsage, err, [&]() -> int {
     const CliArgs a(args, {"maps", "pairs", "scenarios", "seed", "threads", "out"}, {"help", "quiet"});
     if (a.has("help")) {
-      out << kUsage;
+      out << kExperimentsUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");

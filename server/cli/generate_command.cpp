@@ -20,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kUsage =
+constexpr const char* kGenerateUsage =
     "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
     "                      [--image pgm|png] [--mine-level]\n"
     "       drift generate --cloud OUT.pcd|OUT.ply [-o TRUTH.yaml] [--size WxH] [--seed N]\n"
@@ -37,11 +37,11 @@ constexpr const char* kUsage =
 }  // namespace
 
 int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return run_command("generate", kUsage, err, [&]() -> int {
+  return run_command("generate", kGenerateUsage, err, [&]() -> int {
     const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding", "grade", "levels"},
                     {"help", "no-clutter", "mine-level"});
     if (a.has("help")) {
-      out << kUsage;
+      out << kGenerateUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");

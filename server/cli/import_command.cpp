@@ -16,7 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kUsage =
+constexpr const char* kImportUsage =
     "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml [--resolution M] [--voxel M]\n"
     "                    [--up auto|x|y|z|-x|-y|-z] [--level N] [--max-slope DEG] [--max-step M]\n"
     "                    [--no-level] [--max-speck M2] [--max-passer M2] [--wall-band MIN,MAX]\n"
@@ -46,11 +46,11 @@ class StderrProgress : public ImportObserver {
 }  // namespace
 
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return run_command("import", kUsage, err, [&]() -> int {
+  return run_command("import", kImportUsage, err, [&]() -> int {
     const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "max-passer", "neighbours"},
                     {"keep-unknown", "help", "quiet", "no-level"});
     if (a.has("help")) {
-      out << kUsage;
+      out << kImportUsage;
       return 0;
     }
     if (a.positional().size() != 1) throw UsageError("give exactly one cloud file");

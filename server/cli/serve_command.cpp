@@ -12,7 +12,7 @@ namespace drift::cli {
 
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kServeUsage =
     "usage: drift serve [--host 127.0.0.1] [--port 8080] [--data-dir drift-data] [--maps-dir maps]\n"
     "                   [--web-dir web] [--threads N] [--workers N] [--max-jobs N] [--max-upload-mb N]\n"
     "                   [--token T] [--allow-origin URL,...] [--drain-seconds S] [--quiet]\n"
@@ -23,13 +23,13 @@ constexpr const char* kUsage =
 }  // namespace
 
 int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return run_command("serve", kUsage, err, [&]() -> int {
+  return run_command("serve", kServeUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"host", "port", "data-dir", "maps-dir", "web-dir", "threads", "workers", "max-jobs",
                      "max-upload-mb", "token", "allow-origin", "drain-seconds"},
                     {"help", "quiet"});
     if (a.has("help")) {
-      out << kUsage;
+      out << kServeUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");

@@ -23,7 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kUsage =
+constexpr const char* kSimulateUsage =
     "usage: drift simulate --map FILE --start X,Y[,THETA] --goal X,Y [--obstacles FILE.json]\n"
     "                      [--dwa classic|improved] [--predict on|off] [--frames OUT.jsonl] [--mcap OUT.mcap]\n"
     "                      [--candidates] [--max-time S] [--prediction sensing|oracle]\n"
@@ -33,12 +33,12 @@ constexpr std::uint64_t kMaxObstacleFileBytes = 4 * 1024 * 1024;
 }  // namespace
 
 int run_simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return run_command("simulate", kUsage, err, [&]() -> int {
+  return run_command("simulate", kSimulateUsage, err, [&]() -> int {
     const CliArgs a(args, {"map", "start", "goal", "obstacles", "dwa", "predict", "frames", "mcap", "max-time", "radius", "footprint",
                      "margin", "prediction"},
                     {"candidates", "help"});
     if (a.has("help")) {
-      out << kUsage;
+      out << kSimulateUsage;
       return 0;
     }
     if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional().front() + "'");

@@ -14,6 +14,8 @@
 namespace drift::test {
 
 using Headers = std::vector<std::pair<std::string, std::string>>;
+// The header of a binary body (an upload of a map image or a cloud).
+inline const Headers kBinary = {{"Content-Type", "application/octet-stream"}};
 
 struct HttpReply {
   int status = 0;

@@ -94,8 +94,6 @@ bool crossing(Point2 a, Point2 b, Point2 c, Point2 d, Point2* at) {
   return true;
 }
 
-double distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
-
 std::pair<std::vector<Expected>, std::vector<Expected>> expected_nodes(const RoadwayLayout& layout) {
   std::vector<Expected> ends, junctions;
   const auto& rs = layout.roadways;

@@ -9,7 +9,7 @@
 namespace drift {
 namespace {
 
-struct World {
+struct OpenWorld {
   OccupancyGrid grid{300, 100, 0.1};  // 30 m x 10 m, open
   DistanceField clearance{grid};
   FootprintChecker checker{grid, clearance, RobotParams{}.footprint};
@@ -37,7 +37,7 @@ std::vector<PredictedDisc> vehicle_discs(Point2 at, double vx) {
 }
 
 TEST(SafetyLayer, StopsACommandThatRunsIntoAPredictedMover) {
-  const World w;
+  const OpenWorld w;
   const RobotParams r;
   const SafetyLayer layer(r, {});
   const RobotState s{{5, 5, 0}, 1.0, 0.0};
@@ -57,7 +57,7 @@ TEST(SafetyLayer, StopsACommandThatRunsIntoAPredictedMover) {
 }
 
 TEST(SafetyLayer, NeverBlocksBackingAwayFromAVehicleClosingIn) {
-  const World w;
+  const OpenWorld w;
   const RobotParams r;
   const SafetyLayer layer(r, {});
   const RobotState stopped{{10, 5, 0}, 0.0, 0.0};
@@ -74,7 +74,7 @@ TEST(SafetyLayer, NeverBlocksBackingAwayFromAVehicleClosingIn) {
 }
 
 TEST(SafetyLayer, SlowsInTheSlowZoneAndApproachesPeopleSlowly) {
-  const World w;
+  const OpenWorld w;
   const RobotParams r;
   const SafetyLayer layer(r, {});
   const RobotState s{{5, 5, 0}, 1.0, 0.0};
@@ -94,7 +94,7 @@ TEST(SafetyLayer, SlowsInTheSlowZoneAndApproachesPeopleSlowly) {
 TEST(SafetyLayer, PassesOnlyWhatLeavesTheRobotStandingBeforeAContact) {
   // Passive safety: a command is passed on only if braking straight after it brings the
   // robot to rest stop_margin before any predicted contact.
-  const World w;
+  const OpenWorld w;
   const RobotParams r;
   const SafetyLayer layer(r, {});
   // A vehicle (three discs) closing in from behind at 2 m/s, 2.5 m behind the robot's back,
@@ -131,7 +131,7 @@ TEST(SafetyLayer, TheSpreadAllowsForAMoverLeavingItsTrack) {
   // A vehicle coming head-on at 2 m/s from 4 m ahead, predicted to pass 1.2 m beside the robot's lane: with
   // no spread the robot drives on; with the default spread (half its speed every second) the
   // vehicle might swing into the lane, and the robot stops for it.
-  const World w;
+  const OpenWorld w;
   const RobotParams r;
   const RobotState s{{5, 5, 0}, 1.0, 0.0};
   const std::vector<PredictedDisc> vehicle = vehicle_discs({5 + 0.5 + 4.0 + 2.0, 5 + 0.3 + 1.2 + 1.2}, -2.0);

@@ -20,14 +20,14 @@ const PlanningMap& map_named(const char* name) {
   return *m;
 }
 
-struct RunResult {
+struct AgentRun {
   std::vector<Frame> frames;
   RunMetrics metrics;
 };
 
-RunResult run(const PlanningMap& map, const Scenario& s, const SimulationParams& p = {}) {
+AgentRun run_agents(const PlanningMap& map, const Scenario& s, const SimulationParams& p = {}) {
   Simulation sim(map, s, p);
-  RunResult r;
+  AgentRun r;
   while (!sim.done()) r.frames.push_back(sim.step());
   r.metrics = sim.metrics();
   return r;
@@ -38,7 +38,7 @@ TEST(Agents, OnAFreeRoadwayTheRobotCruises) {
   Scenario s;
   s.start = {4.05, 12.55, 0.0};
   s.goal = {195.95, 82.05};
-  const RunResult r = run(map_named("mine_b"), s);
+  const AgentRun r = run_agents(map_named("mine_b"), s);
   ASSERT_EQ(r.metrics.status, RunStatus::Reached);
   const double end = r.metrics.time_to_goal_s;
   double sum = 0, sq = 0;
@@ -62,7 +62,7 @@ TEST(Agents, AMinerSteppingOutInFrontIsStoppedForWithoutContact) {
   s.start = {4, 11.5, 0.0};
   s.goal = {22, 11.0};
   // Where the robot's front is after 6 s of the free run (at full speed), and its lane there.
-  const RunResult free = run(map_named("demo"), s);
+  const AgentRun free = run_agents(map_named("demo"), s);
   const Frame& at = free.frames[60];
   const double ahead = at.pose.x + 0.5 + 1.5 + 0.35;
   AgentSpec miner;
@@ -73,7 +73,7 @@ TEST(Agents, AMinerSteppingOutInFrontIsStoppedForWithoutContact) {
   miner.route = {{ahead, at.pose.y + 1.2}, {ahead, at.pose.y - 1.2}};
   miner.start_time = at.t;
   s.agents = {miner};
-  const RunResult r = run(map_named("demo"), s);
+  const AgentRun r = run_agents(map_named("demo"), s);
   EXPECT_EQ(r.metrics.status, RunStatus::Reached) << to_string(r.metrics.status);
   EXPECT_EQ(r.metrics.collisions_at_fault + r.metrics.collisions_not_at_fault, 0);
   double slowest = 1.0;
@@ -97,7 +97,7 @@ TEST(Agents, AMinerHeadOnAndAVehicleAtAJunctionOnTheDemoRoute) {
   const double len = route_length(route);
   s.agents.push_back(miner_head_on(map, route, 0.5 * len, 1.2, 1));
   s.agents.push_back(vehicle_at_junction(map, route, widest_point(map, route, 0.3 * len, 0.8 * len), 0.85, 2));
-  const RunResult r = run(map, s);
+  const AgentRun r = run_agents(map, s);
   EXPECT_EQ(r.metrics.status, RunStatus::Reached) << to_string(r.metrics.status);
   EXPECT_EQ(r.metrics.collisions_at_fault, 0);
   // The agents kept to free cells and met the robot.
@@ -142,7 +142,7 @@ TEST(Agents, ARobotBesideAParkedYieldingVehicleTurnsAwaySlowlyAndArrives) {
   vehicle.start_time = 70;
   vehicle.behaviour = AgentBehaviour::Yielding;
   s.agents = {miner, vehicle};
-  const RunResult r = run(map_named("demo"), s);
+  const AgentRun r = run_agents(map_named("demo"), s);
   EXPECT_EQ(r.metrics.status, RunStatus::Reached) << to_string(r.metrics.status);
   EXPECT_EQ(r.metrics.collisions_at_fault, 0);
 }
@@ -167,7 +167,7 @@ TEST(Agents, AMinerWalkingIntoAStandingRobotIsNotItsFault) {
   p.robot.v_max = 0.01;
   p.robot.v_min = -0.01;
   p.robot.w_max = 0.01;
-  const RunResult r = run(map_named("demo"), s, p);
+  const AgentRun r = run_agents(map_named("demo"), s, p);
   EXPECT_GE(r.metrics.collisions_not_at_fault, 1);
   EXPECT_EQ(r.metrics.collisions_at_fault, 0);
   ASSERT_FALSE(r.metrics.contacts.empty());

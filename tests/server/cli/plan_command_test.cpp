@@ -6,12 +6,13 @@
 #include "engine/nav/route_planner.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "server/cli/commands.hpp"
+#include "tests/support/bundled_files.hpp"
 
 namespace drift::cli {
 namespace {
 
 using nlohmann::json;
-const std::string kDemo = std::string(DRIFT_MAPS_DIR) + "/demo.yaml";
+using test::kDemoYaml;
 const std::string kMovingAi = std::string(DRIFT_SHARED_DATA_DIR) + "/movingai/";
 
 struct PlanRun {
@@ -26,7 +27,7 @@ PlanRun plan(const std::vector<std::string>& args) {
 }
 
 TEST(PlanCommand, PlansOnTheDemoMapInMetres) {
-  const PlanRun r = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5"});
+  const PlanRun r = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j.at("status"), "found");
@@ -37,7 +38,7 @@ TEST(PlanCommand, PlansOnTheDemoMapInMetres) {
   EXPECT_EQ(j.at("options").at("width_term"), "g");
 
   // The same plan through the engine directly gives the same path.
-  const PlanningMap map(read_ros_map(kDemo), {});
+  const PlanningMap map(read_ros_map(kDemoYaml), {});
   RoutePlanner planner(map);
   const Route route = planner.plan(Point2{4, 11.5}, Point2{76, 31.5}, improved_search_params());
   ASSERT_EQ(route.path_m.size(), j.at("path").size());
@@ -48,7 +49,7 @@ TEST(PlanCommand, PlansOnTheDemoMapInMetres) {
 }
 
 TEST(PlanCommand, SmoothsByDefaultAndReportsIt) {
-  const PlanRun r = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5"});
+  const PlanRun r = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_TRUE(j.contains("smoothed_path"));
@@ -62,14 +63,14 @@ TEST(PlanCommand, SmoothsByDefaultAndReportsIt) {
 }
 
 TEST(PlanCommand, SmoothOffAndManual) {
-  const PlanRun off = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "off"});
+  const PlanRun off = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "off"});
   ASSERT_EQ(off.code, 0) << off.err;
   EXPECT_FALSE(json::parse(off.out).contains("smoothed_path"));
-  const PlanRun manual = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "k=5,s=0.5"});
+  const PlanRun manual = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", "k=5,s=0.5"});
   ASSERT_EQ(manual.code, 0) << manual.err;
   EXPECT_EQ(json::parse(manual.out).at("smoothing").at("degree"), 5);
   for (const char* bad : {"k=7", "s=-1", "k=3,t=2", "k=", "fancy", "k=3.5"}) {
-    const PlanRun b = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", bad});
+    const PlanRun b = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--smooth", bad});
     EXPECT_NE(b.code, 0) << bad;
     EXPECT_FALSE(b.err.empty()) << bad;
   }
@@ -87,26 +88,26 @@ TEST(PlanCommand, CellCoordinatesAndClassicOptions) {
 }
 
 TEST(PlanCommand, TheFootprintIsSpelledOnTheCommandLineAndNamedInTheOutput) {
-  const PlanRun rect = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "rect:1.0x0.6"});
+  const PlanRun rect = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "rect:1.0x0.6"});
   ASSERT_EQ(rect.code, 0) << rect.err;
   EXPECT_EQ(json::parse(rect.out).at("footprint"),
             json({{"type", "rectangle"}, {"length", 1.0}, {"width", 0.6}, {"offset", 0.0}}));
-  const PlanRun disc = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "circle:0.6"});
+  const PlanRun disc = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "circle:0.6"});
   ASSERT_EQ(disc.code, 0) << disc.err;
   EXPECT_EQ(json::parse(disc.out).at("footprint").at("type"), "circle");
-  const PlanRun poly = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--footprint",
+  const PlanRun poly = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--footprint",
                              "poly:0.6,0;0.3,0.35;-0.5,0.35;-0.5,-0.35;0.3,-0.35"});
   ASSERT_EQ(poly.code, 0) << poly.err;
   EXPECT_EQ(json::parse(poly.out).at("footprint").at("points").size(), 5u);
   // A start with a heading says what it must do first: here it faces away from the route.
-  const PlanRun back = plan({"--map", kDemo, "--start", "4,11.5,3.14159", "--goal", "76,31.5"});
+  const PlanRun back = plan({"--map", kDemoYaml, "--start", "4,11.5,3.14159", "--goal", "76,31.5"});
   ASSERT_EQ(back.code, 0) << back.err;
   EXPECT_EQ(json::parse(back.out).at("start_manoeuvre").at("kind"), "turn_on_spot");
 }
 
 TEST(PlanCommand, BadFootprintsNameTheProblem) {
   auto error = [](const std::string& spelling) {
-    const PlanRun r = plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", spelling});
+    const PlanRun r = plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", spelling});
     return std::make_pair(r.code, r.err);
   };
   EXPECT_EQ(error("rect:1.0").first, 2);
@@ -124,7 +125,7 @@ TEST(PlanCommand, BadFootprintsNameTheProblem) {
   EXPECT_NE(err.find("self-intersecting"), std::string::npos) << err;
   std::tie(code, err) = error("poly:-1,0;0,0;1,0");
   EXPECT_NE(err.find("zero area"), std::string::npos) << err;
-  EXPECT_EQ(plan({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "circle:0.5", "--radius", "0.5"})
+  EXPECT_EQ(plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--footprint", "circle:0.5", "--radius", "0.5"})
                 .code,
             2);
 }
@@ -156,36 +157,36 @@ TEST(PlanCommand, HierarchicalSearchNamesItsRoadways) {
 }
 
 TEST(PlanCommand, StartInAWallIsAStatusNotACrash) {
-  const PlanRun r = plan({"--map", kDemo, "--start", "1,1", "--goal", "76,31.5"});
+  const PlanRun r = plan({"--map", kDemoYaml, "--start", "1,1", "--goal", "76,31.5"});
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(json::parse(r.out).at("status"), "start_blocked");
 }
 
 TEST(PlanCommand, StartOutsideTheMap) {
-  const PlanRun r = plan({"--map", kDemo, "--start", "-5,1", "--goal", "76,31.5"});
+  const PlanRun r = plan({"--map", kDemoYaml, "--start", "-5,1", "--goal", "76,31.5"});
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(json::parse(r.out).at("status"), "start_outside_map");
 }
 
 TEST(PlanCommand, BadInputGivesAClearError) {
-  EXPECT_EQ(plan({"--map", kDemo, "--start", "5,17"}).code, 2);
-  EXPECT_NE(plan({"--map", kDemo, "--start", "5,17"}).err.find("--goal"), std::string::npos);
-  const PlanRun h = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--heuristic", "astar"});
+  EXPECT_EQ(plan({"--map", kDemoYaml, "--start", "5,17"}).code, 2);
+  EXPECT_NE(plan({"--map", kDemoYaml, "--start", "5,17"}).err.find("--goal"), std::string::npos);
+  const PlanRun h = plan({"--map", kDemoYaml, "--start", "5,17", "--goal", "7,7", "--heuristic", "astar"});
   EXPECT_EQ(h.code, 2);
   EXPECT_NE(h.err.find("--heuristic"), std::string::npos);
-  const PlanRun l = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--lambda", "-1"});
+  const PlanRun l = plan({"--map", kDemoYaml, "--start", "5,17", "--goal", "7,7", "--lambda", "-1"});
   EXPECT_EQ(l.code, 1);
   EXPECT_NE(l.err.find("lambda"), std::string::npos);
   const PlanRun missing = plan({"--map", "/nonexistent/x.yaml", "--start", "5,17", "--goal", "7,7"});
   EXPECT_EQ(missing.code, 1);
   EXPECT_EQ(json::parse(missing.err).at("error").at("code"), "not_found");
-  const PlanRun ext = plan({"--map", kDemo + ".txt", "--start", "5,17", "--goal", "7,7"});
+  const PlanRun ext = plan({"--map", kDemoYaml + ".txt", "--start", "5,17", "--goal", "7,7"});
   EXPECT_EQ(ext.code, 1);
   EXPECT_NE(ext.err.find(".yaml"), std::string::npos);
-  const PlanRun big = plan({"--map", kDemo, "--start", "5,17", "--goal", "7,7", "--max-cells", "1000"});
+  const PlanRun big = plan({"--map", kDemoYaml, "--start", "5,17", "--goal", "7,7", "--max-cells", "1000"});
   EXPECT_EQ(big.code, 1);
   EXPECT_EQ(json::parse(big.err).at("error").at("code"), "too_large");
-  const PlanRun nan = plan({"--map", kDemo, "--start", "nan,17", "--goal", "7,7"});
+  const PlanRun nan = plan({"--map", kDemoYaml, "--start", "nan,17", "--goal", "7,7"});
   EXPECT_EQ(nan.code, 2);
 }
 

@@ -8,13 +8,14 @@
 
 #include "server/cli/commands.hpp"
 #include "tests/support/scoped_dir.hpp"
+#include "tests/support/bundled_files.hpp"
 
 namespace drift::cli {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-const std::string kDemo = std::string(DRIFT_MAPS_DIR) + "/demo.yaml";
+using test::kDemoYaml;
 
 struct SimRun {
   int code;
@@ -34,7 +35,7 @@ class SimulateCommand : public ::testing::Test {
 };
 
 TEST_F(SimulateCommand, ReachesTheGoalAndWritesEveryFrame) {
-  const SimRun r = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--frames", file("f.jsonl")});
+  const SimRun r = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--frames", file("f.jsonl")});
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(r.out);
   EXPECT_EQ(m.at("status"), "reached");
@@ -56,7 +57,7 @@ TEST_F(SimulateCommand, ReachesTheGoalAndWritesEveryFrame) {
 TEST_F(SimulateCommand, ObstaclesFromAFileAndTheClassicController) {
   std::ofstream(file("obs.json")) << R"({"moving": [{"position": [30, 14], "radius": 0.35, "velocity": [-0.5, 0]}],
                                          "static": [{"circle": [50, 16], "radius": 0.5}]})";
-  const SimRun r = simulate({"--map", kDemo, "--start", "4,11.5,0", "--goal", "76,31.5", "--obstacles", file("obs.json"),
+  const SimRun r = simulate({"--map", kDemoYaml, "--start", "4,11.5,0", "--goal", "76,31.5", "--obstacles", file("obs.json"),
                              "--dwa", "classic"});
   ASSERT_NE(r.code, 1) << r.err;
   const json m = json::parse(r.out);
@@ -65,33 +66,33 @@ TEST_F(SimulateCommand, ObstaclesFromAFileAndTheClassicController) {
 }
 
 TEST_F(SimulateCommand, BadInputGivesClearErrors) {
-  EXPECT_EQ(simulate({"--map", kDemo, "--start", "1,1", "--goal", "76,31.5"}).code, 1);  // in a wall
-  EXPECT_NE(simulate({"--map", kDemo, "--start", "1,1", "--goal", "76,31.5"}).err.find("footprint does not fit"),
+  EXPECT_EQ(simulate({"--map", kDemoYaml, "--start", "1,1", "--goal", "76,31.5"}).code, 1);  // in a wall
+  EXPECT_NE(simulate({"--map", kDemoYaml, "--start", "1,1", "--goal", "76,31.5"}).err.find("footprint does not fit"),
             std::string::npos);
-  EXPECT_EQ(simulate({"--map", kDemo, "--start", "4,11.5,x", "--goal", "76,31.5"}).code, 2);
-  EXPECT_EQ(simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--dwa", "fancy"}).code, 2);
+  EXPECT_EQ(simulate({"--map", kDemoYaml, "--start", "4,11.5,x", "--goal", "76,31.5"}).code, 2);
+  EXPECT_EQ(simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--dwa", "fancy"}).code, 2);
   std::ofstream(file("bad.json")) << R"({"moving": [{"position": [30, "x"]}]})";
-  const SimRun bad = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("bad.json")});
+  const SimRun bad = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("bad.json")});
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("obstacles.moving[0].position"), std::string::npos) << bad.err;
   std::ofstream(file("extra.json")) << R"({"static": [{"circle": [30, 14], "radius": 1, "colour": "red"}]})";
-  const SimRun extra = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("extra.json")});
+  const SimRun extra = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("extra.json")});
   EXPECT_EQ(extra.code, 1);
   EXPECT_NE(extra.err.find("unknown field"), std::string::npos) << extra.err;
   std::ofstream(file("nan.json")) << R"({"static": [{"circle": [30, 14], "radius": -1}]})";
-  EXPECT_EQ(simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("nan.json")}).code, 1);
+  EXPECT_EQ(simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("nan.json")}).code, 1);
   std::ofstream(file("broken.json")) << R"({"static": [)";
-  const SimRun broken = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("broken.json")});
+  const SimRun broken = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--obstacles", file("broken.json")});
   EXPECT_EQ(broken.code, 1);
   EXPECT_NE(broken.err.find("not valid JSON"), std::string::npos);
-  EXPECT_EQ(simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--radius", "-1"}).code, 1);
-  const SimRun margin = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "76,31.5", "--margin", "-0.1"});
+  EXPECT_EQ(simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--radius", "-1"}).code, 1);
+  const SimRun margin = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--margin", "-0.1"});
   EXPECT_EQ(margin.code, 1);
   EXPECT_NE(margin.err.find("margin must be"), std::string::npos) << margin.err;
 }
 
 TEST_F(SimulateCommand, NamesTheFootprintItDrove) {
-  const SimRun r = simulate({"--map", kDemo, "--start", "4,11.5", "--goal", "20,11", "--footprint", "rect:0.8x0.5"});
+  const SimRun r = simulate({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "20,11", "--footprint", "rect:0.8x0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out).at("footprint").at("length"), 0.8);
 }

@@ -298,7 +298,7 @@ int expect_targets_rejected(std::uint16_t port) {
   for (const TargetCase& c : cases) {
     HttpReply r;
     try {
-      r = http_request(port, c.method, c.target, c.body, {{"Content-Type", "application/octet-stream"}});
+      r = http_request(port, c.method, c.target, c.body, kBinary);
     } catch (const std::exception& e) {
       if (c.body.size() <= (1u << 20)) ADD_FAILURE() << c.method << " " << c.target.substr(0, 80) << ": no answer (" << e.what() << ")";
       continue;  // an oversize body: see expect_rejected

@@ -238,7 +238,7 @@ TEST(RestApi, NoPathIs422) {
     for (int x = 0; x < 40; ++x) pgm.push_back(static_cast<char>(x == 20 || x == 0 || y == 0 || x == 39 || y == 19 ? 0 : 254));
   }
   const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=two_rooms&format=pgm&resolution=0.5", pgm,
-                                    {{"Content-Type", "application/octet-stream"}});
+                                    kBinary);
   ASSERT_EQ(up.status, 201) << up.body;
   const HttpReply r = http_post_json(s.port(), "/api/v1/plan", {{"map", "two_rooms"}, {"start", {4, 5}}, {"goal", {16, 5}}});
   EXPECT_EQ(r.status, 422) << r.body;

@@ -15,6 +15,7 @@
 
 #include "engine/core/file_io.hpp"
 #include "tests/server/http/test_server.hpp"
+#include "tests/support/bundled_files.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -23,9 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-const Headers kBinary = {{"Content-Type", "application/octet-stream"}};
 
-std::string demo_png() { return read_file(std::string(DRIFT_MAPS_DIR) + "/demo.png", 1 << 24); }
 
 HttpReply upload(std::uint16_t port, const std::string& name) {
   return http_request(port, "POST", "/api/v1/maps?name=" + name + "&format=png&resolution=0.1", demo_png(), kBinary);

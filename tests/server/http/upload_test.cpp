@@ -15,6 +15,7 @@
 
 #include "engine/core/file_io.hpp"
 #include "tests/server/http/test_server.hpp"
+#include "tests/support/bundled_files.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -24,10 +25,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-const Headers kBinary = {{"Content-Type", "application/octet-stream"}};
-
-std::string demo_png() { return read_file(std::string(DRIFT_MAPS_DIR) + "/demo.png", 1 << 24); }
-std::string demo_cloud() { return read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26); }
+std::string demo_cloud() { return read_file(bundled_map_file("demo_cloud.pcd"), 1 << 26); }
 
 json wait_for_job(std::uint16_t port, const std::string& id, std::vector<double>* progress = nullptr) {
   for (int i = 0; i < 1200; ++i) {
