@@ -19,7 +19,7 @@ option(DRIFT_FUZZ "Add the libFuzzer targets (needs clang; implies DRIFT_SANITIZ
 option(DRIFT_TSAN "Build with ThreadSanitizer (scripts/build.sh tsan)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)  # a launcher given is kept (timing a build)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 

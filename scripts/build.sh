@@ -7,18 +7,23 @@ cd "$(dirname "$0")/.."
 flavour=${1:-release}
 shift || true
 jobs=${DRIFT_JOBS:-2}
+# Unity batches (CMake's, 8 sources to a batch): the heavy headers (Beast, nlohmann, Eigen,
+# OpenCV, GoogleTest) are parsed once a batch instead of once a file, which halves a cold
+# build on 2 cores (README, the test command). DRIFT_UNITY=OFF compiles file by file, for
+# quicker rebuilds of one file while working on it.
+unity=-DCMAKE_UNITY_BUILD=${DRIFT_UNITY:-ON}
 case "$flavour" in
-  release) cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null ;;
+  release) cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release "$unity" >/dev/null ;;
   # The sanitizer build (ASan + UBSan, clang) serves the test suites and the libFuzzer
   # targets alike; it needs no benchmarks. -O1 with line tables only (what ASan's reports
   # need): most of its compile time is the optimiser on instrumented code, and its tests run
   # as fast as at -O2 -g (README, the test command).
   asan) CC=clang CXX=clang++ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
           -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DDRIFT_SANITIZE=ON \
-          -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
+          -DDRIFT_FUZZ=ON -DDRIFT_BUILD_BENCH=OFF "$unity" >/dev/null ;;
   # ThreadSanitizer, for the engine and server suites: not part of the test command (run it
   # with: scripts/build.sh tsan drift_engine_tests drift_server_tests && ctest --test-dir build/tsan -j2 -L 'engine|server').
-  tsan) cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_TSAN=ON -DDRIFT_BUILD_BENCH=OFF >/dev/null ;;
+  tsan) cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFT_TSAN=ON -DDRIFT_BUILD_BENCH=OFF "$unity" >/dev/null ;;
   *) echo "usage: scripts/build.sh [release|asan|tsan] [targets...]" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then
