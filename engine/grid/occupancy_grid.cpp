@@ -67,8 +67,7 @@ std::int64_t OccupancyGrid::count(CellState s) const {
 }
 
 bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const int steps = static_cast<int>(std::ceil(len / (0.5 * g.resolution())));
+  const int steps = static_cast<int>(std::ceil(distance(a, b) / (0.5 * g.resolution())));
   for (int k = 1; k < steps; ++k) {
     const double u = static_cast<double>(k) / steps;
     const Point2 q{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y)};

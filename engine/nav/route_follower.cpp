@@ -9,7 +9,6 @@ namespace {
 
 constexpr std::size_t kProgressWindow = 80;  // route points searched ahead for the robot's projection
 
-
 }  // namespace
 
 void RouteFollower::set(std::vector<Point2> path) {

@@ -15,7 +15,6 @@ namespace {
 
 constexpr double kGapCap = RunRecorder::kGapCap;
 
-
 }  // namespace
 
 const char* to_string(RunStatus s) {

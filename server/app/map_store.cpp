@@ -1,6 +1,5 @@
 #include "server/app/map_store.hpp"
 
-
 #include <chrono>
 #include <ctime>
 #include <iostream>

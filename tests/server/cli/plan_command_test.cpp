@@ -141,7 +141,7 @@ TEST(PlanCommand, ScenarioFileMatchesThePublishedLengths) {
 
 TEST(PlanCommand, HierarchicalSearchNamesItsRoadways) {
   std::ostringstream out, err;
-  ASSERT_EQ(run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml", "--start", "4.05,12.55", "--goal", "195.95,82.05",
+  ASSERT_EQ(run_plan({"--map", test::bundled_map_file("mine_b.yaml"), "--start", "4.05,12.55", "--goal", "195.95,82.05",
                       "--search", "hierarchical", "--smooth", "off"},
                      out, err),
             0)
@@ -150,7 +150,7 @@ TEST(PlanCommand, HierarchicalSearchNamesItsRoadways) {
   EXPECT_EQ(j["search_mode"], "hierarchical");
   EXPECT_GT(j["roadways"].size(), 3u);
   std::ostringstream out2, err2;
-  EXPECT_EQ(run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5", "--search", "up"},
+  EXPECT_EQ(run_plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5", "--search", "up"},
                      out2, err2),
             2);
   EXPECT_NE(err2.str().find("--search must be"), std::string::npos);

@@ -14,6 +14,7 @@
 #include "server/cli/commands.hpp"
 #include "server/http/rest_api.hpp"
 #include "tests/server/http/test_server.hpp"
+#include "tests/support/bundled_files.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -153,7 +154,7 @@ TEST(RestApi, PlanMatchesTheCli) {
   const HttpReply r = http_post_json(s.port(), "/api/v1/plan", kDemoPlan);
   ASSERT_EQ(r.status, 200) << r.body;
   std::ostringstream out, err;
-  ASSERT_EQ(cli::run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5"},
+  ASSERT_EQ(cli::run_plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5"},
                           out, err),
             0);
   const json cli = json::parse(out.str());
@@ -168,7 +169,7 @@ TEST(RestApi, PlanMatchesTheCli) {
   json classic = kDemoPlan;
   classic["options"] = {{"heuristic", "octile"}, {"width_term", "off"}, {"corner_rule", false}, {"smoothing", "off"}};
   std::ostringstream out2, err2;
-  ASSERT_EQ(cli::run_plan({"--map", std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "--start", "4,11.5", "--goal", "76,31.5",
+  ASSERT_EQ(cli::run_plan({"--map", kDemoYaml, "--start", "4,11.5", "--goal", "76,31.5",
                            "--heuristic", "octile", "--width-term", "off", "--corner-rule", "off", "--smooth", "off"},
                           out2, err2),
             0);

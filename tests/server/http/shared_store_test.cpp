@@ -130,7 +130,7 @@ TEST(SharedStore, AnImportStartedOnOneServerIsFollowedOnAnother) {
   const ScopedDir data_dir("shared_jobs");
   const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
-  const std::string cloud = read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26);
+  const std::string cloud = demo_cloud();
   const HttpReply up = http_request(a.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", cloud, kBinary);
   ASSERT_EQ(up.status, 202) << up.body;
   const std::string id = up.json()["job"]["id"];
@@ -155,7 +155,7 @@ TEST(SharedStore, AnImportIsCancelledThroughAnotherServer) {
   const ScopedDir data_dir("shared_cancel");
   const fs::path& data = data_dir.path();
   TestServer a({}, data), b({}, data);
-  const std::string cloud = read_file(std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", 1 << 26);
+  const std::string cloud = demo_cloud();
   const HttpReply up = http_request(a.port(), "POST", "/api/v1/maps?name=unwanted&format=pcd", cloud, kBinary);
   ASSERT_EQ(up.status, 202) << up.body;
   const std::string id = up.json()["job"]["id"];

@@ -25,8 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-std::string demo_cloud() { return read_file(bundled_map_file("demo_cloud.pcd"), 1 << 26); }
-
 json wait_for_job(std::uint16_t port, const std::string& id, std::vector<double>* progress = nullptr) {
   for (int i = 0; i < 1200; ++i) {
     const json j = http_get(port, "/api/v1/jobs/" + id).json();
@@ -270,7 +268,7 @@ TEST(CrashSafety, KilledDuringAnUploadAndAnImportLeavesEveryEarlierMapAndNoParti
 TEST(CrashSafety, KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent) {
   const ScopedDir data_dir("crash_write");
   const fs::path& data = data_dir.path();
-  const std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 26);
+  const std::string png = read_file(bundled_map_file("mine_b.png"), 1 << 26);
   {
     ServerProcess p(data);
     ASSERT_EQ(http_request(p.port(), "POST", "/api/v1/maps?name=earlier&format=png&resolution=0.1", demo_png(), kBinary).status, 201);
