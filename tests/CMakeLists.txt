@@ -12,6 +12,17 @@ target_compile_definitions(drift_test_support PUBLIC
   # Outside ground truth lives beside the repository (../shared/data).
   DRIFT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
+# One ctest test per GoogleTest suite (tests/suite_tests.cmake), discovered after linking.
+function(drift_suite_tests target label timeout)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${target}_suites.cmake)
+  add_custom_command(TARGET ${target} POST_BUILD BYPRODUCTS ${out}
+    COMMAND ${CMAKE_COMMAND} -D EXE=$<TARGET_FILE:${target}> -D OUT=${out} -D LABELS=${label}
+            -D TIMEOUT=${timeout} -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/suite_tests.cmake
+    VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${out})
+endfunction()
+
 add_executable(drift_engine_tests
   engine/core/convex_polygon_test.cpp
   engine/core/file_io_test.cpp
@@ -57,8 +68,7 @@ target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest
 # OpenCV's thinning is the peer the skeleton is held to.
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
-include(GoogleTest)
-gtest_discover_tests(drift_engine_tests PROPERTIES LABELS engine DISCOVERY_TIMEOUT 60)
+drift_suite_tests(drift_engine_tests engine 600)
 
 # `drift experiments` checked against direct engine calls (release build only: the
 # sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
@@ -68,7 +78,7 @@ if(NOT DRIFT_SANITIZE)
   # One process for the suite: its fixture runs the experiments once (30 s) for every test,
   # where a process per test would run them nine times.
   add_test(NAME ExperimentsTest COMMAND drift_experiments_tests)
-  set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300 COST 30)  # started first: see slowest_first.cmake
+  set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300 COST 13)  # started first: see slowest_first.cmake
 endif()
 
 # The one loopback HTTP and WebSocket client: the server tests' and bench/'s load and soak clients'.
@@ -100,7 +110,7 @@ target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FIL
 target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main opencv_imgcodecs)
 # OpenCV's PNG decoder reads the served tiles.
 target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-gtest_discover_tests(drift_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+drift_suite_tests(drift_server_tests server 600)
 
 if(DRIFT_TSAN)
   target_link_libraries(drift_engine_tests PRIVATE drift_tsan_defaults)
