@@ -15,13 +15,11 @@ scripts/build.sh release
 stage "release tests"
 ctest --test-dir build/release --output-on-failure -j 2
 
-stage "browser tests (playwright-core, headless chromium)"
+# The node tests mostly wait (on a paced simulation, a page's frames, nginx), so four of their
+# five files run at once (the page, the 2 km level, Foxglove live and MCAP, nginx replicas).
+stage "node tests: the page in headless chromium (playwright-core), the Foxglove client and MCAP reader, replicas behind nginx"
 npm ci --no-audit --no-fund
-npm run -s test:web
-stage "Foxglove and MCAP tests (@foxglove/ws-protocol's client, @mcap/core's reader)"
-npm run -s test:foxglove
-stage "replicas behind nginx (docs/deploy.md's configuration, 3 servers on one data dir)"
-npm run -s test:deploy
+npm run -s test:node
 
 stage "soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
