@@ -24,6 +24,13 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)  # a launcher given is ke
 endif()
 
 add_compile_options(-Wall -Wextra)
+# LLVM's linker, where there is one: it links the sanitizer executables in a quarter of the
+# time GNU ld takes (README, the test command), and most of a warm rebuild is linking.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld DRIFT_HAVE_LLD)
+if(DRIFT_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
 if(DRIFT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "DRIFT_FUZZ needs clang (CXX=clang++)")

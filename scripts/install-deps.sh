@@ -7,6 +7,7 @@ packages=(
   libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the sanitizer build and libFuzzer
+  lld  # links in a quarter of GNU ld's time
   chromium  # the browser tests drive it headless (playwright-core)
   nginx     # the replicas test puts it in front of three servers
 )

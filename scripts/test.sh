@@ -13,7 +13,10 @@ export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 stage "release build"
 scripts/build.sh release
 stage "release tests"
-ctest --test-dir build/release --output-on-failure -j 2
+# Three at a time on two cores: the server suites wait on sockets and child processes, and a
+# third test fills that time (122 s against 142 s at -j 2). The sanitizer suites keep the
+# cores busy at -j 2 already.
+ctest --test-dir build/release --output-on-failure -j 3
 
 # The node tests mostly wait (on a paced simulation, a page's frames, nginx), so four of their
 # five files run at once (the page, the 2 km level, Foxglove live and MCAP, nginx replicas).
