@@ -1,5 +1,6 @@
 #include "engine/global/planning_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
@@ -29,14 +30,81 @@ PlanningMap::PlanningMap(OccupancyGrid grid, const PlanningMapParams& params)
       headings_(heading_masks(grid_, clearance_, params_.footprint, params_.margin)),
       traversable_(grid_),
       checker_(grid_, clearance_, params_.footprint) {
-  for (int y = 0; y < grid_.height(); ++y) {
-    for (int x = 0; x < grid_.width(); ++x) {
+  update_traversable({0, 0}, {grid_.width() - 1, grid_.height() - 1});
+  penalty_ = width_penalty(width_, params_.penalty);
+  add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
+}
+
+PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
+    : grid_(std::move(grid)),
+      params_(base.params_),
+      clearance_(base.clearance_),
+      width_(base.width_),
+      headings_(base.headings_),
+      traversable_(base.traversable_),
+      penalty_(base.penalty_),
+      checker_(grid_, clearance_, params_.footprint) {
+  const OccupancyGrid& was = base.grid_;
+  bool only_blocked = grid_.width() == was.width() && grid_.height() == was.height() &&
+                      grid_.resolution() == was.resolution() && grid_.origin().x == was.origin().x &&
+                      grid_.origin().y == was.origin().y;
+  std::vector<Cell> blocked;
+  for (std::int64_t k = 0; only_blocked && k < grid_.cell_count(); ++k) {
+    const CellState now = grid_.cells()[k], before = was.cells()[k];
+    if (now == before) continue;
+    only_blocked = before == CellState::Free;
+    blocked.push_back(grid_.cell_of_index(k));
+  }
+  if (!only_blocked) {
+    clearance_ = DistanceField(grid_);
+    width_ = RoadwayWidth(grid_);
+    headings_ = heading_masks(grid_, clearance_, params_.footprint, params_.margin);
+    traversable_ = grid_;
+    update_traversable({0, 0}, {grid_.width() - 1, grid_.height() - 1});
+    penalty_ = width_penalty(width_, params_.penalty);
+    add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
+    return;
+  }
+  if (blocked.empty()) return;
+  // The clearance falls only near the new cells, and no farther from them than the largest
+  // clearance on the map: beyond that every cell is nearer an old obstacle.
+  const auto& before = base.clearance_.values();
+  const float largest = *std::max_element(before.begin(), before.end());
+  clearance_.add_blocked_cells(blocked, largest + grid_.resolution());
+  // The cells whose clearance fell, and those within a mask's reach of a blocked cell, lie
+  // in one rectangle: the masks and the turning room are computed again there.
+  Cell lo = blocked.front(), hi = lo;
+  const auto& after = clearance_.values();
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    if (after[k] == before[k]) continue;
+    const Cell c = grid_.cell_of_index(static_cast<std::int64_t>(k));
+    lo = {std::min(lo.x, c.x), std::min(lo.y, c.y)}, hi = {std::max(hi.x, c.x), std::max(hi.y, c.y)};
+  }
+  const int reach = heading_mask_reach(params_.footprint, params_.margin, grid_.resolution());
+  for (const Cell c : blocked) {
+    lo = {std::min(lo.x, c.x - reach), std::min(lo.y, c.y - reach)};
+    hi = {std::max(hi.x, c.x + reach), std::max(hi.y, c.y + reach)};
+  }
+  lo = {std::max(lo.x, 0), std::max(lo.y, 0)}, hi = {std::min(hi.x, grid_.width() - 1), std::min(hi.y, grid_.height() - 1)};
+  update_heading_masks(headings_, grid_, clearance_, params_.footprint, params_.margin, lo, hi);
+  update_traversable(lo, hi);
+  // The penalty where W and o changed (along the chords through the blocked cells) and in
+  // the rectangle.
+  std::vector<std::size_t> cells;
+  for (const Cell c : width_.block(grid_, blocked)) cells.push_back(static_cast<std::size_t>(grid_.index(c)));
+  for (int y = lo.y; y <= hi.y; ++y) {
+    for (int x = lo.x; x <= hi.x; ++x) cells.push_back(static_cast<std::size_t>(grid_.index({x, y})));
+  }
+  update_penalty(penalty_, width_, clearance_, params_.footprint, params_.margin, params_.penalty, cells);
+}
+
+void PlanningMap::update_traversable(Cell lo, Cell hi) {
+  for (int y = lo.y; y <= hi.y; ++y) {
+    for (int x = lo.x; x <= hi.x; ++x) {
       const auto k = static_cast<std::size_t>(grid_.index({x, y}));
       traversable_.set({x, y}, headings_[k] != 0 ? CellState::Free : CellState::Occupied);
     }
   }
-  penalty_ = width_penalty(width_, params_.penalty);
-  add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
 }
 
 }  // namespace drift

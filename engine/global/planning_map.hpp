@@ -28,6 +28,12 @@ struct PlanningMapParams {
 class PlanningMap {
  public:
   PlanningMap(OccupancyGrid grid, const PlanningMapParams& params);
+  // The base map with more cells blocked (grid: the base's grid with some free cells made
+  // occupied, e.g. obstacles burned in for a replan). Equal, field by field, to
+  // PlanningMap(grid, base.params()), but only the fields near the blocked cells are
+  // computed again: a replan on a large map does not rebuild the whole map. A grid that is
+  // not such a change of the base's is built from scratch.
+  PlanningMap(const PlanningMap& base, OccupancyGrid grid);
   PlanningMap(const PlanningMap&) = delete;
   PlanningMap& operator=(const PlanningMap&) = delete;
 
@@ -41,6 +47,8 @@ class PlanningMap {
   const PlanningMapParams& params() const { return params_; }
 
  private:
+  void update_traversable(Cell lo, Cell hi);  // from the heading masks, in a rectangle
+
   OccupancyGrid grid_;
   PlanningMapParams params_;
   DistanceField clearance_;

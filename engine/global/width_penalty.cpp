@@ -17,34 +17,62 @@ void WidthPenaltyParams::validate() const {
   }
 }
 
+namespace {
+
+float rounded(double v) { return static_cast<float>(std::round(v / kPenaltyStep)) * kPenaltyStep; }
+
+// P(n) from W(n) and o(n).
+float width_term(float w, float o, const WidthPenaltyParams& params) {
+  if (w <= 0.0f) return rounded(params.max_penalty);
+  const double centring = 2.0 * o / w;
+  const double narrowness = std::max(0.0, params.reference_width_m / w - 1.0);
+  return rounded(std::clamp(centring + narrowness, 0.0, params.max_penalty));
+}
+
+// The room to turn where the clearance is c, added to p.
+struct TurningRoom {
+  double inner, outer, margin, half_diagonal;
+  bool applies() const { return outer - inner >= 1e-6; }
+  float add(float p, float c, const WidthPenaltyParams& params) const {
+    const double t = std::clamp((outer + margin - (c - half_diagonal)) / (outer - inner), 0.0, 1.0);
+    return t <= 0.0 ? p : rounded(std::min(p + t, params.max_penalty));
+  }
+};
+
+TurningRoom turning_room(const DistanceField& clearance, const Footprint& footprint, double margin) {
+  return {footprint.inscribed_radius(), footprint.circumscribed_radius(), margin,
+          std::numbers::sqrt2 * 0.5 * clearance.resolution()};
+}
+
+}  // namespace
+
 std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params) {
   params.validate();
   const auto& w = width.widths();
   const auto& o = width.centre_offsets();
   std::vector<float> p(w.size());
-  auto rounded = [](double v) { return static_cast<float>(std::round(v / kPenaltyStep)) * kPenaltyStep; };
-  for (std::size_t k = 0; k < w.size(); ++k) {
-    if (w[k] <= 0.0f) {
-      p[k] = rounded(params.max_penalty);
-      continue;
-    }
-    const double centring = 2.0 * o[k] / w[k];
-    const double narrowness = std::max(0.0, params.reference_width_m / w[k] - 1.0);
-    p[k] = rounded(std::clamp(centring + narrowness, 0.0, params.max_penalty));
-  }
+  for (std::size_t k = 0; k < w.size(); ++k) p[k] = width_term(w[k], o[k], params);
   return p;
 }
 
 void add_turning_room_penalty(std::vector<float>& penalty, const DistanceField& clearance, const Footprint& footprint,
                               double margin, const WidthPenaltyParams& params) {
-  const double inner = footprint.inscribed_radius(), outer = footprint.circumscribed_radius();
-  if (outer - inner < 1e-6) return;
-  const double half_diagonal = std::numbers::sqrt2 * 0.5 * clearance.resolution();
+  const TurningRoom room = turning_room(clearance, footprint, margin);
+  if (!room.applies()) return;
   const auto& c = clearance.values();
-  for (std::size_t k = 0; k < penalty.size(); ++k) {
-    const double t = std::clamp((outer + margin - (c[k] - half_diagonal)) / (outer - inner), 0.0, 1.0);
-    if (t <= 0.0) continue;
-    penalty[k] = static_cast<float>(std::round(std::min(penalty[k] + t, params.max_penalty) / kPenaltyStep)) * kPenaltyStep;
+  for (std::size_t k = 0; k < penalty.size(); ++k) penalty[k] = room.add(penalty[k], c[k], params);
+}
+
+void update_penalty(std::vector<float>& penalty, const RoadwayWidth& width, const DistanceField& clearance,
+                    const Footprint& footprint, double margin, const WidthPenaltyParams& params,
+                    std::span<const std::size_t> cells) {
+  const TurningRoom room = turning_room(clearance, footprint, margin);
+  const auto& w = width.widths();
+  const auto& o = width.centre_offsets();
+  const auto& c = clearance.values();
+  for (const std::size_t k : cells) {
+    penalty[k] = width_term(w[k], o[k], params);
+    if (room.applies()) penalty[k] = room.add(penalty[k], c[k], params);
   }
 }
 

@@ -8,6 +8,7 @@
 // the centre); the second is 0 where the roadway is at least W_ref wide and grows as it
 // narrows (the path should prefer spacious roadways). Non-free cells get P_max.
 // Values are rounded to steps of kPenaltyStep, so A* can hold them in 16 bits exactly.
+#include <span>
 #include <vector>
 
 #include "engine/grid/distance_field.hpp"
@@ -34,6 +35,12 @@ std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyPa
 // circumscribed radii), clamped to P_max, so routes prefer room to turn. 0 for a circle.
 void add_turning_room_penalty(std::vector<float>& penalty, const DistanceField& clearance, const Footprint& footprint,
                               double margin, const WidthPenaltyParams& params);
+
+// Both terms again for the cells listed (indices), as width_penalty and then
+// add_turning_room_penalty give them: for a change of W, o or the clearance there.
+void update_penalty(std::vector<float>& penalty, const RoadwayWidth& width, const DistanceField& clearance,
+                    const Footprint& footprint, double margin, const WidthPenaltyParams& params,
+                    std::span<const std::size_t> cells);
 
 // The cost of a step of step_m [m] from a to b with the width penalty in g (WidthTerm::InCost):
 // symmetric in a and b, and never below the step's length.

@@ -8,6 +8,7 @@
 // the distance from n to that midpoint. In a straight roadway this is the perpendicular
 // width (within 8% at any heading) and the distance to the centre line.
 // Non-free cells have W = 0 and o = 0.
+#include <span>
 #include <vector>
 
 #include "engine/grid/occupancy_grid.hpp"
@@ -18,6 +19,12 @@ class RoadwayWidth {
  public:
   RoadwayWidth() = default;
   explicit RoadwayWidth(const OccupancyGrid& grid);
+
+  // Updates W and o for cells of the grid that became non-free (grid is the grid after the
+  // change): only the chords through them change, so only the cells of those chords are
+  // recomputed, exactly as the constructor would. Returns the cells whose W or o was
+  // recomputed (the blocked ones among them).
+  std::vector<Cell> block(const OccupancyGrid& grid, std::span<const Cell> blocked);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -129,7 +129,7 @@ bool Simulation::replan(bool with_movers) {
       }
     }
   }
-  const PlanningMap planning(std::move(known), map_->params());
+  const PlanningMap planning(*map_, std::move(known));  // only what the obstacles change is computed again
   RoutePlanner planner(planning);
   std::vector<Point2> path = plan_run_route(planner, {state_.pose.x, state_.pose.y}, goal_, params_);
   if (path.empty()) return false;

@@ -20,7 +20,7 @@ struct StampCell {
 // cell (0, 0) at `heading`, nearest first.
 std::vector<StampCell> stamp(const Footprint& footprint, double heading, double margin, double res) {
   const ConvexPolygon body = posed(footprint.body(), {0.0, 0.0, heading});
-  const int n = static_cast<int>(std::ceil((footprint.circumscribed_radius() + margin) / res)) + 1;
+  const int n = heading_mask_reach(footprint, margin, res);
   std::vector<StampCell> cells;
   for (int j = -n; j <= n; ++j) {
     for (int i = -n; i <= n; ++i) {
@@ -42,18 +42,29 @@ std::vector<StampCell> stamp(const Footprint& footprint, double heading, double 
 
 }  // namespace
 
+int heading_mask_reach(const Footprint& footprint, double margin, double resolution) {
+  return static_cast<int>(std::ceil((footprint.circumscribed_radius() + margin) / resolution)) + 1;
+}
+
 std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const DistanceField& clearance,
                                         const Footprint& footprint, double margin) {
+  std::vector<std::uint8_t> masks(static_cast<std::size_t>(grid.cell_count()), 0);
+  update_heading_masks(masks, grid, clearance, footprint, margin, {0, 0}, {grid.width() - 1, grid.height() - 1});
+  return masks;
+}
+
+void update_heading_masks(std::vector<std::uint8_t>& masks, const OccupancyGrid& grid, const DistanceField& clearance,
+                          const Footprint& footprint, double margin, Cell lo, Cell hi) {
   const double res = grid.resolution();
   const int headings = footprint.is_circle() ? 1 : 8;
   std::vector<std::vector<StampCell>> stamps;
   for (int d = 0; d < headings; ++d) stamps.push_back(stamp(footprint, kGridHeading[d], margin, res));
   const double inner = footprint.inscribed_radius(), outer = footprint.circumscribed_radius();
   const double half_diagonal = std::numbers::sqrt2 * 0.5 * res;
-  std::vector<std::uint8_t> masks(static_cast<std::size_t>(grid.cell_count()), 0);
-  for (int y = 0; y < grid.height(); ++y) {
-    for (int x = 0; x < grid.width(); ++x) {
+  for (int y = std::max(0, lo.y); y <= std::min(grid.height() - 1, hi.y); ++y) {
+    for (int x = std::max(0, lo.x); x <= std::min(grid.width() - 1, hi.x); ++x) {
       const std::size_t k = static_cast<std::size_t>(grid.index({x, y}));
+      masks[k] = 0;
       if (grid.cells()[k] != CellState::Free) continue;
       const double d = clearance.values()[k];
       // The distance alone decides most cells (as FootprintChecker::gap's bounds do).
@@ -75,7 +86,6 @@ std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const Distanc
       masks[k] = footprint.is_circle() ? (mask ? kAllHeadings : 0) : mask;
     }
   }
-  return masks;
 }
 
 }  // namespace drift
