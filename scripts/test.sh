@@ -12,6 +12,19 @@ export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 
 stage "release build"
 scripts/build.sh release
+
+# The sanitizer build (clang, ASan + UBSan, with the fuzz targets) runs from here on beside
+# the release, node and soak tests, at the lowest priority: those tests wait on sockets,
+# pages and child processes for much of their time, and the build takes the cores they
+# leave idle (the README, the test command). Its own session, so that it is stopped with
+# the script.
+stage "sanitizer build: started beside the tests below, at nice 19 (log: build/asan-build.log)"
+setsid nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
+  fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target > build/asan-build.log 2>&1 &
+asan_build=$!
+stop_asan_build() { kill -- -"$asan_build" 2>/dev/null || true; }
+trap stop_asan_build EXIT
+trap 'stop_asan_build; exit 130' INT TERM
 stage "release tests"
 # Three at a time on two cores: the server suites wait on sockets and child processes, and a
 # third test fills that time (122 s against 142 s at -j 2). The sanitizer suites keep the
@@ -27,9 +40,13 @@ npm run -s test:node
 stage "soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
 
-stage "sanitizer build (clang, ASan + UBSan, with the fuzz targets)"
-scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai fuzz_cloud_import \
-  fuzz_rest_json fuzz_ws_command fuzz_http_target
+stage "sanitizer build: waiting for it to finish"
+if ! wait "$asan_build"; then
+  cat build/asan-build.log
+  echo "the sanitizer build failed (its log is above)" >&2
+  exit 1
+fi
+tail -n 1 build/asan-build.log
 stage "sanitizer tests"
 # The mine_a / mine_b instances of the parameterised engine tests repeat their demo
 # instance's code on larger maps (minutes under ASan); they run in the release suite.
