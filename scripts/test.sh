@@ -16,12 +16,15 @@ scripts/build.sh release
 # The sanitizer build (clang, ASan + UBSan, with the fuzz targets) runs from here on beside
 # the release, node and soak tests, at the lowest priority: those tests wait on sockets,
 # pages and child processes for much of their time, and the build takes the cores they
-# leave idle (the README, the test command). Its own session, so that it is stopped with
-# the script.
+# leave idle (the README, the test command). Its own process group (job control on for the
+# start), so that it is stopped with the script; not its own session, as the kernel shares
+# the cores between sessions before niceness counts (autogroups).
 stage "sanitizer build: started beside the tests below, at nice 19 (log: build/asan-build.log)"
-setsid nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
+set -m
+nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
   fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target > build/asan-build.log 2>&1 &
 asan_build=$!
+set +m
 stop_asan_build() { kill -- -"$asan_build" 2>/dev/null || true; }
 trap stop_asan_build EXIT
 trap 'stop_asan_build; exit 130' INT TERM
