@@ -35,7 +35,7 @@ stage "release tests"
 ctest --test-dir build/release --output-on-failure -j 3
 
 # The node tests mostly wait (on a paced simulation, a page's frames, nginx), so four of their
-# five files run at once (the page, the 2 km level, Foxglove live and MCAP, nginx replicas).
+# six files run at once (the page in two, the 2 km level, Foxglove live and MCAP, nginx replicas).
 stage "node tests: the page in headless chromium (playwright-core), the Foxglove client and MCAP reader, replicas behind nginx"
 npm ci --no-audit --no-fund
 npm run -s test:node

@@ -6,16 +6,14 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { chromium } from 'playwright-core';
-import { startServer, chromiumPath, drift, artifacts } from './server.mjs';
+import { drift, artifacts } from './server.mjs';
+import { openPageSession, frameRate } from './page_session.mjs';
 
-let server, browser, page, mapsDir, info;
-const problems = [];
+let session, server, page, problems, shot, clickWorld, frameTimes, mapsDir, info;
 const tileRequests = [];  // "z/x/y", as the browser asked for them
-const shot = (name) => page.screenshot({ path: path.join(artifacts, `${name}.png`) });
 
 // The view's world rectangle and the tiles of level z that meet it, by the test's own
 // geometry: a level-z pixel is 2^(levels-1-z) cells, a tile 256 pixels, rows from the top.
@@ -52,30 +50,13 @@ async function setView(cx, cy, scale) {
   await page.evaluate(([cx, cy, scale]) => { const v = window.drift.view; v.cx = cx; v.cy = cy; v.scale = scale; v.redraw(); }, [cx, cy, scale]);
   await settled();
 }
-async function clickWorld(x, y) {
-  const [cx, cy] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), [x, y]);
-  await page.mouse.click(cx, cy);
-}
-function fps(t) {
-  const rates = t.slice(1).map((x, i) => 1000 / (x - t[i])).sort((a, b) => a - b);
-  return { frames: rates.length, median: rates[Math.floor(rates.length / 2)], p5: rates[Math.floor(rates.length * 0.05)] };
-}
-const measure = (ms) => page.evaluate((ms) => new Promise((resolve) => {
-  const t = [];
-  const tick = (now) => { t.push(now); if (now - t[0] < ms) requestAnimationFrame(tick); else resolve(t); };
-  requestAnimationFrame(tick);
-}), ms);
 
 before(async () => {
-  mkdirSync(artifacts, { recursive: true });
   mapsDir = mkdtempSync(path.join(tmpdir(), 'drift-level-'));
   execFileSync(drift, ['generate', '--mine-level', '--size', '2000x1000', '--resolution', '0.2', '--image', 'png',
     '-o', path.join(mapsDir, 'level2km.yaml')]);
-  server = await startServer([], { mapsDir });
-  browser = await chromium.launch({ executablePath: chromiumPath(), args: ['--no-sandbox'] });
-  page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`exception: ${e.message}`));
+  session = await openPageSession({ mapsDir });
+  ({ server, page, problems, shot, clickWorld, frameTimes } = session);
   page.on('request', (r) => {
     const m = /\/api\/v1\/maps\/level2km\/tiles\/(\d+\/\d+\/\d+)\.png$/.exec(new URL(r.url()).pathname);
     if (m) tileRequests.push(m[1]);
@@ -84,8 +65,7 @@ before(async () => {
   info = await (await fetch(server.url + 'api/v1/maps/level2km')).json();
 });
 after(async () => {
-  await browser?.close();
-  await server?.stop();
+  await session?.close();
   if (mapsDir) rmSync(mapsDir, { recursive: true, force: true });
 });
 
@@ -179,18 +159,18 @@ test('frame rate on the 2 km level while panning and zooming', async () => {
   await setView(1000, 500, 1.5);
   const box = await page.locator('#view').boundingBox();
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
-  const panning = measure(4000);
+  const panning = frameTimes(4000);
   await page.mouse.move(cx, cy);
   await page.mouse.down();
   for (let i = 0; i < 80; ++i) { await page.mouse.move(cx - i * 6, cy - i * 2); await page.waitForTimeout(40); }
   await page.mouse.up();
   const pan = await panning;
-  const zooming = measure(3000);
+  const zooming = frameTimes(3000);
   for (let i = 0; i < 30; ++i) { await page.mouse.wheel(0, i < 15 ? -120 : 120); await page.waitForTimeout(80); }
   const zoom = await zooming;
   await settled();
   const fetched = await page.evaluate(() => window.drift.view.tiles.fetched.length);
-  const result = { panning: fps(pan), zooming: fps(zoom), tiles_fetched: fetched };
+  const result = { panning: frameRate(pan), zooming: frameRate(zoom), tiles_fetched: fetched };
   writeFileSync(path.join(artifacts, 'fps_level2km.json'), JSON.stringify(result, null, 1));
   console.log(`frame rate on the 2 km level: panning median ${result.panning.median.toFixed(1)} / p5 ${result.panning.p5.toFixed(1)} fps; ` +
     `zooming median ${result.zooming.median.toFixed(1)} / p5 ${result.zooming.p5.toFixed(1)} fps; ${fetched} tiles fetched in all`);

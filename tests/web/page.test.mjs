@@ -3,58 +3,20 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { chromium } from 'playwright-core';
 import { McapStreamReader } from '@mcap/core';
-import { startServer, chromiumPath, drift, artifacts } from './server.mjs';
+import { startServer, drift } from './server.mjs';
+import { openPageSession, rectangleDiscGap } from './page_session.mjs';
 
-let server, browser, page;
-const problems = [];  // console errors and uncaught exceptions of the page
-const shot = (name) => page.screenshot({ path: path.join(artifacts, `${name}.png`) });
-const state = () => page.evaluate(() => window.drift.ui.state);
-
-async function clickWorld(x, y, button) {
-  const [cx, cy] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), [x, y]);
-  await page.mouse.click(cx, cy, button ? { button } : undefined);
-}
-async function dragWorld(a, b) {
-  const [ax, ay] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), a);
-  const [bx, by] = await page.evaluate(([x, y]) => window.drift.view.clientOf(x, y), b);
-  await page.mouse.move(ax, ay);
-  await page.mouse.down();
-  await page.mouse.move((ax + bx) / 2, (ay + by) / 2);
-  await page.mouse.move(bx, by);
-  await page.mouse.up();
-}
-async function rest(pathname, body) {
-  const res = await fetch(server.url + pathname.slice(1), body ? { method: 'POST', body: JSON.stringify(body) } : undefined);
-  return res.json();
-}
-async function openMap(id) {
-  await page.selectOption('#map-select', id);
-  await page.waitForFunction((id) => window.drift.app.map?.id === id && window.drift.ui.state === 'editing', id);
-}
-// The gap between a rectangle footprint at a pose and a disc, in the rectangle's frame (the
-// test's own geometry).
-function rectangleDiscGap(f, pose, centre, radius) {
-  const c = Math.cos(pose.theta), s = Math.sin(pose.theta), dx = centre[0] - pose.x, dy = centre[1] - pose.y;
-  const u = Math.abs(dx * c + dy * s + (f.offset || 0)) - f.length / 2, v = Math.abs(-dx * s + dy * c) - f.width / 2;
-  return Math.hypot(Math.max(0, u), Math.max(0, v)) - radius;
-}
-const metric = async (key) => (await page.textContent(`#metrics tr[data-key="${key}"] td:last-child`)).trim();
+let session, server, browser, page, problems, shot, state, clickWorld, dragWorld, rest, openMap, metric;
 
 before(async () => {
-  mkdirSync(artifacts, { recursive: true });
-  server = await startServer();
-  browser = await chromium.launch({ executablePath: chromiumPath(), args: ['--no-sandbox'] });
-  page = await browser.newPage({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`exception: ${e.message}`));
+  session = await openPageSession();
+  ({ server, browser, page, problems, shot, state, clickWorld, dragWorld, rest, openMap, metric } = session);
 });
 after(async () => {
-  await browser?.close();
-  await server?.stop();
+  await session?.close();
 });
 
 test('the page loads, lists the bundled maps and connects', async () => {
@@ -328,94 +290,6 @@ test('the page says so when the socket drops, and reconnects', async () => {
   await page.evaluate(() => window.drift.socket.drop());
   await page.waitForFunction(() => /lost|unreachable/.test(document.querySelector('#conn-status').textContent));
   await page.waitForFunction(() => document.querySelector('#conn-status').textContent === 'connected', null, { timeout: 15000 });
-  assert.deepEqual(problems, []);
-});
-
-test('frame rate while a large search animates and while a simulation shows candidates', async () => {
-  await page.check('input[name=tool][value=route]');
-  await openMap('mine_b');
-  await page.fill('#anim-speed', '11');
-  await page.dispatchEvent('#anim-speed', 'input');
-  const measure = (ms) => page.evaluate((ms) => new Promise((resolve) => {
-    const t = [];
-    const tick = (now) => { t.push(now); if (now - t[0] < ms) requestAnimationFrame(tick); else resolve(t); };
-    requestAnimationFrame(tick);
-  }), ms);
-  await clickWorld(4.05, 12.55);
-  await clickWorld(195.95, 82.05);
-  await page.click('#btn-plan');
-  await page.waitForFunction(() => window.drift.player.shown.opened > 0);
-  const search = await measure(3000);
-  const searchAnimated = await page.evaluate(() => !window.drift.player.complete);
-  await shot('11-mine-b-search');
-  await page.click('#btn-anim-skip');
-  await page.waitForFunction(() => window.drift.ui.state === 'planned');
-  await page.fill('#sim-speed', '2');
-  await page.click('#btn-sim');
-  await page.waitForFunction(() => window.drift.app.frames.length > 5 && window.drift.view.scene.candidates);
-  const sim = await measure(4000);
-  await shot('12-mine-b-simulation');
-  await page.click('#btn-stop');
-  await page.waitForFunction(() => window.drift.ui.state === 'planned');
-  const fps = (t) => {
-    const rates = t.slice(1).map((x, i) => 1000 / (x - t[i])).sort((a, b) => a - b);
-    return { frames: rates.length, median: rates[Math.floor(rates.length / 2)], p5: rates[Math.floor(rates.length * 0.05)] };
-  };
-  const result = { search: fps(search), search_still_animating_after: searchAnimated, simulation: fps(sim) };
-  writeFileSync(path.join(artifacts, 'fps.json'), JSON.stringify(result, null, 1));
-  console.log(`frame rate: search animation median ${result.search.median.toFixed(1)} / p5 ${result.search.p5.toFixed(1)} fps; ` +
-    `simulation with candidates median ${result.simulation.median.toFixed(1)} / p5 ${result.simulation.p5.toFixed(1)} fps`);
-  assert.ok(result.search.frames > 10 && result.simulation.frames > 10, 'the page kept drawing');
-  assert.deepEqual(problems, []);
-});
-
-test('Miner head-on on mine_b: the miner keeps to the roadway, meets the robot, and there is no contact', async () => {
-  await page.check('input[name=tool][value=route]');
-  await openMap('mine_b');
-  await clickWorld(4.05, 12.55);
-  await clickWorld(195.95, 82.05);
-  await page.click('#demo-buttons button[data-demo=miner]');
-  await page.waitForFunction(() => window.drift.app.agents.length === 1, null, { timeout: 30000 });
-  const agent = await page.evaluate(() => window.drift.app.agents[0]);
-  assert.equal(agent.kind, 'miner');
-  await page.click('#zoom-follow');
-  await page.fill('#sim-speed', '20');  // slow enough that the page gets every frame
-  await page.click('#btn-sim');
-  await page.waitForFunction(() => window.drift.ui.state === 'simulating');
-  // The path metrics are on screen during the run, and the safety zone is drawn.
-  await page.waitForFunction(() => window.drift.app.frames.length > 50);
-  assert.ok(await page.$('#metrics tr'), 'path metrics during the run');
-  assert.ok(await page.evaluate(() => !!window.drift.view.scene.safety), 'the safety layer\'s action in the scene');
-  await shot('13-miner-head-on');
-  await page.waitForFunction(() => window.drift.ui.state === 'planned', null, { timeout: 120000 });
-  assert.ok(await page.$('#metrics tr'), 'path metrics after the run');
-  assert.equal((await page.textContent('#run-metrics tr[data-key="contacts at fault / not"] td:last-child')).trim(), '0 / 0');
-  const { frames, footprint, trail } = await page.evaluate(() => ({
-    frames: window.drift.app.frames.map((f) => ({ pose: f.pose, agents: f.agents })),
-    footprint: window.drift.view.scene.footprint,
-    trail: [...window.drift.view.scene.agentTrails.values()][0].points,
-  }));
-  // The miner's trail on free cells of the map as the server gives it (the binary grid).
-  const grid = Buffer.from(await (await fetch(server.url + 'api/v1/maps/mine_b/grid?format=binary')).arrayBuffer());
-  const width = grid.readUInt32LE(8), height = grid.readUInt32LE(12), res = grid.readDoubleLE(16);
-  const ox = grid.readDoubleLE(24), oy = grid.readDoubleLE(32);
-  assert.ok(trail.length > 100, `${trail.length} trail points`);
-  for (const [x, y] of trail) {
-    const cx = Math.floor((x - ox) / res), cy = Math.floor((y - oy) / res);
-    assert.ok(cx >= 0 && cy >= 0 && cx < width && cy < height && grid[40 + cy * width + cx] === 0, `miner at (${x}, ${y}) off the free cells`);
-  }
-  // It came within 3 m of the robot, and the chassis never touched it.
-  let closest = Infinity, least = Infinity;
-  for (const f of frames) {
-    for (const a of f.agents || []) {
-      closest = Math.min(closest, Math.hypot(a.x - f.pose.x, a.y - f.pose.y));
-      least = Math.min(least, rectangleDiscGap(footprint, f.pose, [a.x, a.y], 0.35));
-    }
-  }
-  assert.ok(closest < 3, `closest approach ${closest} m`);
-  assert.ok(least > 0, `least gap to the miner ${least} m`);
-  await shot('14-miner-passed');
-  await page.click('#zoom-follow');
   assert.deepEqual(problems, []);
 });
 
