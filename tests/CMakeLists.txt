@@ -69,7 +69,7 @@ target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest
 # OpenCV's thinning is the peer the skeleton is held to.
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
-drift_suite_tests(drift_engine_tests engine 600)
+drift_suite_tests(drift_engine_tests engine 1500)  # ctest's default: a suite under TSan takes minutes
 
 # `drift experiments` checked against direct engine calls (release build only: the
 # sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
@@ -111,7 +111,7 @@ target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FIL
 target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main opencv_imgcodecs)
 # OpenCV's PNG decoder reads the served tiles.
 target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-drift_suite_tests(drift_server_tests server 600)
+drift_suite_tests(drift_server_tests server 1500)
 
 if(DRIFT_TSAN)
   target_link_libraries(drift_engine_tests PRIVATE drift_tsan_defaults)
