@@ -23,16 +23,8 @@ void PlanningMapParams::validate() const {
 }
 
 PlanningMap::PlanningMap(OccupancyGrid grid, const PlanningMapParams& params)
-    : grid_(std::move(grid)),
-      params_(params),
-      clearance_((params_.validate(), grid_)),  // parameters checked before the fields are built
-      width_(grid_),
-      headings_(heading_masks(grid_, clearance_, params_.footprint, params_.margin)),
-      traversable_(grid_),
-      checker_(grid_, clearance_, params_.footprint) {
-  update_traversable({0, 0}, {grid_.width() - 1, grid_.height() - 1});
-  penalty_ = width_penalty(width_, params_.penalty);
-  add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
+    : grid_(std::move(grid)), params_((params.validate(), params)), checker_(grid_, clearance_, params_.footprint) {
+  build_fields();
 }
 
 PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
@@ -56,13 +48,7 @@ PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
     blocked.push_back(grid_.cell_of_index(k));
   }
   if (!only_blocked) {
-    clearance_ = DistanceField(grid_);
-    width_ = RoadwayWidth(grid_);
-    headings_ = heading_masks(grid_, clearance_, params_.footprint, params_.margin);
-    traversable_ = grid_;
-    update_traversable({0, 0}, {grid_.width() - 1, grid_.height() - 1});
-    penalty_ = width_penalty(width_, params_.penalty);
-    add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
+    build_fields();
     return;
   }
   if (blocked.empty()) return;
@@ -70,37 +56,41 @@ PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
   // clearance on the map: beyond that every cell is nearer an old obstacle.
   const auto& before = base.clearance_.values();
   const float largest = *std::max_element(before.begin(), before.end());
-  clearance_.add_blocked_cells(blocked, largest + grid_.resolution());
-  // The cells whose clearance fell, and those within a mask's reach of a blocked cell, lie
-  // in one rectangle: the masks and the turning room are computed again there.
-  Cell lo = blocked.front(), hi = lo;
-  const auto& after = clearance_.values();
-  for (std::size_t k = 0; k < after.size(); ++k) {
-    if (after[k] == before[k]) continue;
-    const Cell c = grid_.cell_of_index(static_cast<std::int64_t>(k));
-    lo = {std::min(lo.x, c.x), std::min(lo.y, c.y)}, hi = {std::max(hi.x, c.x), std::max(hi.y, c.y)};
-  }
+  OccupancyGrid::CellBox box = clearance_.add_blocked_cells(blocked, largest + grid_.resolution());
+  // The masks and the turning room are computed again where the clearance may have fallen
+  // and within a mask's reach of a blocked cell.
   const int reach = heading_mask_reach(params_.footprint, params_.margin, grid_.resolution());
   for (const Cell c : blocked) {
-    lo = {std::min(lo.x, c.x - reach), std::min(lo.y, c.y - reach)};
-    hi = {std::max(hi.x, c.x + reach), std::max(hi.y, c.y + reach)};
+    box = {std::min(box.x0, c.x - reach), std::min(box.y0, c.y - reach), std::max(box.x1, c.x + reach),
+           std::max(box.y1, c.y + reach)};
   }
-  lo = {std::max(lo.x, 0), std::max(lo.y, 0)}, hi = {std::min(hi.x, grid_.width() - 1), std::min(hi.y, grid_.height() - 1)};
-  update_heading_masks(headings_, grid_, clearance_, params_.footprint, params_.margin, lo, hi);
-  update_traversable(lo, hi);
+  box = {std::max(box.x0, 0), std::max(box.y0, 0), std::min(box.x1, grid_.width() - 1),
+         std::min(box.y1, grid_.height() - 1)};
+  update_heading_masks(headings_, grid_, clearance_, params_.footprint, params_.margin, box);
+  update_traversable(box);
   // The penalty where W and o changed (along the chords through the blocked cells) and in
-  // the rectangle.
+  // the box.
   std::vector<std::size_t> cells;
   for (const Cell c : width_.block(grid_, blocked)) cells.push_back(static_cast<std::size_t>(grid_.index(c)));
-  for (int y = lo.y; y <= hi.y; ++y) {
-    for (int x = lo.x; x <= hi.x; ++x) cells.push_back(static_cast<std::size_t>(grid_.index({x, y})));
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) cells.push_back(static_cast<std::size_t>(grid_.index({x, y})));
   }
   update_penalty(penalty_, width_, clearance_, params_.footprint, params_.margin, params_.penalty, cells);
 }
 
-void PlanningMap::update_traversable(Cell lo, Cell hi) {
-  for (int y = lo.y; y <= hi.y; ++y) {
-    for (int x = lo.x; x <= hi.x; ++x) {
+void PlanningMap::build_fields() {
+  clearance_ = DistanceField(grid_);
+  width_ = RoadwayWidth(grid_);
+  headings_ = heading_masks(grid_, clearance_, params_.footprint, params_.margin);
+  traversable_ = grid_;
+  update_traversable({0, 0, grid_.width() - 1, grid_.height() - 1});
+  penalty_ = width_penalty(width_, params_.penalty);
+  add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
+}
+
+void PlanningMap::update_traversable(OccupancyGrid::CellBox box) {
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
       const auto k = static_cast<std::size_t>(grid_.index({x, y}));
       traversable_.set({x, y}, headings_[k] != 0 ? CellState::Free : CellState::Occupied);
     }

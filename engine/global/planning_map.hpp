@@ -47,7 +47,8 @@ class PlanningMap {
   const PlanningMapParams& params() const { return params_; }
 
  private:
-  void update_traversable(Cell lo, Cell hi);  // from the heading masks, in a rectangle
+  void build_fields();                                  // every field from grid_, from scratch
+  void update_traversable(OccupancyGrid::CellBox box);  // from the heading masks, in a box
 
   OccupancyGrid grid_;
   PlanningMapParams params_;

@@ -28,8 +28,8 @@ DistanceField::DistanceField(const OccupancyGrid& grid)
   }
 }
 
-void DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double reach) {
-  if (cells.empty()) return;
+OccupancyGrid::CellBox DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double reach) {
+  if (cells.empty()) return {0, 0, -1, -1};
   int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
   for (const Cell c : cells) {
     x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
@@ -50,6 +50,7 @@ void DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double rea
     float* out = &values_[static_cast<std::size_t>(y) * width_];
     for (int x = x0; x <= x1; ++x) out[x] = std::min(out[x], row[x - x0] * res);
   }
+  return {x0, y0, x1, y1};
 }
 
 float DistanceField::point_clearance(const OccupancyGrid& grid, Point2 p) const {

@@ -23,7 +23,8 @@ class DistanceField {
   // Updates the field for cells that became non-free (an obstacle added to the grid):
   // distances only fall, so each cell within reach [m] of them takes the smaller of its old
   // value and its distance to them. Exact for every cell whose clearance is below reach.
-  void add_blocked_cells(const std::vector<Cell>& cells, double reach);
+  // Returns the cells it looked at (none for no cells): every cell that changed is in it.
+  OccupancyGrid::CellBox add_blocked_cells(const std::vector<Cell>& cells, double reach);
 
   // A conservative clearance [m] for an arbitrary point inside the map: the clearance of the
   // cell holding p, less the farthest p can be from that cell's centre and the farthest an

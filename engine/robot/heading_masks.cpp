@@ -49,20 +49,20 @@ int heading_mask_reach(const Footprint& footprint, double margin, double resolut
 std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const DistanceField& clearance,
                                         const Footprint& footprint, double margin) {
   std::vector<std::uint8_t> masks(static_cast<std::size_t>(grid.cell_count()), 0);
-  update_heading_masks(masks, grid, clearance, footprint, margin, {0, 0}, {grid.width() - 1, grid.height() - 1});
+  update_heading_masks(masks, grid, clearance, footprint, margin, {0, 0, grid.width() - 1, grid.height() - 1});
   return masks;
 }
 
 void update_heading_masks(std::vector<std::uint8_t>& masks, const OccupancyGrid& grid, const DistanceField& clearance,
-                          const Footprint& footprint, double margin, Cell lo, Cell hi) {
+                          const Footprint& footprint, double margin, OccupancyGrid::CellBox box) {
   const double res = grid.resolution();
   const int headings = footprint.is_circle() ? 1 : 8;
   std::vector<std::vector<StampCell>> stamps;
   for (int d = 0; d < headings; ++d) stamps.push_back(stamp(footprint, kGridHeading[d], margin, res));
   const double inner = footprint.inscribed_radius(), outer = footprint.circumscribed_radius();
   const double half_diagonal = std::numbers::sqrt2 * 0.5 * res;
-  for (int y = std::max(0, lo.y); y <= std::min(grid.height() - 1, hi.y); ++y) {
-    for (int x = std::max(0, lo.x); x <= std::min(grid.width() - 1, hi.x); ++x) {
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
       const std::size_t k = static_cast<std::size_t>(grid.index({x, y}));
       masks[k] = 0;
       if (grid.cells()[k] != CellState::Free) continue;

@@ -21,10 +21,10 @@ inline constexpr std::uint8_t kAllHeadings = 0xFF;
 std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const DistanceField& clearance,
                                         const Footprint& footprint, double margin);
 
-// The same for the cells of one rectangle [x0, x1] x [y0, y1] only, written into masks (a
-// map's worth): what a change of the grid and clearance inside the rectangle needs.
+// The same for the cells of one box on the grid only, written into masks (a map's worth):
+// what a change of the grid and clearance inside the box needs.
 void update_heading_masks(std::vector<std::uint8_t>& masks, const OccupancyGrid& grid, const DistanceField& clearance,
-                          const Footprint& footprint, double margin, Cell lo, Cell hi);
+                          const Footprint& footprint, double margin, OccupancyGrid::CellBox box);
 
 // How far [cells] a change of the grid reaches into the masks: a cell's mask reads the
 // cells within this many steps of it.
