@@ -131,6 +131,7 @@ std::vector<PredictedDisc> MoverTracker::predict(double now, int steps, double d
       pd.source = id;
       pd.now = now_discs[d].first;
       pd.radius_now = now_discs[d].second + std::min(p.max_growth, p.growth * age);
+      pd.velocity = {vx, vy};
       pd.at.resize(static_cast<std::size_t>(steps));
       pd.radius.resize(static_cast<std::size_t>(steps));
       for (int k = 0; k < steps; ++k) {
@@ -162,9 +163,13 @@ PredictedDisc frozen_disc(int source, Point2 at, double radius, int steps) {
 }
 
 double closer_than(const Footprint& footprint, Pose2 here, const PredictedDisc& d, double margin) {
-  const double gap = gap_to_disc(footprint, here, d.now, d.radius_now, std::max(margin, 1e-9));
+  return closer_than(footprint, here, d.now, d.radius_now, margin);
+}
+
+double closer_than(const Footprint& footprint, Pose2 here, Point2 centre, double radius, double margin) {
+  const double gap = gap_to_disc(footprint, here, centre, radius, std::max(margin, 1e-9));
   if (gap >= margin && gap > 0.0) return std::numeric_limits<double>::infinity();
-  return std::hypot(d.now.x - here.x, d.now.y - here.y) - 1e-6;
+  return std::hypot(centre.x - here.x, centre.y - here.y) - 1e-6;
 }
 
 }  // namespace drift

@@ -19,6 +19,7 @@ struct PredictedDisc {
   int source = 0;              // the mover's id
   Point2 now;                  // where it is now [m]
   double radius_now = 0.0;     // [m]
+  Point2 velocity;             // its motion now, as seen [m/s]
   std::vector<Point2> at;      // at step k (k = 0 is one period from now) [m]
   std::vector<double> radius;  // at step k, grown by the uncertainty [m]
 };
@@ -73,5 +74,7 @@ PredictedDisc frozen_disc(int source, Point2 at, double radius, int steps);
 // once shapes meet). Returns that centre distance, less a hair, or infinity when the robot
 // is not that near (then every point within the margin counts).
 double closer_than(const Footprint& footprint, Pose2 here, const PredictedDisc& d, double margin);
+// The same rule for a disc at `centre` of `radius` now.
+double closer_than(const Footprint& footprint, Pose2 here, Point2 centre, double radius, double margin);
 
 }  // namespace drift

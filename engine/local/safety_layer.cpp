@@ -28,6 +28,8 @@ void SafetyParams::validate() const {
   require(std::isfinite(stop_margin) && stop_margin >= 0.0 && stop_margin <= horizon,
           "stop_margin must be in [0, horizon] s");
   require(std::isfinite(spread) && spread >= 0.0 && spread <= 5.0, "spread must be in [0, 5]");
+  require(std::isfinite(reach) && reach >= 0.0 && reach <= 5.0, "reach must be in [0, 5]");
+  require(std::isfinite(resume_after) && resume_after >= 0.0 && resume_after <= 10.0, "resume_after must be in [0, 10] s");
   require(std::isfinite(slow_ttc) && slow_ttc >= 0.0 && slow_ttc <= horizon, "slow_ttc must be in [0, horizon] s");
   require(std::isfinite(approach_distance) && approach_distance >= 0.0 && approach_distance <= 20.0,
           "approach_distance must be in [0, 20] m");
@@ -52,8 +54,16 @@ namespace {
 class MoverContact {
  public:
   MoverContact(const Footprint& fp, Pose2 here, const std::vector<PredictedDisc>& movers, double margin,
-               double spread = 0.0)
-      : fp_(fp), movers_(movers), floor_(movers.size()), growth_(movers.size(), 0.0), moving_(movers.size(), false) {
+               double spread = 0.0, double reach = 0.0, double dt = 0.0)
+      : fp_(fp),
+        movers_(movers),
+        outer_(fp.circumscribed_radius()),
+        floor_(movers.size()),
+        growth_(movers.size(), 0.0),
+        reach_(movers.size(), 0.0),
+        reach_floor_(movers.size()),
+        ahead_(movers.size()),
+        moving_(movers.size(), false) {
     for (std::size_t o = 0; o < movers.size(); ++o) {
       const PredictedDisc& d = movers[o];
       floor_[o] = closer_than(fp, here, d, margin);
@@ -61,6 +71,12 @@ class MoverContact {
       const double step = std::hypot(d.at[1].x - d.at[0].x, d.at[1].y - d.at[0].y);
       growth_[o] = spread * step;  // the spread per period: a share of the distance it moves in one
       moving_[o] = step > 1e-6;
+      const double speed = std::hypot(d.velocity.x, d.velocity.y);
+      if (speed > 1e-6 && reach > 0.0) {
+        reach_[o] = reach * speed * dt;
+        ahead_[o] = {d.velocity.x / speed, d.velocity.y / speed};
+        reach_floor_[o] = closer_than(fp, here, d.now, d.radius_now + reach_[o], margin);
+      }
     }
   }
   // Whether the footprint at `pose` (cos c, sin s) meets a mover `k` periods ahead.
@@ -72,8 +88,20 @@ class MoverContact {
       const double r = (std::isinf(floor_[o]) ? d.radius[i] : d.radius_now) + growth_[o] * (k + 1);
       const double g = gap_to_disc(fp_, pose, c, s, d.at[i], r, 1e-9);
       if (g <= 0.0 && std::hypot(d.at[i].x - pose.x, d.at[i].y - pose.y) < floor_[o]) return true;
+      if (reach_[o] > 0.0 && reaches(o, pose, c, s, k)) return true;
     }
     return false;
+  }
+  // Whether the mover, going any way ahead of it at its speed (a vehicle turning into the
+  // roadway the robot is in at a junction, a person turning towards it), reaches the
+  // footprint `k` periods ahead: a disc about where it is now, growing at that speed, on the
+  // side of it the mover is heading to.
+  bool reaches(std::size_t o, Pose2 pose, double c, double s, int k) const {
+    const PredictedDisc& d = movers_[o];
+    const double behind = (pose.x - d.now.x) * ahead_[o].x + (pose.y - d.now.y) * ahead_[o].y;
+    if (behind < -(d.radius_now + outer_)) return false;
+    const double g = gap_to_disc(fp_, pose, c, s, d.now, d.radius_now + reach_[o] * (k + 1), 1e-9);
+    return g <= 0.0 && std::hypot(d.now.x - pose.x, d.now.y - pose.y) < reach_floor_[o];
   }
   // Whether a robot that moves to `end` gets clear of every moving mover it is already
   // within the room of: turning on the spot, or edging along one, while a person walks that
@@ -92,8 +120,12 @@ class MoverContact {
   static constexpr double kAway = 0.005;  // further from it than now by this, braked [m]
   const Footprint& fp_;
   const std::vector<PredictedDisc>& movers_;
+  double outer_;                // the footprint's circumscribed radius [m]
   std::vector<double> floor_;
   std::vector<double> growth_;  // [m per period]
+  std::vector<double> reach_;   // [m per period]
+  std::vector<double> reach_floor_;  // closer_than for the reach's first disc
+  std::vector<Point2> ahead_;   // the unit direction each mover moves in
   std::vector<bool> moving_;     // predicted to move at all
 };
 
@@ -115,7 +147,7 @@ double SafetyLayer::time_to_collision(const RobotState& state, double v, double 
 bool SafetyLayer::passively_safe(const RobotState& state, double v, double w, const FootprintChecker& world,
                                  const std::vector<PredictedDisc>& movers) const {
   const int steps = std::max(1, static_cast<int>(std::lround(params_.horizon / robot_.dt)));
-  const MoverContact contact(robot_.footprint, state.pose, movers, robot_.margin, params_.spread);
+  const MoverContact contact(robot_.footprint, state.pose, movers, robot_.margin, params_.spread, params_.reach, robot_.dt);
   const double dv = robot_.a_brake * robot_.dt, dw = robot_.a_w * robot_.dt;
   Pose2 pose = state.pose;
   const bool moves = !at_rest(v, w);
@@ -147,6 +179,7 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
   // robot is (backing away, turning off) is never blocked by the zones.
   const double brake_ttc = time_to_collision(state, 0.0, 0.0, world, movers);
   const bool escaping = out.ttc > brake_ttc + 1e-9;
+  out.escaping = escaping;
   const double stop_below = std::abs(state.v) / robot_.a_brake + params_.stop_margin;
   const bool hit_standing = brake_ttc < params_.horizon;
   double brake_v = 0.0, brake_w = 0.0;
@@ -184,6 +217,25 @@ SafetyResult SafetyLayer::filter(const RobotState& state, double v, double w, co
     if (!passively_safe(state, out.v, out.w, world, movers)) return stop();
     out.ttc = time_to_collision(state, v * scale, w * scale, world, movers);
   }
+  return out;
+}
+
+ResumeHold::ResumeHold(const RobotParams& robot, const SafetyParams& params)
+    : needed_(static_cast<int>(std::lround(params.resume_after / robot.dt))) {}
+
+SafetyResult ResumeHold::apply(const RobotState& state, const SafetyResult& result) {
+  if (result.action == SafetyAction::Stop) {
+    held_ = true;
+    clear_ = 0;
+    return result;
+  }
+  if (!held_ || !at_rest(state.v, state.w) || result.escaping || ++clear_ > needed_) {
+    held_ = false;
+    return result;
+  }
+  SafetyResult out = result;
+  out.action = SafetyAction::Stop;
+  out.v = out.w = 0.0;
   return out;
 }
 

@@ -41,9 +41,13 @@ struct SafetyParams {
                                    // rule's 0.5 s and room for the prediction) [s]
   double spread = 0.5;             // the passive-safety check grows a mover's disc by this
                                    // share of its speed each second (it may turn off its track) [-]
+  double reach = 1.0;              // and checks the footprint against where each could be going any
+                                   // way ahead at this share of its speed [-]
   double slow_ttc = 3.0;           // below it: slow down [s]
   double approach_distance = 1.5;  // a mover this near the footprint: approach speed [m]
   double approach_speed = 0.4;     // [m/s]
+  double resume_after = 0.5;       // a robot stopped by the layer stands until commands have
+                                   // kept the rule this long in a row, unless escaping [s]
   bool enabled = true;
   void validate() const;  // throws EngineError(InvalidArgument)
 };
@@ -52,6 +56,22 @@ struct SafetyResult {
   SafetyAction action = SafetyAction::None;
   double ttc = 0.0;   // [s]; the horizon when nothing is met
   double v = 0.0, w = 0.0;  // the command passed on to the tracks
+  bool escaping = false;    // the command lengthens the time to collision over braking
+};
+
+// The layer's memory from one period to the next: after a stop, the robot stands until the
+// layer has passed commands for resume_after in a row (a vehicle that passed may turn back
+// into the robot's roadway, a person may step back), unless the command escapes. One per run;
+// give it the result the tracks get, once a period.
+class ResumeHold {
+ public:
+  ResumeHold(const RobotParams& robot, const SafetyParams& params);
+  SafetyResult apply(const RobotState& state, const SafetyResult& result);
+
+ private:
+  int needed_;        // periods
+  int clear_ = 0;     // periods passed in a row since the last stop
+  bool held_ = false; // standing after a stop
 };
 
 class SafetyLayer {

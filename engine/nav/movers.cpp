@@ -109,6 +109,7 @@ std::vector<PredictedDisc> Movers::oracle(const std::vector<Sighting>& sensed, d
         pd.at.push_back(discs[d].first);
         pd.radius.push_back(discs[d].second);
       }
+      if (!frozen) pd.velocity = {(pd.at[0].x - pd.now.x) / dt, (pd.at[0].y - pd.now.y) / dt};
       out.push_back(std::move(pd));
     }
   }

@@ -53,6 +53,7 @@ Simulation::Simulation(const PlanningMap& map, const Scenario& scenario, const S
       params_(params),
       dwa_(params.robot, params.dwa),
       safety_(params.robot, params.safety),
+      resume_(params.robot, params.safety),
       goal_(scenario.goal),
       world_(map, params.robot.footprint) {
   params_.validate();
@@ -235,6 +236,7 @@ void Simulation::command(Frame& frame, Point2 sub_goal, bool blocked, const std:
     } else {
       safe = safety_.filter(state_, choice.best.v, choice.best.w, world_.checker(), predicted);
     }
+    safe = resume_.apply(state_, safe);
     choice.v = safe.v;
     choice.w = safe.w;
   }

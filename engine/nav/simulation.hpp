@@ -100,6 +100,7 @@ class Simulation {
   SimulationParams params_;
   DwaPlanner dwa_;
   SafetyLayer safety_;
+  ResumeHold resume_;            // the safety layer's memory: standing after a stop
   Point2 goal_;
   ObstacleWorld world_;          // the map with the static obstacles, and the movers
   MoverTracker tracker_;

@@ -134,11 +134,14 @@ void simulation_options_from(const JsonReader& r, SimulationParams& p) {
     throw EngineError(ErrorCode::InvalidArgument, "options.prediction: must be sensing or oracle, got '" + prediction.substr(0, 32) + "'");
   if (r.has("safety")) {
     const JsonReader safety = r.child("safety");
-    safety.only({"enabled", "stop_margin", "spread", "slow_ttc", "approach_distance", "approach_speed"});
+    safety.only({"enabled", "stop_margin", "spread", "reach", "resume_after", "slow_ttc", "approach_distance",
+                 "approach_speed"});
     SafetyParams& sp = p.safety;
     sp.enabled = safety.boolean_or("enabled", sp.enabled);
     sp.stop_margin = safety.number_or("stop_margin", sp.stop_margin, 0.0, 30.0);
     sp.spread = safety.number_or("spread", sp.spread, 0.0, 5.0);
+    sp.reach = safety.number_or("reach", sp.reach, 0.0, 5.0);
+    sp.resume_after = safety.number_or("resume_after", sp.resume_after, 0.0, 10.0);
     sp.slow_ttc = safety.number_or("slow_ttc", sp.slow_ttc, 0.0, 30.0);
     sp.approach_distance = safety.number_or("approach_distance", sp.approach_distance, 0.0, 20.0);
     sp.approach_speed = safety.number_or("approach_speed", sp.approach_speed, 0.01, 20.0);

@@ -215,7 +215,7 @@ std::string openapi_document() {
              {"options",
               {{"type", "object"},
                {"description", "robot, dwa, mode (classic | improved), predict, prediction (sensing | oracle), "
-                               "safety {enabled, stop_margin, spread, slow_ttc, approach_distance, approach_speed}, max_time"},
+                               "safety {enabled, stop_margin, spread, reach, resume_after, slow_ttc, approach_distance, approach_speed}, max_time"},
                {"properties", {{"robot", robot_schema()}}}}},
              {"frames", {{"type", "boolean"}}},
              {"candidates", {{"type", "boolean"}}}}}});

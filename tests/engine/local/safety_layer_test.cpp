@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "engine/core/engine_error.hpp"
@@ -21,6 +22,7 @@ PredictedDisc moving_disc(Point2 at, Point2 velocity, double radius, int steps, 
   d.source = 1;
   d.now = at;
   d.radius_now = radius;
+  d.velocity = velocity;
   for (int k = 0; k < steps; ++k) {
     d.at.push_back({at.x + velocity.x * (k + 1) * dt, at.y + velocity.y * (k + 1) * dt});
     d.radius.push_back(radius);
@@ -137,9 +139,72 @@ TEST(SafetyLayer, TheSpreadAllowsForAMoverLeavingItsTrack) {
   const std::vector<PredictedDisc> vehicle = vehicle_discs({5 + 0.5 + 4.0 + 2.0, 5 + 0.3 + 1.2 + 1.2}, -2.0);
   SafetyParams none;
   none.spread = 0.0;
+  none.reach = 0.0;  // (the reach is its own test)
   EXPECT_TRUE(SafetyLayer(r, none).passively_safe(s, 1.0, 0.0, w.checker, vehicle));
   EXPECT_FALSE(SafetyLayer(r, {}).passively_safe(s, 1.0, 0.0, w.checker, vehicle));
   EXPECT_EQ(SafetyLayer(r, {}).filter(s, 1.0, 0.0, w.checker, vehicle).action, SafetyAction::Stop);
+}
+
+TEST(SafetyLayer, TheReachAllowsForAVehicleTurningIntoTheRobotsLane) {
+  // A vehicle coming the other way at 2 m/s in the next lane, its body 3 m beside the
+  // robot's side and 2 m ahead of its front: its track passes the robot, and the spread
+  // (1 m a second) does not bring it in. Going any way ahead at its speed, it could turn
+  // into the robot's lane before the robot, braking, stood for 0.8 s: the robot stops. One
+  // that has passed (behind the robot, going away) does not stop it.
+  const OpenWorld w;
+  const RobotParams r;
+  const RobotState s{{10, 7, 0}, 1.0, 0.0};
+  const std::vector<PredictedDisc> oncoming = vehicle_discs({10 + 0.5 + 2.0 + 2.0, 7 - 0.3 - 3.0 - 1.0}, -2.0);
+  SafetyParams no_reach;
+  no_reach.reach = 0.0;
+  EXPECT_TRUE(SafetyLayer(r, no_reach).passively_safe(s, 1.0, 0.0, w.checker, oncoming));
+  const SafetyLayer layer(r, {});
+  EXPECT_FALSE(layer.passively_safe(s, 1.0, 0.0, w.checker, oncoming));
+  EXPECT_EQ(layer.filter(s, 1.0, 0.0, w.checker, oncoming).action, SafetyAction::Stop);
+  const std::vector<PredictedDisc> passed = vehicle_discs({10 - 0.5 - 1.0 - 2.0, 7 - 0.3 - 3.0 - 1.0}, -2.0);
+  EXPECT_TRUE(SafetyLayer(r, no_reach).passively_safe(s, 1.0, 0.0, w.checker, passed));
+  EXPECT_TRUE(layer.passively_safe(s, 1.0, 0.0, w.checker, passed));
+  EXPECT_EQ(layer.filter(s, 1.0, 0.0, w.checker, passed).action, SafetyAction::None);
+}
+
+TEST(SafetyLayer, AfterAStopTheRobotStandsUntilTheWayHasBeenClearForAWhile) {
+  const RobotParams r;
+  const SafetyParams p;  // resume_after 0.5 s: 5 periods
+  ResumeHold hold(r, p);
+  const RobotState standing{{10, 5, 0}, 0.0, 0.0};
+  SafetyResult stop;
+  stop.action = SafetyAction::Stop;
+  SafetyResult go;
+  go.v = 0.05;
+  go.ttc = p.horizon;
+  EXPECT_EQ(hold.apply(standing, stop).action, SafetyAction::Stop);
+  for (int k = 0; k < 5; ++k) {
+    const SafetyResult held = hold.apply(standing, go);
+    EXPECT_EQ(held.action, SafetyAction::Stop) << k;
+    EXPECT_EQ(held.v, 0.0);
+  }
+  EXPECT_EQ(hold.apply(standing, go).v, 0.05);  // clear for 0.5 s: it goes
+  EXPECT_EQ(hold.apply(standing, go).v, 0.05);
+  // A stop, then a clear period, then a stop again: the count starts again.
+  hold.apply(standing, stop);
+  hold.apply(standing, go);
+  hold.apply(standing, stop);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(hold.apply(standing, go).v, 0.0) << k;
+  // An escape (backing away from a vehicle closing in) is never held.
+  hold.apply(standing, stop);
+  SafetyResult escape = go;
+  escape.v = -0.05;
+  escape.escaping = true;
+  EXPECT_EQ(hold.apply(standing, escape).v, -0.05);
+  // Nor is a robot still moving (the layer itself slows it).
+  hold.apply(standing, stop);
+  EXPECT_EQ(hold.apply({{10, 5, 0}, 0.4, 0.0}, go).v, 0.05);
+  // With resume_after 0 nothing is held.
+  SafetyParams none;
+  none.resume_after = 0.0;
+  ResumeHold no_hold(r, none);
+  no_hold.apply(standing, stop);
+  EXPECT_EQ(no_hold.apply(standing, go).v, 0.05);
 }
 
 TEST(SafetyLayer, BadParametersAreRejected) {
@@ -151,6 +216,12 @@ TEST(SafetyLayer, BadParametersAreRejected) {
   EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
   p = {};
   p.spread = -0.1;
+  EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
+  p = {};
+  p.reach = std::nan("");
+  EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
+  p = {};
+  p.resume_after = -1.0;
   EXPECT_THROW(SafetyLayer(RobotParams{}, p), EngineError);
   RobotParams weak_brake;
   weak_brake.a_brake = 0.4;  // below the ordinary deceleration
