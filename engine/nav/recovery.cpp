@@ -11,12 +11,25 @@ namespace {
 
 constexpr double kAligned = 20.0 * std::numbers::pi / 180.0;  // a turn ends this near the route's heading [rad]
 constexpr double kMaxReverse = 2.0;                           // the longest back-up [m]
+constexpr double kTurnRoundAfter = 2.0;                       // backed along the route this far [m]
 
 }  // namespace
 
 void Recovery::start(const FootprintChecker& world, const RobotParams& robot, const RobotState& state,
                      std::span<const Point2> route) {
   kind_ = start_manoeuvre(world, robot.margin, state.pose, route).manoeuvre;
+  reversed_ = 0.0;
+}
+
+void Recovery::watch(const FootprintChecker& world, const RobotParams& robot, const RobotState& state,
+                     std::span<const Point2> ahead) {
+  if (active()) return;
+  backwards_ = state.v < -kRestSpeed ? backwards_ - state.v * robot.dt : 0.0;
+  if (backwards_ < kTurnRoundAfter) return;
+  backwards_ = 0.0;
+  const StartManoeuvreReport now = start_manoeuvre(world, robot.margin, state.pose, ahead);
+  if (now.manoeuvre != StartManoeuvre::TurnOnSpot || std::abs(now.turn_rad) <= 0.5 * std::numbers::pi) return;
+  kind_ = StartManoeuvre::TurnOnSpot;
   reversed_ = 0.0;
 }
 

@@ -2,6 +2,9 @@
 // Recovery: the manoeuvre a robot makes before the DWA takes over again, when its route
 // starts behind it: turn on the spot towards the route, or, where the body has no room to
 // turn, back up along its heading until it has (as Nav2's Spin and BackUp behaviours do).
+// Also a turn round for a robot that has backed along its route for 2 m where it has room
+// to turn (after giving way to a vehicle it may face the way it came, and the DWA would
+// drive the rest of the route backwards, blind, at reversing speed).
 // Every step is checked by the clearance rule; a step that would break it ends the
 // manoeuvre.
 #include <span>
@@ -23,6 +26,9 @@ class Recovery {
   // Decides what, if anything, the robot at `state` must do to follow `route`.
   void start(const FootprintChecker& world, const RobotParams& robot, const RobotState& state,
              std::span<const Point2> route);
+  // Each period, with the route still ahead of the robot: starts the turn round when due.
+  void watch(const FootprintChecker& world, const RobotParams& robot, const RobotState& state,
+             std::span<const Point2> ahead);
   bool active() const { return kind_ != StartManoeuvre::None; }
   StartManoeuvre kind() const { return kind_; }
   // This period's command; false (and the manoeuvre over) when it is done or its next step
@@ -33,7 +39,8 @@ class Recovery {
 
  private:
   StartManoeuvre kind_ = StartManoeuvre::None;
-  double reversed_ = 0.0;  // [m]
+  double reversed_ = 0.0;   // [m]
+  double backwards_ = 0.0;  // backed since the robot last went forward or stood [m]
 };
 
 }  // namespace drift

@@ -221,7 +221,9 @@ void Simulation::command(Frame& frame, Point2 sub_goal, bool blocked, const std:
     // where the body would swing) ends, and the DWA, which sees the movers, drives on: it may
     // find a move that makes room, where waiting for the turn would wait for good beside a
     // vehicle that waits for the robot.
-    bool manoeuvre = recovery_.command(world_.checker(), rp, state_, route_.path(), recovery);
+    const std::span<const Point2> ahead = std::span(route_.path()).subspan(route_.progress());
+    recovery_.watch(world_.checker(), rp, state_, ahead);
+    bool manoeuvre = recovery_.command(world_.checker(), rp, state_, ahead, recovery);
     if (manoeuvre) {
       safe = safety_.filter(state_, recovery.v, recovery.w, world_.checker(), predicted);
       // Held back: less than a tenth of it passed (slowed, a turn still creeps round); a
