@@ -60,6 +60,7 @@ add_executable(drift_engine_tests
   engine/nav/simulation_test.cpp
   engine/nav/chassis_scenarios_test.cpp
   engine/nav/recovery_test.cpp
+  engine/nav/movers_test.cpp
   engine/nav/agent_scenarios_test.cpp
   engine/nav/simulation_batch_test.cpp
   engine/cloud/cloud_import_test.cpp

@@ -39,6 +39,26 @@ std::vector<std::pair<Point2, double>> covering_discs(const Sighting& s, Pose2 a
   return out;
 }
 
+std::vector<Point2> outline_points(const Sighting& s) {
+  std::vector<Point2> out;
+  const double c = std::cos(s.pose.theta), sn = std::sin(s.pose.theta);
+  if (s.rectangle) {
+    for (const double u : {-0.5, 0.0, 0.5}) {
+      for (const double v : {-0.5, 0.0, 0.5}) {
+        if (u == 0.0 && v == 0.0) continue;
+        const double along = u * s.length, across = v * s.width;
+        out.push_back({s.pose.x + c * along - sn * across, s.pose.y + sn * along + c * across});
+      }
+    }
+    return out;
+  }
+  for (int i = 0; i < 8; ++i) {
+    const double a = s.pose.theta + i * std::numbers::pi / 4.0;
+    out.push_back({s.pose.x + s.radius * std::cos(a), s.pose.y + s.radius * std::sin(a)});
+  }
+  return out;
+}
+
 void MoverTracker::observe(const Sighting& s) {
   std::vector<Sighting>& track = tracks_[s.id];
   track.push_back(s);

@@ -36,6 +36,10 @@ struct Sighting {
 
 // The discs covering a sighting's shape at a pose (centre, radius).
 std::vector<std::pair<Point2, double>> covering_discs(const Sighting& s, Pose2 at);
+// The points of its outline a sensor may see it by (a vehicle's bumper out of a side
+// roadway before its middle): a rectangle's corners and the middles of its sides, eight
+// points round a disc.
+std::vector<Point2> outline_points(const Sighting& s);
 
 struct PredictionParams {
   double history = 0.5;        // the velocity is fitted to the sightings of this last [s]

@@ -75,8 +75,18 @@ std::vector<Sighting> Movers::sensed(double t, Pose2 robot, double range, const 
   for (const Sighting& s : truth(t)) {
     const double reach = range + (s.rectangle ? 0.5 * std::hypot(s.length, s.width) : s.radius);
     if (std::hypot(s.pose.x - robot.x, s.pose.y - robot.y) > reach) continue;
-    if (!line_of_sight(world, {robot.x, robot.y}, {s.pose.x, s.pose.y})) continue;
-    out.push_back(s);
+    // Seen when any of it is in sight, its middle or a point of its outline.
+    const Point2 eye{robot.x, robot.y};
+    bool seen = line_of_sight(world, eye, {s.pose.x, s.pose.y});
+    if (!seen) {
+      for (const Point2 q : outline_points(s)) {
+        if (distance(eye, q) <= range && line_of_sight(world, eye, q)) {
+          seen = true;
+          break;
+        }
+      }
+    }
+    if (seen) out.push_back(s);
   }
   return out;
 }
