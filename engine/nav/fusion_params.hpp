@@ -21,7 +21,7 @@ struct FusionParams {
   double stuck_time = 3.0;         // no admissible velocity this long -> replan [s]
   double progress_window = 15.0;   // and less than progress_min closer to the goal in [s]
   double progress_min = 0.5;       // [m]
-  int max_replans = 5;             // then the run ends blocked
+  int max_replans = 5;             // then the robot waits on, unless the statics close the way
   double max_wait = 60.0;          // standing for movers that block the way at most this [s]
   double replan_retry = 5.0;       // a replan that failed for movers is tried again after [s]
   void validate() const;

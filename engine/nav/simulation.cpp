@@ -269,14 +269,15 @@ void Simulation::watch_progress(const Blockage& blockage, bool admissible) {
     recorder_.waited(params_.robot.dt);
   }
   if (!progress_.came_to_rest(state_.v, state_.w)) return;
-  if (replans_ >= f.max_replans) {
-    status_ = RunStatus::Blocked;
-  } else if (!replan(true)) {
-    // No way round the movers as they stand: keep the route round the static world and try
-    // again after a while; only a static closure ends the run blocked.
-    if (replan(false)) progress_.retry_at(t_ + f.replan_retry);
-    else status_ = RunStatus::Blocked;
+  // Only a way the static world closes ends the run blocked. With no way round the movers as
+  // they stand, or out of replans, the robot keeps the route round the statics and tries
+  // again after a while (a yielding vehicle and the robot each waiting for the other).
+  if (replans_ < f.max_replans) {
+    if (replan(true)) return;
+    way_open_ = replan(false);
   }
+  if (way_open_) progress_.retry_at(t_ + f.replan_retry);
+  else status_ = RunStatus::Blocked;
 }
 
 void Simulation::check_contact() {
@@ -290,8 +291,7 @@ void Simulation::check_contact() {
   recorder_.gap(last_.min_gap);
   const std::vector<Movers::Gap> gaps = world_.movers().gaps(params_.robot.footprint, state_.pose, t_, kGapCap);
   for (const Movers::Gap& g : gaps) last_.min_gap = std::min(last_.min_gap, g.gap);
-  // A contact that is the robot's fault ends the run; a mover walking into a standing robot
-  // does not.
+  // A contact that is the robot's fault ends the run; one with a standing robot does not.
   if (recorder_.contacts(gaps, state_, t_) && status_ != RunStatus::Collided) {
     status_ = RunStatus::Collided;
     collided_with_ = "moving";

@@ -162,6 +162,38 @@ TEST(Simulation, NoRouteAtAllEndsBlocked) {
   EXPECT_FALSE(o.touched);
 }
 
+TEST(Simulation, AMoverClosingTheWayIsWaitedForPastTheLastReplan) {
+  // A mover stands across the roadway 4 m before the goal, where there is no way round, for
+  // five minutes, then goes (through the rock, as scripted movers do). The robot waits for
+  // it (10 s here), then its replans fail for it and run out; that is not a closure of the way by
+  // the static world, so the robot waits on, and arrives once it has gone.
+  Scenario s = demo_route();
+  const auto route = Simulation::plan_global_route(demo_map(), s, {});
+  MovingObstacle m;
+  m.id = 1;
+  m.start = point_along(route, route_length(route) - 4.0);
+  m.radius = 3.0;
+  m.velocity = {0.0, 2.0};
+  m.start_time = 300.0;
+  s.moving.push_back(m);
+  StaticObstacle as_static;
+  as_static.centre = m.start;
+  as_static.radius = m.radius;
+  OccupancyGrid closed = demo_map().grid();
+  burn_into(closed, as_static);
+  ASSERT_TRUE(Simulation::plan_global_route(PlanningMap(std::move(closed), demo_map().params()), s, {}).empty());
+  SimulationParams p;
+  p.fusion.max_wait = 10.0;  // stuck, and replanning, sooner: the replans run out well before it goes
+  const Outcome o = run(demo_map(), s, p);
+  std::printf("[ numbers  ] waited past the replans: %s, %d replans, %.1f s waited, at the goal at %.1f s\n",
+              to_string(o.metrics.status), o.metrics.replans, o.metrics.waited_s, o.metrics.time_to_goal_s);
+  EXPECT_EQ(o.metrics.status, RunStatus::Reached) << to_string(o.metrics.status);
+  EXPECT_GE(o.metrics.replans, p.fusion.max_replans);
+  EXPECT_GT(o.metrics.time_to_goal_s, m.start_time);
+  EXPECT_FALSE(o.touched);
+  EXPECT_EQ(o.metrics.collisions_at_fault, 0);
+}
+
 TEST(Simulation, SameInputsGiveIdenticalFrames) {
   Scenario s = demo_route();
   const auto route = Simulation::plan_global_route(demo_map(), s, {});
