@@ -191,6 +191,14 @@ std::vector<Case> simulate_cases() {
                          {{{"options", "mode"}, "fast"}, {{"map"}, "..%2Fsecret"}}, {{"options", "max_time"}});
   add_bad_chassis(out, kSimulate, {"options", "robot"});
   add_bad_agents(out, kSimulate);
+  // The safety layer's options, below the two levels the matrix walks.
+  for (const char* key : {"stop_margin", "spread", "reach", "resume_after"}) {
+    for (const char* w : {"-1", "99", "\"x\"", "null", "[]"}) {
+      json body = kSimulate;
+      body["options"]["safety"][key] = "@@@";
+      out.push_back({std::string("safety ") + key + " " + w, replaced(body.dump(), "\"@@@\"", w)});
+    }
+  }
   return out;
 }
 const json kDemonstration = {{"map", "demo"}, {"start", {4, 11.5, 0}}, {"goal", {76, 31.5}}, {"kind", "miner"},

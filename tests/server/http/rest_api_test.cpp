@@ -291,6 +291,10 @@ TEST(RestApi, AgentsWalkTheRoadwayAndEveryFrameCarriesThemAndTheSafetyLayer) {
   bool seen = false;
   for (const json& fr : j["frames"]) seen = seen || fr["safety"]["action"] != "none" || fr["safety"]["ttc"].get<double>() < 3.0;
   EXPECT_TRUE(seen);
+  // The layer's reach and its hold after a stop are options (off here).
+  json options = body;
+  options["options"] = {{"safety", {{"reach", 0.0}, {"resume_after", 0.0}, {"spread", 0.5}}}};
+  EXPECT_EQ(http_post_json(s.port(), "/api/v1/simulate", options).status, 200);
   // Through rock: a 400 that names the agent.
   body["obstacles"]["agents"][1]["route"] = {{30, 5.4}, {30, 45}};
   const HttpReply bad = http_post_json(s.port(), "/api/v1/simulate", body);
