@@ -72,21 +72,17 @@ std::vector<Sighting> Movers::truth(double t) const {
 
 std::vector<Sighting> Movers::sensed(double t, Pose2 robot, double range, const OccupancyGrid& world) const {
   std::vector<Sighting> out;
+  const Point2 eye{robot.x, robot.y};
+  const auto in_sight = [&](Point2 q) { return line_of_sight(world, eye, q); };
   for (const Sighting& s : truth(t)) {
+    const Point2 middle{s.pose.x, s.pose.y};
     const double reach = range + (s.rectangle ? 0.5 * std::hypot(s.length, s.width) : s.radius);
-    if (std::hypot(s.pose.x - robot.x, s.pose.y - robot.y) > reach) continue;
-    // Seen when any of it is in sight, its middle or a point of its outline.
-    const Point2 eye{robot.x, robot.y};
-    bool seen = line_of_sight(world, eye, {s.pose.x, s.pose.y});
-    if (!seen) {
-      for (const Point2 q : outline_points(s)) {
-        if (distance(eye, q) <= range && line_of_sight(world, eye, q)) {
-          seen = true;
-          break;
-        }
-      }
+    if (distance(eye, middle) > reach) continue;
+    // Seen when any of it is in sight: its middle, or a point of its outline within range.
+    if (in_sight(middle) ||
+        std::ranges::any_of(outline_points(s), [&](Point2 q) { return distance(eye, q) <= range && in_sight(q); })) {
+      out.push_back(s);
     }
-    if (seen) out.push_back(s);
   }
   return out;
 }

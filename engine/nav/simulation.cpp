@@ -272,12 +272,10 @@ void Simulation::watch_progress(const Blockage& blockage, bool admissible) {
   // Only a way the static world closes ends the run blocked. With no way round the movers as
   // they stand, or out of replans, the robot keeps the route round the statics and tries
   // again after a while (a yielding vehicle and the robot each waiting for the other).
-  if (replans_ < f.max_replans) {
-    if (replan(true)) return;
-    way_open_ = replan(false);
-  }
-  if (way_open_) progress_.retry_at(t_ + f.replan_retry);
-  else status_ = RunStatus::Blocked;
+  const bool may_replan = replans_ < f.max_replans;
+  if (may_replan && replan(true)) return;
+  if (may_replan && !replan(false)) status_ = RunStatus::Blocked;
+  else progress_.retry_at(t_ + f.replan_retry);
 }
 
 void Simulation::check_contact() {

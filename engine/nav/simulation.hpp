@@ -114,7 +114,6 @@ class Simulation {
   Frame last_;
   ProgressWatch progress_;       // stuck detection
   int replans_ = 0;
-  bool way_open_ = true;  // the last replan found a way round the static world
   int statics_seen_ = 0;  // the statics' version last planned round when it blocked the route
   RunRecorder recorder_;         // the metrics and contacts
   double time_to_goal_ = 0.0;
