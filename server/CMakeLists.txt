@@ -1,5 +1,25 @@
 # drift_server: the network front doors (HTTP, WebSocket, Foxglove) and no algorithm.
 find_package(Threads REQUIRED)
+# The sockets: the files that hold Boost.Beast and Asio streams and only move bytes. Under
+# the sanitizers they are compiled at -O0, as their template instantiations are most of the
+# sanitizer build's time: the server library took 185 CPU s of its 455, and takes 124 s so,
+# while the server suites take 14 CPU s more (158 -> 172). The rest stays at -O1: the whole
+# library at -O0 cut the REST and WebSocket parsers' fuzzing to a quarter of its executions.
+add_library(drift_server_sockets OBJECT
+  app/worker_pool.cpp
+  http/http_session.cpp
+  http/http_server.cpp
+  ws/websocket_options.cpp
+  ws/ws_session.cpp
+  ws/foxglove_session.cpp
+)
+target_include_directories(drift_server_sockets PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(drift_server_sockets SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
+target_link_libraries(drift_server_sockets PUBLIC drift_engine nlohmann_json::nlohmann_json Threads::Threads)
+if(DRIFT_SANITIZE)
+  target_compile_options(drift_server_sockets PRIVATE -O0)
+endif()
+
 add_library(drift_server STATIC
   codec/json_text.cpp
   codec/points_json.cpp
@@ -18,7 +38,6 @@ add_library(drift_server STATIC
   app/serve_config.cpp
   app/map_store.cpp
   app/map_json.cpp
-  app/worker_pool.cpp
   app/job_registry.cpp
   app/server_metrics.cpp
   app/planner_cache.cpp
@@ -33,16 +52,11 @@ add_library(drift_server STATIC
   http/run_routes.cpp
   http/static_files.cpp
   http/openapi.cpp
-  http/http_session.cpp
-  http/http_server.cpp
   ws/ws_command.cpp
   ws/outgoing_queue.cpp
-  ws/websocket_options.cpp
   ws/plan_stream.cpp
   ws/sim_pacer.cpp
   ws/sim_run.cpp
-  ws/ws_session.cpp
-  ws/foxglove_session.cpp
   foxglove/mcap_writer.cpp
   foxglove/foxglove_schemas.cpp
   foxglove/topics.cpp
@@ -55,7 +69,7 @@ add_library(drift_server STATIC
 )
 target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
-target_link_libraries(drift_server PUBLIC drift_engine nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(drift_server PUBLIC drift_server_sockets drift_engine nlohmann_json::nlohmann_json Threads::Threads)
 
 # drift_cli: the command line, the one front door that also runs the paper's experiments.
 add_library(drift_cli STATIC
