@@ -13,26 +13,50 @@ export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 stage "release build"
 scripts/build.sh release
 
-# The sanitizer build (clang, ASan + UBSan, with the fuzz targets) runs from here on beside
-# the release, node and soak tests, at the lowest priority: those tests wait on sockets,
-# pages and child processes for much of their time, and the build takes the cores they
-# leave idle (the README, the test command). Its own process group (job control on for the
-# start), so that it is stopped with the script; not its own session, as the kernel shares
-# the cores between sessions before niceness counts (autogroups).
-stage "sanitizer build: started beside the tests below, at nice 19 (log: build/asan-build.log)"
+# The sanitizer side runs from here on in the background, as one chain: its build (clang,
+# ASan + UBSan, with the fuzz targets), at the lowest priority beside the release tests, the
+# node tests and the soak, as those wait on sockets, pages and child processes for much of
+# their time and the build takes the cores they leave idle (the README, the test command);
+# then, once the release suite has passed, its suites and the fuzzing. With a cold cache the
+# build ends after the soak, and the chain is what is left; with a warm one its suites run
+# beside the node tests and the soak, at normal priority (at the lowest they would starve
+# beside a busy foreground, and their waits on sockets time out). The chain has its own
+# process group (job control on for the start), so that it is stopped with the script; not
+# its own session, as the kernel shares the cores between sessions before niceness counts
+# (autogroups). Its output: build/sanitizer.log, printed at the end.
+release_passed=build/release-tests.passed
+rm -f "$release_passed"
+stage "sanitizer build, then its suites and the fuzzing: started in the background (log: build/sanitizer.log)"
+sanitizer_chain() {
+  stage "sanitizer build (at nice 19)"
+  if ! nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
+         fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target; then
+    echo "the sanitizer build failed" >&2
+    return 1
+  fi
+  until [ -e "$release_passed" ]; do sleep 1; done
+  stage "sanitizer tests"
+  # The mine_a / mine_b instances of the parameterised engine tests repeat their demo
+  # instance's code on larger maps (minutes under ASan); they run in the release suite.
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build/asan --output-on-failure -j 2 -E '/"mine_[ab]"$' || return 1
+  stage "fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
+  scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"
+}
+mkdir -p build
 set -m
-nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
-  fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target > build/asan-build.log 2>&1 &
-asan_build=$!
+sanitizer_chain > build/sanitizer.log 2>&1 &
+chain=$!
 set +m
-stop_asan_build() { kill -- -"$asan_build" 2>/dev/null || true; }
-trap stop_asan_build EXIT
-trap 'stop_asan_build; exit 130' INT TERM
+stop_chain() { kill -- -"$chain" 2>/dev/null || true; }
+trap stop_chain EXIT
+trap 'stop_chain; exit 130' INT TERM
 stage "release tests"
 # Three at a time on two cores: the server suites wait on sockets and child processes, and a
 # third test fills that time (122 s against 142 s at -j 2). The sanitizer suites keep the
 # cores busy at -j 2 already.
 ctest --test-dir build/release --output-on-failure -j 3
+touch "$release_passed"
 
 # The node tests mostly wait (on a paced simulation, a page's frames, nginx), so four of their
 # six files run at once (the page in two, the 2 km level, Foxglove live and MCAP, nginx replicas).
@@ -43,20 +67,11 @@ npm run -s test:node
 stage "soak (20 s: planners, simulations and uploads at once)"
 bench/soak.sh 20
 
-stage "sanitizer build: waiting for it to finish"
-if ! wait "$asan_build"; then
-  cat build/asan-build.log
-  echo "the sanitizer build failed (its log is above)" >&2
-  exit 1
-fi
-tail -n 1 build/asan-build.log
-stage "sanitizer tests"
-# The mine_a / mine_b instances of the parameterised engine tests repeat their demo
-# instance's code on larger maps (minutes under ASan); they run in the release suite.
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j 2 -E '/"mine_[ab]"$'
-
-
-stage "fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
-scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"
+stage "sanitizer chain: waiting for it to finish"
+chain_status=0
+wait "$chain" || chain_status=$?
+echo "---- build/sanitizer.log"
+# The build's progress lines are kept out of the output: the log keeps them.
+grep -v '^\[ *[0-9]*%\]' build/sanitizer.log
+[ "$chain_status" -eq 0 ] || { echo "the sanitizer chain failed (build/sanitizer.log, above)" >&2; exit 1; }
 stage "all passed"
