@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake make pkg-config ccache
+  g++ cmake make ninja-build pkg-config ccache
   libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the sanitizer build and libFuzzer
