@@ -10,8 +10,9 @@ stage "packages"
 scripts/install-deps.sh
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 
-stage "release build"
-scripts/build.sh release
+stage "release build: the binary, the test suites and the soak client"
+# The benchmarks (bench/: no test runs them) are built later, beside the sanitizer suites.
+scripts/build.sh release drift drift_engine_tests drift_server_tests drift_experiments_tests drift_soak
 
 # The sanitizer side runs from here on in the background, as one chain: its build (clang,
 # ASan + UBSan, with the fuzz targets), at the lowest priority beside the release tests, the
@@ -35,11 +36,20 @@ sanitizer_chain() {
     return 1
   fi
   until [ -e "$release_passed" ]; do sleep 1; done
-  stage "sanitizer tests"
+  # The rest of the release build (the benchmarks), at the lowest priority beside the
+  # sanitizer suites: it takes what their waits on sockets and child processes leave idle.
+  nice -n 19 scripts/build.sh release > build/release-rest.log 2>&1 &
+  local rest=$!
+  stage "sanitizer tests (and the benchmarks' release build beside them, log: build/release-rest.log)"
   # The mine_a / mine_b instances of the parameterised engine tests repeat their demo
   # instance's code on larger maps (minutes under ASan); they run in the release suite.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/asan --output-on-failure -j 2 -E '/"mine_[ab]"$' || return 1
+  if ! wait "$rest"; then
+    cat build/release-rest.log
+    echo "the benchmarks' release build failed" >&2
+    return 1
+  fi
   stage "fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
   scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"
 }
@@ -72,6 +82,6 @@ chain_status=0
 wait "$chain" || chain_status=$?
 echo "---- build/sanitizer.log"
 # The build's progress lines are kept out of the output: the log keeps them.
-grep -v '^\[ *[0-9]*%\]' build/sanitizer.log
+grep -v '^\[[ 0-9/%]*\]' build/sanitizer.log
 [ "$chain_status" -eq 0 ] || { echo "the sanitizer chain failed (build/sanitizer.log, above)" >&2; exit 1; }
 stage "all passed"
