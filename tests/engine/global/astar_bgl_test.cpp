@@ -7,6 +7,7 @@
 #include "engine/global/planning_map.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "tests/support/bgl_grid_astar.hpp"
+#include "tests/support/sanitizer_build.hpp"
 #include "engine/nav/random_pairs.hpp"
 
 namespace drift {
@@ -16,8 +17,8 @@ class AgainstBgl : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(AgainstBgl, SamePathCostOnRandomPairs) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + GetParam() + ".yaml"), {});
-  const auto pairs = random_pairs(map, 100, 42);
-  ASSERT_EQ(pairs.size(), 100u);
+  const auto pairs = random_pairs(map, test::samples(100), 42);  // 100 in release
+  ASSERT_EQ(pairs.size(), static_cast<std::size_t>(test::samples(100)));
 
   AStar ours(map.traversable(), map.penalty());
   test::BglGridAStar bgl_classic(map.traversable(), true);

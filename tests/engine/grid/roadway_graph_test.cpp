@@ -18,6 +18,7 @@
 #include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
+#include "tests/support/sanitizer_build.hpp"
 
 namespace drift {
 namespace {
@@ -322,7 +323,7 @@ TEST(RoadwayGraph, BundledMapsHaveOneNodePerJunctionAndDeadEndOfTheirLayouts) {
 
 TEST(RoadwayGraph, GeneratedMapsOfOtherSeeds) {
   Doubt doubt;
-  for (std::uint64_t seed = 20; seed < 32; ++seed) {
+  for (std::uint64_t seed = 20; seed < 20 + static_cast<std::uint64_t>(test::samples(12)); ++seed) {  // 12 seeds in release
     const RoadwayLayout l = layout(seed, 120, 80);
     const OccupancyGrid g = rasterize_layout(l, 0.1);
     doubt.add(expect_graph_matches_layout(l, extract_roadway_graph(g, DistanceField(g)), "seed " + std::to_string(seed)));
@@ -332,7 +333,7 @@ TEST(RoadwayGraph, GeneratedMapsOfOtherSeeds) {
 
 TEST(RoadwayGraph, GeneratedMineLevels) {
   Doubt doubt;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(test::samples(3)); ++seed) {  // 3 in release
     MineLevelParams p;
     p.extent_x_m = 500;
     p.extent_y_m = 220;

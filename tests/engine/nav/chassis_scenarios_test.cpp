@@ -10,6 +10,7 @@
 #include "engine/nav/random_pairs.hpp"
 #include "engine/nav/simulation.hpp"
 #include "tests/support/geometry_check.hpp"
+#include "tests/support/sanitizer_build.hpp"
 
 namespace drift {
 namespace {
@@ -135,7 +136,8 @@ TEST_P(AcceptedStarts, TheRobotAlwaysDrivesAway) {
   const OccupancyGrid& g = map.grid();
   const auto goals = random_pairs(map, 200, 11);
   int tried = 0, near_walls = 0;
-  for (int attempt = 0; attempt < 200000 && tried < 40; ++attempt) {
+  const int starts = test::samples(40);  // 40 in release
+  for (int attempt = 0; attempt < 200000 && tried < starts; ++attempt) {
     // Any pose near a wall, at any heading, that the planner accepts.
     const Cell c{static_cast<int>(rng() % g.width()), static_cast<int>(rng() % g.height())};
     if (!g.is_free(c) || map.clearance().at(c) > 0.9) continue;
@@ -155,8 +157,8 @@ TEST_P(AcceptedStarts, TheRobotAlwaysDrivesAway) {
                                  << ": " << to_string(m.status);
     EXPECT_NE(m.status, RunStatus::Collided) << m.collided_with;
   }
-  EXPECT_EQ(tried, 40);
-  EXPECT_GT(near_walls, 10);
+  EXPECT_EQ(tried, starts);
+  EXPECT_GT(near_walls, starts / 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledMaps, AcceptedStarts, ::testing::Values("demo", "mine_a"));
