@@ -67,9 +67,9 @@ add_library(drift_server STATIC
   foxglove/foxglove_hub.cpp
   foxglove/client_queue.cpp
 )
-target_include_directories(drift_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(drift_server SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
-target_link_libraries(drift_server PUBLIC drift_server_sockets drift_engine nlohmann_json::nlohmann_json Threads::Threads)
+# The sockets' objects go into this library, and their include folders and links (above)
+# are this library's too.
+target_link_libraries(drift_server PUBLIC drift_server_sockets)
 
 # drift_cli: the command line, the one front door that also runs the paper's experiments.
 add_library(drift_cli STATIC
