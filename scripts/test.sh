@@ -53,7 +53,6 @@ sanitizer_chain() {
   stage "fuzzing (${DRIFT_FUZZ_SECONDS:-10} s a target)"
   scripts/fuzz.sh "${DRIFT_FUZZ_SECONDS:-10}"
 }
-mkdir -p build
 set -m
 sanitizer_chain > build/sanitizer.log 2>&1 &
 chain=$!
