@@ -13,8 +13,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(DRIFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRIFT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DRIFT_BUILD_BENCH "Build the Google Benchmark programs" ON)
-# The libFuzzer targets (fuzz/, clang only): everything is built with ASan + UBSan and
-# libFuzzer's coverage instrumentation, so one sanitizer build serves the tests and the fuzzers.
+# The libFuzzer targets (fuzz/, clang only): everything is built with ASan + UBSan, so one
+# sanitizer build serves the tests and the fuzzers; libFuzzer's coverage instrumentation is
+# on the code the fuzzers feed only (drift_fuzz_coverage below).
 option(DRIFT_FUZZ "Add the libFuzzer targets (needs clang; implies DRIFT_SANITIZE)" OFF)
 option(DRIFT_TSAN "Build with ThreadSanitizer (scripts/build.sh tsan)" OFF)
 
@@ -36,8 +37,16 @@ if(DRIFT_FUZZ)
     message(FATAL_ERROR "DRIFT_FUZZ needs clang (CXX=clang++)")
   endif()
   set(DRIFT_SANITIZE ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# libFuzzer's coverage instrumentation, for a target whose code a fuzzer feeds: the engine's
+# readers of outside input (drift_engine_inputs), the server library and the fuzz targets.
+# Everywhere, it made the sanitizer suites 40 % slower (the planning code's every branch and
+# comparison traced) for no fuzzer's gain (README, the test command).
+function(drift_fuzz_coverage target)
+  if(DRIFT_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 if(DRIFT_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)

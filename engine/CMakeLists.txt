@@ -1,65 +1,17 @@
-# drift_engine: the planning library. Eigen and OpenCV only; no networking, JSON or threads.
-add_library(drift_engine STATIC
-  core/engine_error.cpp
+# The engine's readers and checks of outside input: the files it reads (ROS and Moving AI
+# maps, point clouds, through the whole import) and the parameters a request carries. Their
+# objects are drift_engine's; they are a library of their own so that the fuzzers' coverage
+# instrumentation is on them and not on the planning code (drift_fuzz_coverage).
+add_library(drift_engine_inputs OBJECT
   core/file_io.cpp
-  core/polyline.cpp
-  core/convex_polygon.cpp
-  grid/occupancy_grid.cpp
-  grid/distance_field.cpp
-  grid/roadway_width.cpp
   grid/ros_map_io.cpp
   grid/movingai_io.cpp
-  grid/point_clearance.cpp
   grid/map_file.cpp
-  grid/roadway_layout.cpp
-  grid/roadway_generator.cpp
-  grid/mine_level_generator.cpp
-  grid/free_space_skeleton.cpp
-  grid/skeleton_pixels.cpp
-  grid/roadway_graph.cpp
-  grid/map_tiles.cpp
-  global/heuristic.cpp
   global/search_params.cpp
-  global/astar.cpp
-  global/width_penalty.cpp
-  global/planning_map.cpp
-  global/corridor_search.cpp
-  nav/route_planner.cpp
-  metrics/path_metrics.cpp
-  metrics/path_shape.cpp
-  smooth/bspline.cpp
-  smooth/banded_ldlt.cpp
-  smooth/spline_fit.cpp
-  smooth/path_complexity.cpp
   smooth/smoothing_params.cpp
-  smooth/adaptive_smoother.cpp
   robot/robot_params.cpp
-  robot/footprint.cpp
-  robot/footprint_checker.cpp
-  robot/heading_masks.cpp
-  robot/footprint_gap.cpp
-  local/obstacles.cpp
-  local/prediction.cpp
-  local/safety_layer.cpp
   local/dwa_params.cpp
-  local/local_path_field.cpp
-  local/rollout.cpp
-  local/dwa_planner.cpp
-  agents/agent.cpp
-  agents/agent_router.cpp
-  agents/agent_set.cpp
   nav/fusion_params.cpp
-  nav/route_follower.cpp
-  nav/movers.cpp
-  nav/obstacle_world.cpp
-  nav/progress_watch.cpp
-  nav/run_recorder.cpp
-  nav/run_route.cpp
-  nav/simulation.cpp
-  nav/scenario_generator.cpp
-  nav/random_pairs.cpp
-  nav/start_manoeuvre.cpp
-  nav/recovery.cpp
   cloud/import_params.cpp
   cloud/roadway_cloud.cpp
   cloud/cloud_import.cpp
@@ -74,7 +26,68 @@ add_library(drift_engine STATIC
   cloud/up_axis.cpp
   cloud/cloud_file.cpp
 )
+target_include_directories(drift_engine_inputs PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drift_engine_inputs PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(drift_engine_inputs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_compile_definitions(drift_engine_inputs PRIVATE ${PCL_DEFINITIONS})
+drift_fuzz_coverage(drift_engine_inputs)
+
+# drift_engine: the planning library. Eigen and OpenCV only (PCL in cloud/); no networking,
+# JSON or threads.
+add_library(drift_engine STATIC
+  core/engine_error.cpp
+  core/polyline.cpp
+  core/convex_polygon.cpp
+  grid/occupancy_grid.cpp
+  grid/distance_field.cpp
+  grid/roadway_width.cpp
+  grid/point_clearance.cpp
+  grid/roadway_layout.cpp
+  grid/roadway_generator.cpp
+  grid/mine_level_generator.cpp
+  grid/free_space_skeleton.cpp
+  grid/skeleton_pixels.cpp
+  grid/roadway_graph.cpp
+  grid/map_tiles.cpp
+  global/heuristic.cpp
+  global/astar.cpp
+  global/width_penalty.cpp
+  global/planning_map.cpp
+  global/corridor_search.cpp
+  nav/route_planner.cpp
+  metrics/path_metrics.cpp
+  metrics/path_shape.cpp
+  smooth/bspline.cpp
+  smooth/banded_ldlt.cpp
+  smooth/spline_fit.cpp
+  smooth/path_complexity.cpp
+  smooth/adaptive_smoother.cpp
+  robot/footprint.cpp
+  robot/footprint_checker.cpp
+  robot/heading_masks.cpp
+  robot/footprint_gap.cpp
+  local/obstacles.cpp
+  local/prediction.cpp
+  local/safety_layer.cpp
+  local/local_path_field.cpp
+  local/rollout.cpp
+  local/dwa_planner.cpp
+  agents/agent.cpp
+  agents/agent_router.cpp
+  agents/agent_set.cpp
+  nav/route_follower.cpp
+  nav/movers.cpp
+  nav/obstacle_world.cpp
+  nav/progress_watch.cpp
+  nav/run_recorder.cpp
+  nav/run_route.cpp
+  nav/simulation.cpp
+  nav/scenario_generator.cpp
+  nav/random_pairs.cpp
+  nav/start_manoeuvre.cpp
+  nav/recovery.cpp
+)
 target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES})
-target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
-target_compile_definitions(drift_engine PRIVATE ${PCL_DEFINITIONS})
+# The inputs' objects go into this library, and their links (PCL's among them) are its too.
+target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE drift_engine_inputs ${OpenCV_LIBS})
+target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -70,6 +70,8 @@ add_library(drift_server STATIC
 # The sockets' objects go into this library, and their include folders and links (above)
 # are this library's too.
 target_link_libraries(drift_server PUBLIC drift_server_sockets)
+# The REST, WebSocket and HTTP-target fuzzers feed this library's decoders.
+drift_fuzz_coverage(drift_server)
 
 # drift_cli: the command line, the one front door that also runs the paper's experiments.
 add_library(drift_cli STATIC
