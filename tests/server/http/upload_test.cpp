@@ -264,47 +264,42 @@ TEST(CrashSafety, KilledDuringAnUploadAndAnImportLeavesEveryEarlierMapAndNoParti
 // The map write itself: a ROS map upload of the largest bundled image (its decode, the
 // planning map and the files renamed into place), killed at a series of moments from the
 // first byte to well after the answer. Each time, after a restart, every earlier map is
-// intact and the new one is either whole (it plans) or absent, never partial.
+// intact and the new one is either whole (it plans) or absent, never partial. The process
+// restarted to check one write carries the next one, so each moment costs one start.
 TEST(CrashSafety, KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent) {
   const ScopedDir data_dir("crash_write");
   const fs::path& data = data_dir.path();
   const std::string png = read_file(bundled_map_file("mine_b.png"), 1 << 26);
-  {
-    ServerProcess p(data);
-    ASSERT_EQ(http_request(p.port(), "POST", "/api/v1/maps?name=earlier&format=png&resolution=0.1", demo_png(), kBinary).status, 201);
-    p.kill(SIGKILL);
-  }
+  auto p = std::make_unique<ServerProcess>(data);
+  ASSERT_EQ(http_request(p->port(), "POST", "/api/v1/maps?name=earlier&format=png&resolution=0.1", demo_png(), kBinary).status, 201);
   int whole = 0, absent = 0;
   for (int delay_ms : {0, 5, 15, 30, 60, 100, 150, 250, 400, 1000, 3000}) {
     const std::string id = "write" + std::to_string(delay_ms);
-    {
-      ServerProcess p(data);
-      std::thread upload([&] {
-        try {
-          http_request(p.port(), "POST", "/api/v1/maps?name=" + id + "&format=png&resolution=0.1", png, kBinary);
-        } catch (const std::exception&) {
-          // the server died under it
-        }
-      });
-      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-      p.kill(SIGKILL);
-      upload.join();
-    }
-    ServerProcess p(data);
-    const json maps = http_get(p.port(), "/api/v1/maps").json()["maps"];
+    std::thread upload([&, port = p->port()] {
+      try {
+        http_request(port, "POST", "/api/v1/maps?name=" + id + "&format=png&resolution=0.1", png, kBinary);
+      } catch (const std::exception&) {
+        // the server died under it
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    p->kill(SIGKILL);
+    upload.join();
+    p = std::make_unique<ServerProcess>(data);
+    const json maps = http_get(p->port(), "/api/v1/maps").json()["maps"];
     bool earlier = false, present = false;
     for (const json& m : maps) {
       earlier |= m["id"] == "earlier";
       present |= m["id"] == id;
     }
     EXPECT_TRUE(earlier) << delay_ms;
-    EXPECT_EQ(http_post_json(p.port(), "/api/v1/plan", {{"map", "earlier"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}}).status, 200);
+    EXPECT_EQ(http_post_json(p->port(), "/api/v1/plan", {{"map", "earlier"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}}).status, 200);
     if (present) {
       ++whole;
-      const json info = http_get(p.port(), "/api/v1/maps/" + id).json();
+      const json info = http_get(p->port(), "/api/v1/maps/" + id).json();
       EXPECT_EQ(info["width"], 2000) << delay_ms;
       EXPECT_EQ(info["height"], 1200) << delay_ms;
-      EXPECT_EQ(http_post_json(p.port(), "/api/v1/plan", {{"map", id}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}}).status, 200)
+      EXPECT_EQ(http_post_json(p->port(), "/api/v1/plan", {{"map", id}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}}).status, 200)
           << delay_ms;
     } else {
       ++absent;
@@ -315,6 +310,7 @@ TEST(CrashSafety, KilledAtAnyMomentOfAMapWriteLeavesTheMapWholeOrAbsent) {
       EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
     EXPECT_TRUE(fs::is_empty(data / "incoming"));
   }
+  p.reset();
   std::cout << "killed mid-write 11 times: " << whole << " maps whole, " << absent << " absent, none partial\n";
   EXPECT_GT(whole, 0);  // the series reaches past the write
   EXPECT_GT(absent, 0);  // and starts before it
