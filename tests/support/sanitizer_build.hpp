@@ -36,15 +36,16 @@ constexpr std::size_t rss_allowance(std::size_t bound) {
 #endif
 }
 
+// Whether this build runs under a sanitizer, for the sizes below.
+#if defined(DRIFT_UNDER_ASAN) || defined(DRIFT_UNDER_TSAN)
+inline constexpr bool kUnderSanitizer = true;
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
+
 // How many of a statistical test's samples to draw in this build: all of them in release,
 // where the statistics are checked; a quarter under a sanitizer, whose run is there for
 // memory and undefined behaviour on the same code paths, at 3-10 x the time a sample.
-constexpr int samples(int release) {
-#if defined(DRIFT_UNDER_ASAN) || defined(DRIFT_UNDER_TSAN)
-  return (release + 3) / 4;
-#else
-  return release;
-#endif
-}
+constexpr int samples(int release) { return kUnderSanitizer ? (release + 3) / 4 : release; }
 
 }  // namespace drift::test

@@ -19,6 +19,7 @@
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/nav/route_planner.hpp"
 #include "tests/support/free_iou.hpp"
+#include "tests/support/sanitizer_build.hpp"
 #include "tests/support/scoped_dir.hpp"
 
 namespace drift {
@@ -377,7 +378,10 @@ TEST_F(CloudTerrain, AnExtentOverAKilometreImports) {
   }
   write_cloud(file("kilometre.pcd"), pts, CloudEncoding::PcdBinaryCompressed);
   ImportParams p;
-  p.resolution = 0.2;  // 0.1 m voxels; a 0.1 m grid of it would pass the 64 M cell limit
+  // 0.1 m voxels; a 0.1 m grid of it would pass the 64 M cell limit. Under a sanitizer, a
+  // coarser grid: the voxels' keys over the extent are the same, and the grid's passes,
+  // most of the time there, are the same code on a quarter of the cells.
+  p.resolution = test::kUnderSanitizer ? 0.4 : 0.2;
   p.voxel = 0.1;
   const ImportResult r = import_cloud(file("kilometre.pcd"), p);
   EXPECT_GT(r.grid.width() * r.grid.resolution(), 1000.0);

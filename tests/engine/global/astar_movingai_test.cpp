@@ -1,11 +1,13 @@
 // Ground truth from outside: every scenario of the Moving AI benchmark maps must be solved
-// at its published optimal length (8-connected, sqrt 2 diagonals, no corner cutting).
+// at its published optimal length (8-connected, sqrt 2 diagonals, no corner cutting); under a
+// sanitizer, a sample spread over each scenario file.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "engine/global/astar.hpp"
 #include "engine/grid/movingai_io.hpp"
+#include "tests/support/sanitizer_build.hpp"
 
 namespace drift {
 namespace {
@@ -22,8 +24,11 @@ TEST_P(MovingAiBenchmark, EveryScenarioAtItsPublishedOptimalLength) {
   SearchParams p;
   p.heuristic = Heuristic::Octile;
   p.corner_rule = true;
+  // Every scenario in release; under a sanitizer, a sample spread over the file.
+  const int n = static_cast<int>(scenarios.size()), checked = test::samples(n);
   int matched = 0;
-  for (const auto& s : scenarios) {
+  for (int i = 0; i < checked; ++i) {
+    const auto& s = scenarios[static_cast<std::size_t>(static_cast<long long>(i) * n / checked)];
     const SearchResult r = astar.search(s.start, s.goal, p);
     const double tolerance = std::max(1e-4, s.printed_precision + 1e-5);
     ASSERT_EQ(r.status, SearchStatus::Found) << s.start.x << "," << s.start.y;
@@ -31,7 +36,7 @@ TEST_P(MovingAiBenchmark, EveryScenarioAtItsPublishedOptimalLength) {
         << map << " from (" << s.start.x << "," << s.start.y << ") to (" << s.goal.x << "," << s.goal.y << ")";
     matched += std::abs(r.length_m - s.optimal_length) <= tolerance;
   }
-  EXPECT_EQ(matched, static_cast<int>(scenarios.size()));
+  EXPECT_EQ(matched, checked);
 }
 
 TEST_P(MovingAiBenchmark, EuclideanHeuristicAgreesOnASample) {
