@@ -12,10 +12,17 @@ export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 
 stage "release build: the binary, the test suites and the soak client"
 # The benchmarks (bench/: no test runs them) are built later, beside the sanitizer suites.
+release_start=$SECONDS
 scripts/build.sh release drift drift_engine_tests drift_server_tests drift_experiments_tests drift_soak
+# A release build that took under a minute came from the ccache (or was there already), and
+# so will the sanitizer build: then it runs at normal priority, short as it is, so that its
+# suites can start as soon as the release suite has passed; at nice 19 beside that busy
+# suite it got almost no CPU and held them back by 70 s. A cold one runs at nice 19.
+sanitizer_nice=19
+[ $((SECONDS - release_start)) -ge 60 ] || sanitizer_nice=0
 
 # The sanitizer side runs from here on in the background, as one chain: its build (clang,
-# ASan + UBSan, with the fuzz targets), at the lowest priority beside the release tests, the
+# ASan + UBSan, with the fuzz targets), cold at the lowest priority beside the release tests, the
 # node tests and the soak, as those wait on sockets, pages and child processes for much of
 # their time and the build takes the cores they leave idle (the README, the test command);
 # then, once the release suite has passed, its suites and the fuzzing. With a cold cache the
@@ -29,8 +36,8 @@ release_passed=build/release-tests.passed
 rm -f "$release_passed"
 stage "sanitizer build, then its suites and the fuzzing: started in the background (log: build/sanitizer.log)"
 sanitizer_chain() {
-  stage "sanitizer build (at nice 19)"
-  if ! nice -n 19 scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
+  stage "sanitizer build (at nice $sanitizer_nice)"
+  if ! nice -n "$sanitizer_nice" scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
          fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target; then
     echo "the sanitizer build failed" >&2
     return 1
