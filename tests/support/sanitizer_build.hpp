@@ -36,7 +36,7 @@ constexpr std::size_t rss_allowance(std::size_t bound) {
 #endif
 }
 
-// Whether this build runs under a sanitizer, for the sizes below.
+// Whether this build runs under a sanitizer, for the sizes a test picks in it.
 #if defined(DRIFT_UNDER_ASAN) || defined(DRIFT_UNDER_TSAN)
 inline constexpr bool kUnderSanitizer = true;
 #else
