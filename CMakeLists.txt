@@ -82,6 +82,11 @@ if(DRIFT_TSAN)
   target_link_libraries(drift_tsan_defaults PUBLIC opencv_core)
 endif()
 
+# What the test command's suites run, one target that each folder adds its programs to: the
+# suites, the soak client, the fuzz targets (the binary comes with the server suites).
+# scripts/test.sh builds it first; the benchmarks, which no test runs, after the release suite.
+add_custom_target(drift_test_programs)
+
 add_subdirectory(engine)
 if(DRIFT_FUZZ)
   add_subdirectory(fuzz)

@@ -27,3 +27,4 @@ target_include_directories(drift_load PRIVATE ${PROJECT_SOURCE_DIR})
 # The soak client: planners, simulators and uploaders at once for a set time (bench/soak.sh).
 add_executable(drift_soak soak_client.cpp)
 target_link_libraries(drift_soak PRIVATE drift_test_client)
+add_dependencies(drift_test_programs drift_soak)  # the test command's soak

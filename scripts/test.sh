@@ -11,9 +11,10 @@ scripts/install-deps.sh
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 
 stage "release build: the binary, the test suites and the soak client"
-# The benchmarks (bench/: no test runs them) are built later, beside the sanitizer suites.
+# What the tests run (drift_test_programs, which each CMake folder adds its programs to); the
+# benchmarks (bench/: no test runs them) are built later, beside the sanitizer suites.
 release_start=$SECONDS
-scripts/build.sh release drift drift_engine_tests drift_server_tests drift_experiments_tests drift_soak
+scripts/build.sh release drift_test_programs
 # A release build that took under a minute came from the ccache (or was there already), and
 # so will the sanitizer build: then it runs at normal priority, short as it is, so that its
 # suites can start as soon as the release suite has passed; at nice 19 beside that busy
@@ -37,8 +38,7 @@ rm -f "$release_passed"
 stage "sanitizer build, then its suites and the fuzzing: started in the background (log: build/sanitizer.log)"
 sanitizer_chain() {
   stage "sanitizer build (at nice $sanitizer_nice)"
-  if ! nice -n "$sanitizer_nice" scripts/build.sh asan drift_engine_tests drift_server_tests fuzz_ros_map fuzz_movingai \
-         fuzz_cloud_import fuzz_rest_json fuzz_ws_command fuzz_http_target; then
+  if ! nice -n "$sanitizer_nice" scripts/build.sh asan drift_test_programs; then
     echo "the sanitizer build failed" >&2
     return 1
   fi

@@ -72,6 +72,7 @@ target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 drift_suite_tests(drift_engine_tests engine 1500)  # ctest's default: a suite under TSan takes minutes
+add_dependencies(drift_test_programs drift_engine_tests)
 
 # `drift experiments` checked against direct engine calls (release build only: the
 # sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
@@ -82,6 +83,7 @@ if(NOT DRIFT_SANITIZE)
   # where a process per test would run them nine times.
   add_test(NAME ExperimentsTest COMMAND drift_experiments_tests)
   set_tests_properties(ExperimentsTest PROPERTIES LABELS experiments TIMEOUT 300 COST 13)  # started first: see slowest_first.cmake
+  add_dependencies(drift_test_programs drift_experiments_tests)
 endif()
 
 # The one loopback HTTP and WebSocket client: the server tests' and bench/'s load and soak clients'.
@@ -114,6 +116,7 @@ target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client dri
 # OpenCV's PNG decoder reads the served tiles.
 target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 drift_suite_tests(drift_server_tests server 1500)
+add_dependencies(drift_test_programs drift_server_tests)
 
 if(DRIFT_TSAN)
   target_link_libraries(drift_engine_tests PRIVATE drift_tsan_defaults)
