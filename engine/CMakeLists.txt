@@ -87,7 +87,7 @@ add_library(drift_engine STATIC
   nav/start_manoeuvre.cpp
   nav/recovery.cpp
 )
-target_include_directories(drift_engine PUBLIC ${PROJECT_SOURCE_DIR})
-# The inputs' objects go into this library, and their links (PCL's among them) are its too.
-target_link_libraries(drift_engine PUBLIC Eigen3::Eigen PRIVATE drift_engine_inputs ${OpenCV_LIBS})
+# The inputs' objects go into this library, and their include folder and links (PCL's among
+# them) are this library's too, as the server's sockets are the server library's.
+target_link_libraries(drift_engine PUBLIC drift_engine_inputs PRIVATE ${OpenCV_LIBS})
 target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
