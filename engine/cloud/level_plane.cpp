@@ -1,9 +1,8 @@
 #include "engine/cloud/level_plane.hpp"
 
-#include <pcl/ModelCoefficients.h>
-#include <pcl/filters/extract_indices.h>
 #include <pcl/point_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -17,39 +16,48 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+// RANSAC for a plane within max_floor_tilt of level, its coefficients refined by least
+// squares and its inliers taken again at the refined plane: what pcl::SACSegmentation does
+// with setOptimizeCoefficients, from PCL's sample-consensus library alone (the segmentation
+// library it lives in costs each process start 60 ms in the dynamic loader, README).
+bool ransac_level_plane(const Cloud::Ptr& cloud, const ImportParams& p, Eigen::VectorXf& plane, pcl::Indices& inliers) {
+  auto model = std::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(cloud);
+  model->setAxis(Eigen::Vector3f(0, 0, 1));
+  model->setEpsAngle(p.max_floor_tilt * std::numbers::pi / 180.0);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, p.floor_threshold);
+  ransac.setMaxIterations(p.ransac_iterations);
+  if (!ransac.computeModel()) return false;
+  ransac.getInliers(inliers);
+  Eigen::VectorXf coarse;
+  ransac.getModelCoefficients(coarse);
+  model->optimizeModelCoefficients(inliers, coarse, plane);
+  model->selectWithinDistance(plane, p.floor_threshold, inliers);
+  return plane.size() == 4;
+}
+
 }  // namespace
 
 bool fit_level_plane(const std::vector<ScanPoint>& points, const ImportParams& p, double out[4]) {
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setAxis(Eigen::Vector3f(0, 0, 1));
-  seg.setEpsAngle(p.max_floor_tilt * std::numbers::pi / 180.0);
-  seg.setDistanceThreshold(p.floor_threshold);
-  seg.setMaxIterations(p.ransac_iterations);
   std::vector<Eigen::Vector4d> planes;
   std::vector<std::size_t> sizes;
   Cloud::Ptr rest(new Cloud);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / 50000);
   for (std::size_t i = 0; i < points.size(); i += stride) rest->push_back({points[i].x, points[i].y, points[i].z});
   for (int round = 0; round < 2 && rest->size() > 100; ++round) {
-    pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
-    pcl::ModelCoefficients coeff;
-    seg.setInputCloud(rest);
-    seg.segment(*inliers, coeff);
-    if (inliers->indices.size() < 100 || coeff.values.size() != 4) break;
-    Eigen::Vector4d plane(coeff.values[0], coeff.values[1], coeff.values[2], coeff.values[3]);
+    pcl::Indices inliers;
+    Eigen::VectorXf coeff;
+    if (!ransac_level_plane(rest, p, coeff, inliers) || inliers.size() < 100) break;
+    Eigen::Vector4d plane = coeff.cast<double>();
     plane /= plane.head<3>().norm();
     if (plane[2] < 0) plane = -plane;  // normal up
     planes.push_back(plane);
-    sizes.push_back(inliers->indices.size());
-    pcl::ExtractIndices<pcl::PointXYZ> extract;
-    extract.setInputCloud(rest);
-    extract.setIndices(inliers);
-    extract.setNegative(true);
+    sizes.push_back(inliers.size());
+    std::vector<bool> on_plane(rest->size(), false);
+    for (const auto i : inliers) on_plane[static_cast<std::size_t>(i)] = true;
     Cloud::Ptr next(new Cloud);
-    extract.filter(*next);
+    for (std::size_t i = 0; i < rest->size(); ++i) {
+      if (!on_plane[i]) next->push_back((*rest)[i]);
+    }
     rest = next;
   }
   // Levelling by a plane is right for a tilted scanner over a level floor, where the floor
