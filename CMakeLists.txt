@@ -68,13 +68,16 @@ if(DRIFT_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# imgcodecs and ximgproc only for tests that hold ours to them (tests/CMakeLists.txt): the
+# product reads and writes PNG with libpng (engine/grid/map_image.hpp).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
+find_package(PNG REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # PCL's config pulls in VTK, whose VTK::mpi target needs MPI found first (DESIGN.md).
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation sample_consensus)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus)
 
 if(DRIFT_TSAN)
   # What TSan sets aside outside the project (see the file); linked into each TSan executable.

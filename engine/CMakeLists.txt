@@ -5,6 +5,7 @@
 add_library(drift_engine_inputs OBJECT
   core/file_io.cpp
   grid/ros_map_io.cpp
+  grid/map_image.cpp
   grid/movingai_io.cpp
   grid/map_file.cpp
   global/search_params.cpp
@@ -27,7 +28,7 @@ add_library(drift_engine_inputs OBJECT
   cloud/cloud_file.cpp
 )
 target_include_directories(drift_engine_inputs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drift_engine_inputs PUBLIC Eigen3::Eigen PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_link_libraries(drift_engine_inputs PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_imgproc ${PCL_LIBRARIES} PNG::PNG)
 target_include_directories(drift_engine_inputs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(drift_engine_inputs PRIVATE ${PCL_DEFINITIONS})
 drift_fuzz_coverage(drift_engine_inputs)
@@ -89,5 +90,5 @@ add_library(drift_engine STATIC
 )
 # The inputs' objects go into this library, and their include folder and links (PCL's among
 # them) are this library's too, as the server's sockets are the server library's.
-target_link_libraries(drift_engine PUBLIC drift_engine_inputs PRIVATE ${OpenCV_LIBS})
+target_link_libraries(drift_engine PUBLIC drift_engine_inputs PRIVATE opencv_core opencv_imgproc)
 target_include_directories(drift_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

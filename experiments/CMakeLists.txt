@@ -16,4 +16,4 @@ add_library(drift_experiments STATIC
 )
 target_include_directories(drift_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drift_experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(drift_experiments PUBLIC drift_engine Threads::Threads PRIVATE ${OpenCV_LIBS})
+target_link_libraries(drift_experiments PUBLIC drift_engine Threads::Threads PRIVATE opencv_core opencv_imgproc)

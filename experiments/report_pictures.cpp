@@ -1,8 +1,7 @@
-// The report's pictures: map overlays and the width heat map as PNG (OpenCV), the velocity
+// The report's pictures: map overlays and the width heat map as PNG (drawn with OpenCV), the velocity
 // curves as SVG.
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -10,6 +9,7 @@
 #include "experiments/report_writer.hpp"
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
+#include "engine/grid/map_image.hpp"
 
 namespace drift::experiments {
 
@@ -83,9 +83,10 @@ void legend(cv::Mat& img, const std::vector<std::pair<std::string, cv::Scalar>>&
 }
 
 void write_png(const std::string& path, const cv::Mat& img) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", img, bytes)) throw EngineError(ErrorCode::IoError, "cannot encode " + path);
-  write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+  cv::Mat rgb;  // OpenCV draws in BGR
+  if (img.channels() == 3) cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+  else rgb = img.isContinuous() ? img : img.clone();
+  write_file_atomically(path, png_bytes(rgb.ptr<std::uint8_t>(0), rgb.cols, rgb.rows, rgb.channels()));
 }
 
 const cv::Scalar kColours[] = {{40, 40, 220}, {0, 150, 255}, {200, 120, 0}, {60, 170, 60}, {180, 60, 180}, {120, 120, 0}};

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake make ninja-build pkg-config ccache
-  libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev
+  libopencv-dev libeigen3-dev libboost-dev nlohmann-json3-dev libpcl-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the sanitizer build and libFuzzer
   lld  # links in a quarter of GNU ld's time

@@ -4,8 +4,10 @@ add_library(drift_test_support STATIC
   support/bgl_grid_astar.cpp
   support/geometry_check.cpp
   support/free_iou.cpp
+  support/png_gray.cpp
 )
-target_link_libraries(drift_test_support PUBLIC drift_engine)
+target_link_libraries(drift_test_support PUBLIC drift_engine opencv_core PRIVATE PNG::PNG)
+target_include_directories(drift_test_support SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(drift_test_support SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_definitions(drift_test_support PUBLIC
   DRIFT_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
@@ -67,12 +69,22 @@ add_executable(drift_engine_tests
   engine/cloud/cloud_terrain_test.cpp
   engine/cloud/real_scan_test.cpp
 )
-target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json opencv_ximgproc)
-# OpenCV's thinning is the peer the skeleton is held to.
-target_include_directories(drift_engine_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 drift_suite_tests(drift_engine_tests engine 1500)  # ctest's default: a suite under TSan takes minutes
 add_dependencies(drift_test_programs drift_engine_tests)
+
+# Ours held to OpenCV's: the map image codecs to imgcodecs, the skeleton to ximgproc's
+# thinning. A program of their own: those two libraries bring 120 more shared libraries,
+# 110 ms of dynamic loading at each start of a program that links them (README, the test
+# command), which the other suites' hundred-odd starts need not pay.
+add_executable(drift_peer_tests
+  peers/map_image_test.cpp
+  peers/free_space_skeleton_test.cpp
+)
+target_link_libraries(drift_peer_tests PRIVATE drift_test_support GTest::gtest_main opencv_imgcodecs opencv_ximgproc)
+drift_suite_tests(drift_peer_tests peers 1500)
+add_dependencies(drift_test_programs drift_peer_tests)
 
 # `drift experiments` checked against direct engine calls (release build only: the
 # sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
@@ -112,15 +124,14 @@ add_executable(drift_server_tests
 )
 add_dependencies(drift_server_tests drift)
 target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
-target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main opencv_imgcodecs)
-# OpenCV's PNG decoder reads the served tiles.
-target_include_directories(drift_server_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main)
 drift_suite_tests(drift_server_tests server 1500)
 add_dependencies(drift_test_programs drift_server_tests)
 
 if(DRIFT_TSAN)
   target_link_libraries(drift_engine_tests PRIVATE drift_tsan_defaults)
   target_link_libraries(drift_server_tests PRIVATE drift_tsan_defaults)
+  target_link_libraries(drift_peer_tests PRIVATE drift_tsan_defaults)
 endif()
 
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/grid/map_image.hpp"
 #include "engine/grid/ros_map_io.hpp"
 
 namespace drift {

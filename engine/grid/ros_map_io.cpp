@@ -4,12 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <vector>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
+#include "engine/grid/map_image.hpp"
 
 namespace drift {
 
@@ -79,47 +79,6 @@ CellState trinary(std::uint8_t value, const RosMapInfo& info) {
   if (occ > info.occupied_thresh) return CellState::Occupied;
   if (occ < info.free_thresh) return CellState::Free;
   return CellState::Unknown;
-}
-
-// Reads width and height from a PNG's IHDR or a binary/ascii PGM header before decoding,
-// so an image that claims a huge size is refused without allocating it.
-bool sniff_dimensions(const std::string& bytes, std::int64_t& w, std::int64_t& h) {
-  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() >= 24 && std::equal(png_sig, png_sig + 8, bytes.begin(),
-                                       [](unsigned char a, char b) { return a == static_cast<unsigned char>(b); })) {
-    auto be32 = [&](std::size_t off) {
-      std::int64_t v = 0;
-      for (int i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[off + i]);
-      return v;
-    };
-    w = be32(16);
-    h = be32(20);
-    return true;
-  }
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
-    std::size_t i = 2;
-    std::int64_t vals[2] = {0, 0};
-    for (int k = 0; k < 2; ++k) {
-      while (i < bytes.size()) {  // skip whitespace and comments
-        if (bytes[i] == '#') {
-          while (i < bytes.size() && bytes[i] != '\n') ++i;
-        } else if (std::isspace(static_cast<unsigned char>(bytes[i]))) {
-          ++i;
-        } else {
-          break;
-        }
-      }
-      if (i >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[i]))) return false;
-      while (i < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[i])) &&
-             vals[k] < (1LL << 40)) {
-        vals[k] = vals[k] * 10 + (bytes[i++] - '0');
-      }
-    }
-    w = vals[0];
-    h = vals[1];
-    return true;
-  }
-  return false;
 }
 
 // The shortest text that reads back as exactly v.
@@ -208,7 +167,7 @@ OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo
   // A PNG/PGM compresses at best ~1000:1 for a map; allow that much above the cell limit.
   const std::string bytes = read_file(image_path.string(), static_cast<std::uint64_t>(max_cells) + 4096);
   std::int64_t w = 0, h = 0;
-  if (!sniff_dimensions(bytes, w, h)) {
+  if (!sniff_image_size(bytes, w, h)) {
     throw EngineError(ErrorCode::InvalidFormat,
                       "map image '" + image_path.string() + "' is not a PGM or PNG file");
   }
@@ -221,34 +180,26 @@ OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo
                                                std::to_string(h) + " exceeds the limit of " +
                                                std::to_string(max_cells) + " cells");
   }
-  const std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
-  cv::Mat img;
+  MapImage img;
   try {
-    img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' cannot be decoded");
+    img = decode_map_image(bytes);
+  } catch (const EngineError& e) {
+    throw EngineError(e.code(), "map image '" + image_path.string() + "' " + e.what());
   }
-  if (img.empty() || img.cols != w || img.rows != h) {
-    throw EngineError(ErrorCode::InvalidFormat,
-                      "map image '" + image_path.string() + "' is truncated or corrupt");
-  }
-  if (img.depth() != CV_8U) {
-    throw EngineError(ErrorCode::InvalidFormat, "map image must have 8-bit pixels");
+  if (img.width != w || img.height != h) {
+    throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' is truncated or corrupt");
   }
   // map_server averages the colour channels of a colour image (alpha is not a colour).
-  cv::Mat gray(img.rows, img.cols, CV_8U);
-  const int ch = img.channels();
+  const int ch = img.channels;
   const int colour = ch == 4 ? 3 : (ch == 2 ? 1 : ch);
-  for (int y = 0; y < img.rows; ++y) {
-    const std::uint8_t* src = img.ptr<std::uint8_t>(y);
-    std::uint8_t* dst = gray.ptr<std::uint8_t>(y);
-    for (int x = 0; x < img.cols; ++x) {
-      int sum = 0;
-      for (int c = 0; c < colour; ++c) sum += src[x * ch + c];
-      dst[x] = static_cast<std::uint8_t>(sum / colour);
-    }
+  std::vector<std::uint8_t> gray(static_cast<std::size_t>(w * h));
+  for (std::size_t i = 0; i < gray.size(); ++i) {
+    const std::uint8_t* src = img.pixels.data() + i * static_cast<std::size_t>(ch);
+    int sum = 0;
+    for (int c = 0; c < colour; ++c) sum += src[c];
+    gray[i] = static_cast<std::uint8_t>(sum / colour);
   }
-  return grid_from_ros_image(gray.ptr<std::uint8_t>(0), gray.cols, gray.rows, info, max_cells);
+  return grid_from_ros_image(gray.data(), img.width, img.height, info, max_cells);
 }
 
 std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid) {
@@ -258,13 +209,6 @@ std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid) {
     for (int x = 0; x < w; ++x) pixels[static_cast<std::size_t>(j) * w + x] = map_saver_value(grid.at({x, h - 1 - j}));
   }
   return pixels;
-}
-
-std::string png_bytes(const std::uint8_t* pixels, int width, int height) {
-  const cv::Mat img(height, width, CV_8U, const_cast<std::uint8_t*>(pixels));  // only read
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", img, png)) throw EngineError(ErrorCode::IoError, "PNG encoding failed");
-  return std::string(png.begin(), png.end());
 }
 
 std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext) {

@@ -53,8 +53,6 @@ constexpr std::uint8_t map_saver_value(CellState s) {
 
 // map_saver's pixels for the grid, row 0 at the top (width x height bytes).
 std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid);
-// An 8-bit grey image (row-major, row 0 at the top) as PNG bytes.
-std::string png_bytes(const std::uint8_t* pixels, int width, int height);
 
 // The image bytes map_saver would write for the grid: ".pgm" or ".png".
 std::string ros_map_image_bytes(const OccupancyGrid& grid, const std::string& image_ext);

@@ -1,22 +1,19 @@
-// MapTiles: the finest level stitched back is the map's image as OpenCV reads it from the
+// MapTiles: the finest level stitched back is the map's image as libpng reads it from the
 // file, every coarser pixel follows the "any free, else any occupied" rule over its block of
 // cells (checked against the grid, not the finer level), and tiles of one value cost nothing.
 #include "engine/grid/map_tiles.hpp"
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/ros_map_io.hpp"
+#include "tests/support/png_gray.hpp"
 
 namespace drift {
 namespace {
 
-cv::Mat decode(const std::string& png) {
-  const std::vector<std::uint8_t> bytes(png.begin(), png.end());
-  return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-}
+cv::Mat decode(const std::string& png) { return test::png_gray(png); }
 
 // The level's tiles decoded and put side by side.
 cv::Mat stitch(const MapTiles& tiles, int z) {
@@ -43,7 +40,7 @@ TEST(MapTiles, LevelsHalveUntilTheMapFitsOneTile) {
   EXPECT_EQ(MapTiles::level_count(10000, 5000), 7);
 }
 
-TEST(MapTiles, TheFinestLevelIsTheMapImageAsOpenCvReadsTheFile) {
+TEST(MapTiles, TheFinestLevelIsTheMapImageAsLibpngReadsTheFile) {
   for (const char* name : {"mine_b", "demo"}) {
     const std::string dir = std::string(DRIFT_MAPS_DIR) + "/";
     const OccupancyGrid grid = read_ros_map(dir + name + ".yaml");
@@ -52,7 +49,8 @@ TEST(MapTiles, TheFinestLevelIsTheMapImageAsOpenCvReadsTheFile) {
     const int finest = tiles.levels() - 1;
     EXPECT_EQ(tiles.columns(finest), (grid.width() + 255) / 256);
     EXPECT_EQ(tiles.rows(finest), (grid.height() + 255) / 256);
-    const cv::Mat file = cv::imread(dir + name + ".png", cv::IMREAD_GRAYSCALE);
+    const cv::Mat file = test::png_gray_file(dir + name + ".png");
+    ASSERT_FALSE(file.empty()) << name;
     const cv::Mat stitched = stitch(tiles, finest);
     ASSERT_EQ(stitched.size(), file.size()) << name;
     EXPECT_EQ(cv::countNonZero(stitched != file), 0) << name;

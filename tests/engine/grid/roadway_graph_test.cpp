@@ -1,20 +1,17 @@
-// The roadway graph: the skeleton is OpenCV's Zhang-Suen thinning pixel for pixel, and the
-// graph of a generated map has one node per junction and dead end of the layout the
-// generator drew it from (the test's own geometry on the layout's centre lines).
+// The roadway graph: the graph of a generated map has one node per junction and dead end of
+// the layout the generator drew it from (the test's own geometry on the layout's centre
+// lines). The skeleton under it is held to OpenCV's thinning in tests/peers.
 #include "engine/grid/roadway_graph.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/core.hpp>
-#include <opencv2/ximgproc.hpp>
 #include <iostream>
 #include <string>
 #include <utility>
 
 #include "engine/core/engine_error.hpp"
-#include "engine/grid/free_space_skeleton.hpp"
 #include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
@@ -22,34 +19,6 @@
 
 namespace drift {
 namespace {
-
-std::vector<std::uint8_t> opencv_thinning(const OccupancyGrid& g) {
-  cv::Mat in(g.height(), g.width(), CV_8UC1);
-  for (int y = 0; y < g.height(); ++y) {
-    for (int x = 0; x < g.width(); ++x) in.at<std::uint8_t>(y, x) = g.is_free({x, y}) ? 255 : 0;
-  }
-  cv::Mat out;
-  cv::ximgproc::thinning(in, out, cv::ximgproc::THINNING_ZHANGSUEN);
-  std::vector<std::uint8_t> v(static_cast<std::size_t>(g.cell_count()));
-  for (int y = 0; y < g.height(); ++y) {
-    for (int x = 0; x < g.width(); ++x) v[static_cast<std::size_t>(y) * g.width() + x] = out.at<std::uint8_t>(y, x) ? 1 : 0;
-  }
-  return v;
-}
-
-TEST(FreeSpaceSkeleton, IsOpenCvsZhangSuenThinning) {
-  for (const char* id : {"demo", "mine_a"}) {
-    const OccupancyGrid g = read_ros_map(std::string(DRIFT_MAPS_DIR) + "/" + id + ".yaml");
-    const std::vector<std::uint8_t> ours = free_space_skeleton(g), theirs = opencv_thinning(g);
-    std::size_t differ = 0, on = 0;
-    for (std::size_t i = 0; i < ours.size(); ++i) {
-      differ += ours[i] != theirs[i];
-      on += theirs[i];
-    }
-    EXPECT_EQ(differ, 0u) << id;
-    EXPECT_GT(on, 1000u) << id;
-  }
-}
 
 // A layout's junctions (a roadway's end on another, or two centre lines crossing; those
 // closer than a half width are one crossing) and dead ends (an end on no other roadway),

@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -15,6 +14,7 @@
 #include "server/http/rest_api.hpp"
 #include "tests/server/http/test_server.hpp"
 #include "tests/support/bundled_files.hpp"
+#include "tests/support/png_gray.hpp"
 #include "tests/support/test_client.hpp"
 
 namespace drift::test {
@@ -98,7 +98,8 @@ TEST(RestApi, TilesAreTheMapImageInPiecesWithETags) {
   ASSERT_EQ(info["tiles"]["levels"], 4);
   const HttpReply whole = http_get(s.port(), "/api/v1/maps/mine_b/image");
   ASSERT_EQ(whole.status, 200);
-  const cv::Mat image = cv::imdecode(std::vector<std::uint8_t>(whole.body.begin(), whole.body.end()), cv::IMREAD_UNCHANGED);
+  const cv::Mat image = png_gray(whole.body);
+  ASSERT_FALSE(image.empty());
   const int columns = (2000 + 255) / 256, rows = (1200 + 255) / 256;
   cv::Mat stitched(image.rows, image.cols, CV_8U, cv::Scalar(1));
   std::set<std::string> etags;
@@ -108,7 +109,7 @@ TEST(RestApi, TilesAreTheMapImageInPiecesWithETags) {
       const HttpReply t = http_get(s.port(), target);
       ASSERT_EQ(t.status, 200) << target << ": " << t.body;
       EXPECT_EQ(t.header("Content-Type"), "image/png");
-      const cv::Mat tile = cv::imdecode(std::vector<std::uint8_t>(t.body.begin(), t.body.end()), cv::IMREAD_UNCHANGED);
+      const cv::Mat tile = png_gray(t.body);
       ASSERT_EQ(tile.type(), CV_8UC1);
       ASSERT_EQ(tile.cols, std::min(256, image.cols - x * 256)) << target;
       ASSERT_EQ(tile.rows, std::min(256, image.rows - y * 256)) << target;
@@ -125,7 +126,7 @@ TEST(RestApi, TilesAreTheMapImageInPiecesWithETags) {
   // Level 0 is the whole map in one tile, halved three times.
   const HttpReply top = http_get(s.port(), "/api/v1/maps/mine_b/tiles/0/0/0.png");
   ASSERT_EQ(top.status, 200);
-  const cv::Mat level0 = cv::imdecode(std::vector<std::uint8_t>(top.body.begin(), top.body.end()), cv::IMREAD_UNCHANGED);
+  const cv::Mat level0 = png_gray(top.body);
   EXPECT_EQ(level0.size(), cv::Size(250, 150));
   // Another map's tile at the same place has another ETag; a stale ETag gets the tile.
   const HttpReply other = http_get(s.port(), "/api/v1/maps/demo/tiles/0/0/0.png", {{"If-None-Match", top.header("ETag")}});
