@@ -37,6 +37,7 @@ drift_fuzz_coverage(drift_engine_inputs)
 # JSON or threads.
 add_library(drift_engine STATIC
   core/engine_error.cpp
+  core/memory_policy.cpp
   core/polyline.cpp
   core/convex_polygon.cpp
   grid/occupancy_grid.cpp

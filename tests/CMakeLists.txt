@@ -14,6 +14,10 @@ target_compile_definitions(drift_test_support PUBLIC
   # Outside ground truth lives beside the repository (../shared/data).
   DRIFT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
+# The test programs' main (GoogleTest's, with the binary's memory policy).
+add_library(drift_test_main STATIC support/test_main.cpp)
+target_link_libraries(drift_test_main PUBLIC GTest::gtest PRIVATE drift_engine)
+
 # One ctest test per GoogleTest suite (tests/suite_tests.cmake), discovered after linking.
 function(drift_suite_tests target label timeout)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${target}_suites.cmake)
@@ -69,7 +73,7 @@ add_executable(drift_engine_tests
   engine/cloud/cloud_terrain_test.cpp
   engine/cloud/real_scan_test.cpp
 )
-target_link_libraries(drift_engine_tests PRIVATE drift_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support drift_test_main nlohmann_json::nlohmann_json)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 drift_suite_tests(drift_engine_tests engine 1500)  # ctest's default: a suite under TSan takes minutes
 add_dependencies(drift_test_programs drift_engine_tests)
@@ -82,7 +86,7 @@ add_executable(drift_peer_tests
   peers/map_image_test.cpp
   peers/free_space_skeleton_test.cpp
 )
-target_link_libraries(drift_peer_tests PRIVATE drift_test_support GTest::gtest_main opencv_imgcodecs opencv_ximgproc)
+target_link_libraries(drift_peer_tests PRIVATE drift_test_support drift_test_main opencv_imgcodecs opencv_ximgproc)
 drift_suite_tests(drift_peer_tests peers 1500)
 add_dependencies(drift_test_programs drift_peer_tests)
 
@@ -90,7 +94,7 @@ add_dependencies(drift_test_programs drift_peer_tests)
 # sanitizer run covers the engine it calls, and `drift experiments` via the server tests).
 if(NOT DRIFT_SANITIZE)
   add_executable(drift_experiments_tests experiments/experiments_test.cpp)
-  target_link_libraries(drift_experiments_tests PRIVATE drift_experiments drift_test_support GTest::gtest_main)
+  target_link_libraries(drift_experiments_tests PRIVATE drift_experiments drift_test_support drift_test_main)
   # One process for the suite: its fixture runs the experiments once (30 s) for every test,
   # where a process per test would run them nine times.
   add_test(NAME ExperimentsTest COMMAND drift_experiments_tests)
@@ -124,7 +128,7 @@ add_executable(drift_server_tests
 )
 add_dependencies(drift_server_tests drift)
 target_compile_definitions(drift_server_tests PRIVATE DRIFT_BINARY="$<TARGET_FILE:drift>")
-target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support GTest::gtest_main)
+target_link_libraries(drift_server_tests PRIVATE drift_cli drift_test_client drift_test_support drift_test_main)
 drift_suite_tests(drift_server_tests server 1500)
 add_dependencies(drift_test_programs drift_server_tests)
 

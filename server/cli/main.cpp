@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/memory_policy.hpp"
 #include "server/cli/commands.hpp"
 
 namespace {
@@ -21,6 +22,7 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  drift::keep_freed_memory_for_reuse();
   if (argc < 2) {
     std::cerr << kUsage;
     return 2;
