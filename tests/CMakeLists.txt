@@ -86,7 +86,7 @@ add_executable(drift_peer_tests
   peers/map_image_test.cpp
   peers/free_space_skeleton_test.cpp
 )
-target_link_libraries(drift_peer_tests PRIVATE drift_test_support drift_test_main opencv_imgcodecs opencv_ximgproc)
+target_link_libraries(drift_peer_tests PRIVATE drift_test_support drift_test_main opencv_imgcodecs opencv_ximgproc PNG::PNG)
 drift_suite_tests(drift_peer_tests peers 1500)
 add_dependencies(drift_test_programs drift_peer_tests)
 

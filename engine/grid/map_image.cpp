@@ -66,12 +66,19 @@ MapImage decode_pgm(const std::string& b) {
   if (!pgm_header(b, h, true)) bad_image("has a bad PGM header");
   if (h.maxval > 255) bad_image("must have 8-bit pixels (its PGM maxval is " + std::to_string(h.maxval) + ")");
   if (h.maxval == 0) bad_image("has a PGM maxval of 0");
+  // Each pixel takes at least a byte of the file: a header claiming more is refused before
+  // anything is allocated (each side first, as their product may overflow).
+  const auto left = static_cast<std::int64_t>(b.size() - h.data);
+  if (h.width == 0 || h.height == 0) bad_image("has no pixels");
+  if (h.width > left || h.height > left || h.width * h.height > left) {
+    bad_image("is truncated or corrupt (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
+              " pixels in " + std::to_string(left) + " bytes)");
+  }
   MapImage img;
   img.width = static_cast<int>(h.width);
   img.height = static_cast<int>(h.height);
   const std::size_t n = static_cast<std::size_t>(h.width * h.height);
   if (!h.text) {
-    if (b.size() - h.data < n) bad_image("is truncated or corrupt (" + std::to_string(b.size() - h.data) + " of " + std::to_string(n) + " pixel bytes)");
     img.pixels.assign(b.begin() + static_cast<std::ptrdiff_t>(h.data), b.begin() + static_cast<std::ptrdiff_t>(h.data + n));
   } else {
     img.pixels.resize(n);

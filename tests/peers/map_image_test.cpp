@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <png.h>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,28 @@ cv::Mat noise(int rows, int cols, int type, unsigned seed) {
   return m;
 }
 
+// What OpenCV does not write: an interlaced (Adam7) PNG and a palette PNG, written with
+// libpng's own writer. A palette image's pixels are indices into a grey-and-colour palette.
+std::string written_by_libpng(const cv::Mat& grey, bool interlaced, bool palette) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  std::string out;
+  png_set_write_fn(png, &out, [](png_structp p, png_bytep data, png_size_t n) {
+    static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+  }, nullptr);
+  png_set_IHDR(png, info, grey.cols, grey.rows, 8, palette ? PNG_COLOR_TYPE_PALETTE : PNG_COLOR_TYPE_GRAY,
+               interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  std::vector<png_color> colours(256);
+  for (int i = 0; i < 256; ++i) colours[i] = {static_cast<png_byte>(i), static_cast<png_byte>(255 - i), static_cast<png_byte>(i / 2)};
+  if (palette) png_set_PLTE(png, info, colours.data(), 256);
+  std::vector<png_bytep> rows(static_cast<std::size_t>(grey.rows));
+  for (int y = 0; y < grey.rows; ++y) rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(grey.ptr<std::uint8_t>(y));
+  png_set_rows(png, info, rows.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
 ErrorCode decode_error(const std::string& bytes) {
   try {
     (void)decode_map_image(bytes);
@@ -73,6 +96,14 @@ TEST(MapImage, ReadsOpenCvsPngsAsOpenCvDoes) {
   for (const Case& c : cases) {
     const MapImage ours = decode_map_image(c.png);
     EXPECT_TRUE(same(as_mat(ours), decoded_by_opencv(c.png))) << c.name;
+  }
+  // Interlaced and palette files, which OpenCV reads but does not write.
+  const cv::Mat odd = noise(23, 29, CV_8UC1, 7);
+  for (const auto& [interlaced, palette] : {std::pair{true, false}, {false, true}, {true, true}}) {
+    const std::string png = written_by_libpng(odd, interlaced, palette);
+    const MapImage ours = decode_map_image(png);
+    EXPECT_EQ(ours.channels, palette ? 3 : 1);
+    EXPECT_TRUE(same(as_mat(ours), decoded_by_opencv(png))) << "interlaced " << interlaced << ", palette " << palette;
   }
 }
 
