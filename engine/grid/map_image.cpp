@@ -104,6 +104,7 @@ struct PngContext {
   const std::string* bytes = nullptr;  // read: the file, and how far it has been read
   std::size_t at = 0;
   std::string* out = nullptr;  // write: the file so far
+  bool sixteen_bits = false;   // read: refused for its depth, not as corrupt
   char error[160] = {};
 };
 
@@ -151,7 +152,10 @@ bool read_png(PngContext& c, MapImage& img) {
   png_set_read_fn(png, &c, read_png_bytes);
   png_read_info(png, info);
   const int depth = png_get_bit_depth(png, info), colour = png_get_color_type(png, info);
-  if (depth == 16) png_error(png, "16-bit pixels");
+  if (depth == 16) {
+    c.sixteen_bits = true;
+    png_error(png, "16-bit pixels");
+  }
   if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   const int passes = png_set_interlace_handling(png);
@@ -238,7 +242,7 @@ MapImage decode_map_image(const std::string& bytes) {
   c.bytes = &bytes;
   MapImage img;
   if (!read_png(c, img)) {
-    if (std::strcmp(c.error, "16-bit pixels") == 0) bad_image("must have 8-bit pixels (this PNG has 16)");
+    if (c.sixteen_bits) bad_image("must have 8-bit pixels (this PNG has 16)");
     bad_image(std::string("is truncated or corrupt (libpng: ") + c.error + ")");
   }
   return img;
