@@ -2,8 +2,7 @@
 
 #include <png.h>
 
-#include <fstream>
-#include <sstream>
+#include "engine/core/file_io.hpp"
 
 namespace drift::test {
 
@@ -21,11 +20,6 @@ cv::Mat png_gray(const std::string& bytes) {
   return out;
 }
 
-cv::Mat png_gray_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return png_gray(bytes.str());
-}
+cv::Mat png_gray_file(const std::string& path) { return png_gray(read_file(path, std::uint64_t{256} << 20)); }
 
 }  // namespace drift::test
