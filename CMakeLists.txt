@@ -32,6 +32,11 @@ check_linker_flag(CXX -fuse-ld=lld DRIFT_HAVE_LLD)
 if(DRIFT_HAVE_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
+# Only the shared libraries a program uses are loaded when it starts (Debian's GCC does this
+# by default, clang does not): PCL's and OpenCV's CMake targets name VTK, Qt, MPI and more,
+# and the sanitizer build's programs loaded 142 libraries at every start instead of 83
+# (0.20 s a start against 0.05 s; README, the test command).
+add_link_options(LINKER:--as-needed)
 if(DRIFT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "DRIFT_FUZZ needs clang (CXX=clang++)")
@@ -57,6 +62,10 @@ endif()
 if(DRIFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Position-dependent programs: the sanitizers' metadata of every global and type makes a
+  # position-independent one carry 367,000 relocations, which the loader applies (and so
+  # dirties those pages) at every start of every test process.
+  add_link_options(-no-pie)
   # GCC 12 reports false -Wmaybe-uninitialized inside Boost.Beast's parser once the
   # sanitizers change its inlining (boost::optional in basic_parser::content_length).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
