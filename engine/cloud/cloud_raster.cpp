@@ -126,9 +126,10 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
       else if (free_mask.at<std::uint8_t>(y, x)) grid.set({x, y}, CellState::Free);
     }
   }
-  report.free_cells = grid.count(CellState::Free);
-  report.occupied_cells = grid.count(CellState::Occupied);
-  report.unknown_cells = grid.count(CellState::Unknown);
+  const OccupancyGrid::StateCounts n = grid.counts();
+  report.free_cells = n.free;
+  report.occupied_cells = n.occupied;
+  report.unknown_cells = n.unknown;
   return grid;
 }
 

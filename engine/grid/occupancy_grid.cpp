@@ -66,6 +66,12 @@ std::int64_t OccupancyGrid::count(CellState s) const {
   return std::count(cells_.begin(), cells_.end(), s);
 }
 
+OccupancyGrid::StateCounts OccupancyGrid::counts() const {
+  std::int64_t n[256] = {};  // every byte value, so no cell can index past it
+  for (const CellState c : cells_) ++n[static_cast<std::uint8_t>(c)];
+  return {n[static_cast<int>(CellState::Free)], n[static_cast<int>(CellState::Occupied)], n[static_cast<int>(CellState::Unknown)]};
+}
+
 bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
   const int steps = static_cast<int>(std::ceil(distance(a, b) / (0.5 * g.resolution())));
   for (int k = 1; k < steps; ++k) {

@@ -61,6 +61,11 @@ class OccupancyGrid {
   const std::vector<CellState>& cells() const { return cells_; }
 
   std::int64_t count(CellState s) const;
+  // The cells in each state, in one pass.
+  struct StateCounts {
+    std::int64_t free = 0, occupied = 0, unknown = 0;
+  };
+  StateCounts counts() const;
 
  private:
   int width_ = 0;

@@ -148,9 +148,12 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
   OccupancyGrid grid(width, height, info.resolution, {info.origin[0], info.origin[1]},
                      CellState::Unknown, max_cells);
   grid.set_origin_yaw(info.origin[2]);
+  // The rule once per grey value: a map is millions of pixels of a few values.
+  CellState state_of[256];
+  for (int v = 0; v < 256; ++v) state_of[v] = trinary(static_cast<std::uint8_t>(v), info);
   for (int j = 0; j < height; ++j) {
     const std::uint8_t* row = pixels + static_cast<std::size_t>(j) * width;
-    for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, trinary(row[x], info));
+    for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, state_of[row[x]]);
   }
   return grid;
 }
@@ -191,6 +194,7 @@ OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo
   }
   // map_server averages the colour channels of a colour image (alpha is not a colour).
   const int ch = img.channels;
+  if (ch == 1) return grid_from_ros_image(img.pixels.data(), img.width, img.height, info, max_cells);
   const int colour = ch == 4 ? 3 : (ch == 2 ? 1 : ch);
   std::vector<std::uint8_t> gray(static_cast<std::size_t>(w * h));
   for (std::size_t i = 0; i < gray.size(); ++i) {

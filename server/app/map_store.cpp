@@ -51,9 +51,10 @@ MapInfo describe(const std::string& id, const OccupancyGrid& g) {
   m.height = g.height();
   m.resolution = g.resolution();
   m.origin = g.origin();
-  m.free_cells = g.count(CellState::Free);
-  m.occupied_cells = g.count(CellState::Occupied);
-  m.unknown_cells = g.count(CellState::Unknown);
+  const OccupancyGrid::StateCounts n = g.counts();
+  m.free_cells = n.free;
+  m.occupied_cells = n.occupied;
+  m.unknown_cells = n.unknown;
   return m;
 }
 
