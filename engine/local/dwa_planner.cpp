@@ -148,7 +148,8 @@ DwaChoice DwaPlanner::choose(const DwaInput& in) const {
       // The clearance rule against the world: the distance field first, the polygon only near walls.
       double sgap = world.gap_lower_bound(pose);
       if (sgap <= margin) sgap = world.fits(pose, margin, q.c, q.s) ? margin + 1e-9 : 0.0;
-      double gap = std::min({sgap, min_gap, kGapCap});
+      // Nested, not std::min's list form: the sanitizer build makes that a call at every point.
+      double gap = std::min(std::min(sgap, min_gap), kGapCap);
       // First, without branches, whether any obstacle comes within the gap so far of the
       // circumscribed circle; most points have none.
       const std::vector<Near>& here_near = near[k];

@@ -45,7 +45,7 @@ double Footprint::distance_to(Point2 q) const {
   switch (kind_) {
     case Kind::Circle: return std::max(0.0, std::hypot(q.x, q.y) - outer_);
     case Kind::Rectangle: {
-      const double dx = std::max({back_ - q.x, 0.0, q.x - front_});
+      const double dx = std::max(std::max(back_ - q.x, 0.0), q.x - front_);
       const double dy = std::max(std::abs(q.y) - 0.5 * width_, 0.0);
       return std::sqrt(dx * dx + dy * dy);
     }

@@ -101,7 +101,7 @@ bool FootprintChecker::polygon_fits(Pose2 pose, double margin, double c_t, doubl
   double bx0 = poly.v[0].x, bx1 = bx0, by0 = poly.v[0].y, by1 = by0;
   for (const Point2& v : poly.vertices()) {
     // The map edge is a wall.
-    if (std::min({v.x - o.x, v.y - o.y, x_end - v.x, y_end - v.y}) <= margin) return false;
+    if (std::min(std::min(v.x - o.x, v.y - o.y), std::min(x_end - v.x, y_end - v.y)) <= margin) return false;
     bx0 = std::min(bx0, v.x), bx1 = std::max(bx1, v.x), by0 = std::min(by0, v.y), by1 = std::max(by1, v.y);
   }
   const auto [cx0, cy0, cx1, cy1] = g.cells_within({bx0 - margin, by0 - margin}, {bx1 + margin, by1 + margin});
