@@ -28,9 +28,9 @@ sanitizer_nice=19
 # their time and the build takes the cores they leave idle (the README, the test command);
 # then its suites and the fuzzing. With a cold cache the build ends after the soak, and the
 # chain is what is left; with a warm one its suites start as soon as it is built, beside the
-# release suite (whose server tests leave a core idle for a third of its time, waiting on
-# sockets and child processes), the node tests and the soak, at normal priority (at the
-# lowest they would starve beside a busy foreground, and their waits on sockets time out). The chain has its own
+# release suite (whose server tests leave part of a core idle, waiting on sockets and child
+# processes), the node tests and the soak, at normal priority (at the lowest they would
+# starve beside a busy foreground, and their waits on sockets time out). The chain has its own
 # process group (job control on for the start), so that it is stopped with the script; not
 # its own session, as the kernel shares the cores between sessions before niceness counts
 # (autogroups). Its output: build/sanitizer.log, printed at the end.
@@ -46,9 +46,13 @@ sanitizer_chain() {
   # The rest of the release build (the benchmarks), once the release suite has passed, at
   # the lowest priority beside the sanitizer suites: it takes what their waits on sockets and
   # child processes leave idle.
-  (until [ -e "$release_passed" ]; do sleep 1; done; nice -n 19 scripts/build.sh release > build/release-rest.log 2>&1) &
+  (
+    until [ -e "$release_passed" ]; do sleep 1; done
+    nice -n 19 scripts/build.sh release > build/release-rest.log 2>&1
+  ) &
   local rest=$!
-  stage "sanitizer tests (and the benchmarks' release build beside them once the release suite has passed, log: build/release-rest.log)"
+  stage "sanitizer tests (and the benchmarks' release build beside them once the release suite has passed," \
+    "log: build/release-rest.log)"
   # The mine_a / mine_b instances of the parameterised engine tests repeat their demo
   # instance's code on larger maps (minutes under ASan); they run in the release suite.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

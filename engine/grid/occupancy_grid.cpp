@@ -69,7 +69,8 @@ std::int64_t OccupancyGrid::count(CellState s) const {
 OccupancyGrid::StateCounts OccupancyGrid::counts() const {
   std::int64_t n[256] = {};  // every byte value, so no cell can index past it
   for (const CellState c : cells_) ++n[static_cast<std::uint8_t>(c)];
-  return {n[static_cast<int>(CellState::Free)], n[static_cast<int>(CellState::Occupied)], n[static_cast<int>(CellState::Unknown)]};
+  auto of = [&](CellState s) { return n[static_cast<std::uint8_t>(s)]; };
+  return {of(CellState::Free), of(CellState::Occupied), of(CellState::Unknown)};
 }
 
 bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {
