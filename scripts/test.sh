@@ -17,8 +17,8 @@ release_start=$SECONDS
 scripts/build.sh release drift_test_programs
 # A release build that took under a minute came from the ccache (or was there already), and
 # so will the sanitizer build: then it runs at normal priority, short as it is, so that its
-# suites can start as soon as the release suite has passed; at nice 19 beside that busy
-# suite it got almost no CPU and held them back by 70 s. A cold one runs at nice 19.
+# suites can start as soon as it is done; at nice 19 beside the busy release suite it got
+# almost no CPU and held them back by 70 s. A cold one runs at nice 19.
 sanitizer_nice=19
 [ $((SECONDS - release_start)) -ge 60 ] || sanitizer_nice=0
 
