@@ -9,6 +9,12 @@ stage() { echo "== [$SECONDS s] $*"; }
 stage "packages"
 scripts/install-deps.sh
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
+# glibc's malloc asks for transparent huge pages (madvise) for its heap and large blocks:
+# the suites fill many large grids, and each 4 KiB page was a fault of its own, dear in a
+# virtual machine. The release suite ran in 86 s instead of 91 s (168 against 178 CPU s) and
+# the node tests in 87 against 95 CPU s. It changes no result; the sanitizer programs have
+# their own allocator, which does not read it.
+export GLIBC_TUNABLES=${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.hugetlb=1
 
 stage "release build: the binary, the test suites and the soak client"
 # What the tests run (drift_test_programs, which each CMake folder adds its programs to); the
