@@ -13,7 +13,9 @@ export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache}
 # the suites fill many large grids, and each 4 KiB page was a fault of its own, dear in a
 # virtual machine. The release suite ran in 86 s instead of 91 s (168 against 178 CPU s) and
 # the node tests in 87 against 95 CPU s. It changes no result; the sanitizer programs have
-# their own allocator, which does not read it.
+# their own allocator, which does not read it. Not for `drift serve` (scripts/run.sh): a huge
+# page backs 2 MiB at the first touch, so the search state's lazily zeroed pages fill in
+# (bench/whole_level.sh: peak RSS 3.43 GB instead of 1.31 after the hierarchical routes).
 export GLIBC_TUNABLES=${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.hugetlb=1
 
 stage "release build: the binary, the test suites and the soak client"
