@@ -195,6 +195,23 @@ test('a moving obstacle added during a run is avoided', async () => {
   await shot('08-avoided');
 });
 
+test('the static obstacle tool adds a disc on a click and a box on a drag', async () => {
+  await openMap('demo');
+  await page.check('input[name=tool][value=static]');
+  await clickWorld(30, 11.5);
+  await dragWorld([40, 10], [43, 13]);
+  const { statics, draft } = await page.evaluate(() => ({ statics: window.drift.app.statics, draft: window.drift.view.scene.draft }));
+  assert.equal(draft, null);
+  assert.equal(statics.length, 2);
+  const near = (p, q) => Math.hypot(p[0] - q[0], p[1] - q[1]) < 0.2;  // a pixel or two of the view
+  assert.equal(statics[0].radius, 0.5);
+  assert.ok(near(statics[0].circle, [30, 11.5]), JSON.stringify(statics[0]));
+  assert.equal(statics[1].polygon.length, 4);
+  [[40, 10], [43, 10], [43, 13], [40, 13]].forEach((q, i) => assert.ok(near(statics[1].polygon[i], q), JSON.stringify(statics[1])));
+  await page.check('input[name=tool][value=route]');
+  assert.deepEqual(problems, []);
+});
+
 test('a start where the chassis does not fit is refused, and the footprint set in the panel plans and drives', async () => {
   await openMap('demo');
   await page.check('input[name=tool][value=route]');

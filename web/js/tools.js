@@ -41,41 +41,46 @@ export class Tools {
   }
 
   static(phase, w) {
-    const { view } = this.page;
     if (!this.may('obstacle-tools')) return false;
-    if (phase === 'down') this.press = { p0: w, p1: w };
-    if (phase === 'move' && this.press) this.press.p1 = w;
-    const press = this.press;
-    view.scene.draft = press && ((v) => {
+    const box = (a, b) => [a, [b[0], a[1]], b, [a[0], b[1]]];
+    const press = this.drag(phase, w, (v, p) => v.polyline([...box(p.p0, p.p1), p.p0], '#e0a060', 2, [4, 3]));
+    if (press) {
       const [a, b] = [press.p0, press.p1];
-      v.polyline([a, [b[0], a[1]], b, [a[0], b[1]], a], '#e0a060', 2, [4, 3]);
-    });
-    if (phase === 'up' && press) {
-      const [a, b] = [press.p0, press.p1];
-      this.press = null; view.scene.draft = null;
       const big = Math.abs(a[0] - b[0]) > 0.3 && Math.abs(a[1] - b[1]) > 0.3;
-      this.add('static', big ? { polygon: [a, [b[0], a[1]], b, [a[0], b[1]]] } : { circle: a, radius: 0.5 });
+      this.add('static', big ? { polygon: box(a, b) } : { circle: a, radius: 0.5 });
     }
-    view.redraw();
+    this.page.view.redraw();
     return true;
   }
 
   moving(phase, w) {
-    const { view } = this.page;
     if (!this.may('obstacle-tools')) return false;
-    if (phase === 'down') this.press = { p0: w, p1: w };
-    if (phase === 'move' && this.press) this.press.p1 = w;
-    const press = this.press;
-    view.scene.draft = press && ((v) => { v.circle(press.p0[0], press.p0[1], 0.35, null, '#ff9bff'); v.arrow(press.p0[0], press.p0[1], press.p1[0] - press.p0[0], press.p1[1] - press.p0[1], '#ff9bff'); });
-    if (phase === 'up' && press) {
+    const press = this.drag(phase, w, (v, p) => {
+      v.circle(p.p0[0], p.p0[1], 0.35, null, '#ff9bff');
+      v.arrow(p.p0[0], p.p0[1], p.p1[0] - p.p0[0], p.p1[1] - p.p0[1], '#ff9bff');
+    });
+    if (press) {
       let vx = (press.p1[0] - press.p0[0]) / 2, vy = (press.p1[1] - press.p0[1]) / 2;  // the arrow is 2 s of motion
       const sp = Math.hypot(vx, vy);
       if (sp > 3) { vx *= 3 / sp; vy *= 3 / sp; }
       this.add('moving', { position: press.p0, radius: 0.35, velocity: [vx, vy] });
-      this.press = null; view.scene.draft = null;
     }
-    view.redraw();
+    this.page.view.redraw();
     return true;
+  }
+
+  // A drag from where the pointer went down to where it is, drawn by `draw` while it lasts;
+  // on release it ends, and its press ({p0, p1}) is returned (null before then).
+  drag(phase, w, draw) {
+    const { view } = this.page;
+    if (phase === 'down') this.press = { p0: w, p1: w };
+    if (phase === 'move' && this.press) this.press.p1 = w;
+    const press = this.press;
+    view.scene.draft = press && ((v) => draw(v, press));
+    if (phase !== 'up' || !press) return null;
+    this.press = null;
+    view.scene.draft = null;
+    return press;
   }
 
   waypoints(phase, w) {
