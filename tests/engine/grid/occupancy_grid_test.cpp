@@ -71,6 +71,20 @@ TEST(OccupancyGrid, OneByOneMap) {
   EXPECT_EQ(g.count(CellState::Unknown), 1);
 }
 
+TEST(OccupancyGrid, CountsEachStateInOnePassAsCountDoes) {
+  OccupancyGrid g(5, 4, 0.5);  // 20 cells, free
+  for (int x = 0; x < 5; ++x) g.set({x, 0}, CellState::Occupied);
+  g.set({1, 2}, CellState::Unknown);
+  g.set({3, 3}, CellState::Unknown);
+  const OccupancyGrid::StateCounts n = g.counts();
+  EXPECT_EQ(n.free, 13);
+  EXPECT_EQ(n.occupied, 5);
+  EXPECT_EQ(n.unknown, 2);
+  EXPECT_EQ(n.free, g.count(CellState::Free));
+  EXPECT_EQ(n.occupied, g.count(CellState::Occupied));
+  EXPECT_EQ(n.unknown, g.count(CellState::Unknown));
+}
+
 TEST(OccupancyGrid, RejectsBadSizesAndResolutions) {
   EXPECT_THROW(OccupancyGrid(0, 5, 1.0), EngineError);
   EXPECT_THROW(OccupancyGrid(5, -1, 1.0), EngineError);
