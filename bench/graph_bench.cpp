@@ -74,7 +74,7 @@ void Graph(benchmark::State& state, const OccupancyGrid& (*map)()) {
 struct Routing {
   std::unique_ptr<PlanningMap> map;
   std::unique_ptr<RoadwayGraph> graph;  // on the heap: the corridor search refers to it
-  std::unique_ptr<CorridorSearch> corridor;
+  std::unique_ptr<CorridorRouting> corridor;
   Cell start, goal;
 };
 
@@ -85,7 +85,7 @@ const Routing& routing(const OccupancyGrid& (*grid)()) {
   Routing r;
   r.map = std::make_unique<PlanningMap>(grid(), PlanningMapParams{});
   r.graph = std::make_unique<RoadwayGraph>(extract_roadway_graph(r.map->grid(), r.map->clearance()));
-  r.corridor = std::make_unique<CorridorSearch>(r.map->grid(), r.map->clearance(), *r.graph, r.map->penalty());
+  r.corridor = std::make_unique<CorridorRouting>(*r.map, *r.graph);
   const std::vector<Cell> region = largest_free_region(r.map->traversable(), r.map->headings());
   r.start = *std::min_element(region.begin(), region.end(), [](Cell a, Cell b) { return a.x + a.y < b.x + b.y; });
   r.goal = *std::max_element(region.begin(), region.end(), [](Cell a, Cell b) { return a.x + a.y < b.x + b.y; });
@@ -95,8 +95,8 @@ const Routing& routing(const OccupancyGrid& (*grid)()) {
 void Hierarchical(benchmark::State& state, const OccupancyGrid& (*grid)()) {
   const Routing& r = routing(grid);
   AStar astar(r.map->traversable(), r.map->penalty(), r.map->headings());
-  CorridorRoute route = r.corridor->search(astar, r.start, r.goal, improved_search_params());  // warm: pages touched once
-  for (auto _ : state) route = r.corridor->search(astar, r.start, r.goal, improved_search_params());
+  CorridorRoute route = r.corridor->search.search(astar, r.start, r.goal, improved_search_params());  // warm: pages touched once
+  for (auto _ : state) route = r.corridor->search.search(astar, r.start, r.goal, improved_search_params());
   state.counters["length_m"] = route.search.length_m;
   state.counters["expanded"] = static_cast<double>(route.search.counters.closed);
   state.counters["corridor_cells"] = static_cast<double>(route.corridor_cells);

@@ -56,6 +56,7 @@ add_library(drift_engine STATIC
   global/width_penalty.cpp
   global/planning_map.cpp
   global/corridor_search.cpp
+  global/landmark_heuristic.cpp
   nav/route_planner.cpp
   metrics/path_metrics.cpp
   metrics/path_shape.cpp

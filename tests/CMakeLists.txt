@@ -50,6 +50,7 @@ add_executable(drift_engine_tests
   engine/global/astar_movingai_test.cpp
   engine/global/astar_bgl_test.cpp
   engine/global/corridor_search_test.cpp
+  engine/global/landmark_heuristic_test.cpp
   engine/global/planning_map_test.cpp
   engine/nav/route_planner_test.cpp
   engine/metrics/path_metrics_test.cpp

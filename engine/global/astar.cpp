@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/global/landmark_heuristic.hpp"
 #include "engine/global/width_penalty.hpp"
 #include "engine/grid/grid_directions.hpp"
 
@@ -41,6 +42,15 @@ struct ManhattanH {
 struct ChebyshevH {
   double res;
   double operator()(int dx, int dy) const { return res * std::max(dx, dy); }
+};
+// A second lower bound, taken when larger: none, or the landmarks'.
+struct NoBound {
+  double operator()(int, int) const { return 0.0; }
+};
+struct LandmarkBound {
+  const LandmarkHeuristic* landmarks;
+  LandmarkHeuristic::Goal goal;
+  double operator()(int x, int y) const { return landmarks->bound(goal, x, y); }
 };
 
 }  // namespace
@@ -97,37 +107,47 @@ inline AStar::Node& AStar::node(std::size_t p) {
 
 std::size_t AStar::state_bytes() const { return nodes_.size() * sizeof(Node) + open_.bytes(); }
 
-SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params,
-                           SearchObserver* observer, const CancelToken* cancel) {
-  return dispatch(start, goal, params, observer, cancel, {});
+SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
+                           const CancelToken* cancel, const LandmarkHeuristic* landmarks) {
+  return dispatch(start, goal, params, observer, cancel, {}, landmarks);
 }
 
 SearchResult AStar::search_within(std::span<const std::int64_t> region, Cell start, Cell goal,
-                                  const SearchParams& params, SearchObserver* observer, const CancelToken* cancel) {
+                                  const SearchParams& params, SearchObserver* observer, const CancelToken* cancel,
+                                  const LandmarkHeuristic* landmarks) {
   for (const std::int64_t i : region) {
     if (i < 0 || i >= grid_->cell_count()) throw EngineError(ErrorCode::InvalidArgument, "a search region cell is outside the grid");
   }
-  return dispatch(start, goal, params, observer, cancel, region);
+  return dispatch(start, goal, params, observer, cancel, region, landmarks);
 }
 
 SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                             const CancelToken* cancel, std::span<const std::int64_t> region) {
+                             const CancelToken* cancel, std::span<const std::int64_t> region,
+                             const LandmarkHeuristic* landmarks) {
   params.validate();
   if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
   }
+  if (landmarks && !landmarks->built_for(*grid_)) {
+    throw EngineError(ErrorCode::InvalidArgument, "the landmarks were built on another grid than the search's");
+  }
+  const bool bounded = landmarks && landmarks->serves(params);
+  auto with = [&](auto h) {
+    if (bounded) return run(start, goal, params, h, LandmarkBound{landmarks, landmarks->goal(goal)}, observer, cancel, region);
+    return run(start, goal, params, h, NoBound{}, observer, cancel, region);
+  };
   const double res = grid_->resolution();
   switch (params.heuristic) {
-    case Heuristic::Octile: return run(start, goal, params, OctileH{res}, observer, cancel, region);
-    case Heuristic::Euclidean: return run(start, goal, params, EuclideanH{res}, observer, cancel, region);
-    case Heuristic::Manhattan: return run(start, goal, params, ManhattanH{res}, observer, cancel, region);
-    case Heuristic::Chebyshev: return run(start, goal, params, ChebyshevH{res}, observer, cancel, region);
+    case Heuristic::Octile: return with(OctileH{res});
+    case Heuristic::Euclidean: return with(EuclideanH{res});
+    case Heuristic::Manhattan: return with(ManhattanH{res});
+    case Heuristic::Chebyshev: return with(ChebyshevH{res});
   }
   return {};
 }
 
-template <class HeuristicFn>
-SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
+template <class HeuristicFn, class BoundFn>
+SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
                         SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
@@ -166,7 +186,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   for (int d = 0; d < 8; ++d) offset[d] = kDy[d] * static_cast<std::ptrdiff_t>(padded_width_) + kDx[d];
 
   auto estimate = [&](int x, int y, std::size_t p) {
-    double e = h(std::abs(x - goal.x), std::abs(y - goal.y));
+    double e = std::max(h(std::abs(x - goal.x), std::abs(y - goal.y)), bound(x, y));
     if (in_h) e += lambda * (nodes_[p].penalty * kPenaltyStep);
     return e;
   };

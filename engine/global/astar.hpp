@@ -47,6 +47,8 @@ struct SearchResult {
   SearchCounters counters;
 };
 
+class LandmarkHeuristic;
+
 class AStar {
  public:
   // penalty: the width penalty P(n) for every cell of grid (row-major), or empty when no
@@ -62,23 +64,27 @@ class AStar {
                  std::span<const std::uint8_t> headings = {});
   AStar(const OccupancyGrid&&, std::span<const float> = {}, std::span<const std::uint8_t> = {}) = delete;
 
-  SearchResult search(Cell start, Cell goal, const SearchParams& params,
-                      SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+  // landmarks: bounds built on this AStar's grid (throws EngineError otherwise), taken with
+  // the heuristic (the larger of the two) when they hold for params; null for none.
+  SearchResult search(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer = nullptr,
+                      const CancelToken* cancel = nullptr, const LandmarkHeuristic* landmarks = nullptr);
   // The same search kept inside `region` (grid indices, row-major): cells outside it are
   // blocked for this search only (the corner rule still sees them as they are). NoPath when
   // the start or the goal is outside it.
   SearchResult search_within(std::span<const std::int64_t> region, Cell start, Cell goal, const SearchParams& params,
-                             SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr);
+                             SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr,
+                             const LandmarkHeuristic* landmarks = nullptr);
 
   // Bytes of search state held now: the per-cell nodes and the open list.
   std::size_t state_bytes() const;
 
  private:
-  template <class HeuristicFn>
-  SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h,
+  template <class HeuristicFn, class BoundFn>
+  SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
                    SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region);
   SearchResult dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                        const CancelToken* cancel, std::span<const std::int64_t> region);
+                        const CancelToken* cancel, std::span<const std::int64_t> region,
+                        const LandmarkHeuristic* landmarks);
   std::size_t padded(Cell c) const {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }

@@ -35,8 +35,13 @@ const RoadwayIndex::Owner* RoadwayIndex::find(std::int64_t cell) const {
 }
 
 CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                               std::span<const float> penalty)
-    : grid_(free_space), clearance_(clearance), graph_(graph), index_(graph, free_space), penalty_along_(graph.edges.size(), 0.0) {
+                               std::span<const float> penalty, const LandmarkHeuristic* landmarks)
+    : grid_(free_space),
+      clearance_(clearance),
+      graph_(graph),
+      index_(graph, free_space),
+      penalty_along_(graph.edges.size(), 0.0),
+      landmarks_(landmarks) {
   if (clearance.width() != free_space.width() || clearance.height() != free_space.height()) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the distance field is not the grid's size");
   }
@@ -249,7 +254,7 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
   corridor.validate();
   CorridorRoute r;
   auto full = [&] {
-    r.search = astar.search(start, goal, params, observer, cancel);
+    r.search = astar.search(start, goal, params, observer, cancel, landmarks_);
     r.full_search = true;
     r.roadways.clear();
     return r;
@@ -274,7 +279,7 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
     const std::vector<std::int64_t> cells =
         corridor_cells(both, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
     r.corridor_cells = cells.size();
-    r.search = astar.search_within(cells, start, goal, params, observer, cancel);
+    r.search = astar.search_within(cells, start, goal, params, observer, cancel, landmarks_);
     if (r.search.status != SearchStatus::NoPath) {
       if (r.search.status != SearchStatus::Found) r.roadways.clear();
       // Which of the two ways the route took: the one whose corridor holds all of it.

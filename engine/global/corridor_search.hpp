@@ -14,6 +14,8 @@
 
 #include "engine/core/cancel_token.hpp"
 #include "engine/global/astar.hpp"
+#include "engine/global/landmark_heuristic.hpp"
+#include "engine/global/planning_map.hpp"
 #include "engine/grid/distance_field.hpp"
 #include "engine/grid/roadway_graph.hpp"
 
@@ -61,12 +63,18 @@ class CorridorSearch {
   // robot's centre may take (PlanningMap::traversable), reused between searches.
   // penalty: the width penalty of every cell (PlanningMap::penalty), for the graph's costs
   // to carry the width term as the search's do; empty for none.
+  // landmarks: bounds on the searches' costs, built on the AStar's grid (PlanningMap::
+  // traversable), taken by the refinement and the full search where they hold; null for
+  // none. It must outlive the search.
   CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                 std::span<const float> penalty = {});
+                 std::span<const float> penalty = {}, const LandmarkHeuristic* landmarks = nullptr);
   // It keeps references: no temporaries.
-  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const float> = {}) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const float> = {}) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const float> = {}) = delete;
+  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const float> = {},
+                 const LandmarkHeuristic* = nullptr) = delete;
+  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const float> = {},
+                 const LandmarkHeuristic* = nullptr) = delete;
+  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const float> = {},
+                 const LandmarkHeuristic* = nullptr) = delete;
   static constexpr double kAlternative = 1.25;
   CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},
                        const CancelToken* cancel = nullptr, SearchObserver* observer = nullptr) const;
@@ -91,6 +99,21 @@ class CorridorSearch {
   const RoadwayGraph& graph_;
   RoadwayIndex index_;
   std::vector<double> penalty_along_;  // each edge's width penalty integrated along it [m]
+  const LandmarkHeuristic* landmarks_;
+};
+
+// Hierarchical routing on one planning map: its landmarks (built here, a few seconds on a
+// whole level) and the corridor search over its graph with them. It refers to the map and
+// the graph, which must outlive it; it is neither copied nor moved (the search refers to
+// the landmarks beside it).
+struct CorridorRouting {
+  CorridorRouting(const PlanningMap& map, const RoadwayGraph& graph, const LandmarkParams& landmark_params = {})
+      : landmarks(map.traversable(), map.penalty(), landmark_params),
+        search(map.grid(), map.clearance(), graph, map.penalty(), &landmarks) {}
+  CorridorRouting(const CorridorRouting&) = delete;
+  CorridorRouting& operator=(const CorridorRouting&) = delete;
+  LandmarkHeuristic landmarks;
+  CorridorSearch search;
 };
 
 }  // namespace drift

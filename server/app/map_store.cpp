@@ -230,11 +230,12 @@ std::shared_ptr<const CorridorSearch> MapStore::corridor_search(const std::strin
     // The search refers to the graph, which it holds, and to the planning map, which its
     // caller holds.
     struct Held {
+      Held(std::shared_ptr<const RoadwayGraph> g, const PlanningMap& m) : graph(std::move(g)), routing(m, *graph) {}
       std::shared_ptr<const RoadwayGraph> graph;
-      CorridorSearch search;
+      CorridorRouting routing;
     };
-    auto held = std::make_shared<const Held>(Held{graph, CorridorSearch(map->grid(), map->clearance(), *graph, map->penalty())});
-    return std::shared_ptr<const CorridorSearch>(held, &held->search);
+    auto held = std::make_shared<const Held>(graph, *map);
+    return std::shared_ptr<const CorridorSearch>(held, &held->routing.search);
   });
 }
 

@@ -161,11 +161,11 @@ int run_single(const CliArgs& a, std::ostream& out) {
   const codec::SearchMode mode =
       search == "auto" ? codec::SearchMode::Auto : search == "flat" ? codec::SearchMode::Flat : codec::SearchMode::Hierarchical;
   std::optional<RoadwayGraph> graph;
-  std::optional<CorridorSearch> corridor;
+  std::optional<CorridorRouting> corridor;
   if (codec::hierarchical(mode, map.grid().cell_count())) {
     graph.emplace(extract_roadway_graph(map.grid(), map.clearance()));
-    corridor.emplace(map.grid(), map.clearance(), *graph, map.penalty());
-    options.corridor = &*corridor;
+    corridor.emplace(map, *graph);
+    options.corridor = &corridor->search;
   }
   // --mcap: the search, the smoothing and the routes on the live stream's topics (docs/foxglove.md).
   const auto mcap_path = a.get("mcap");

@@ -28,7 +28,8 @@ struct Agreement {
 
 void compare(const PlanningMap& map, int pairs, std::uint64_t seed, Agreement& out, const std::string& what) {
   const RoadwayGraph graph = extract_roadway_graph(map.grid(), map.clearance());
-  const CorridorSearch corridor(map.grid(), map.clearance(), graph, map.penalty());
+  const CorridorRouting routing(map, graph);  // with its landmarks, as drift serve and drift plan route
+  const CorridorSearch& corridor = routing.search;
   AStar astar(map.traversable(), map.penalty(), map.headings());
   const SearchParams params = improved_search_params();
   for (const auto& [start, goal] : random_pairs(map, pairs, seed, 20.0)) {
