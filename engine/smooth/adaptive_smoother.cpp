@@ -59,24 +59,36 @@ constexpr int kRepairWindow = 8;  // raw points either side of a collision that 
 struct Candidate {
   std::vector<Point2> points;
   std::vector<double> params;  // curve parameter of each point
-  std::vector<double> curvature;
 };
 
 Candidate sample(const BSpline& curve, double length, double spacing) {
   Candidate c;
   const int count = std::max(2, static_cast<int>(std::ceil(length / spacing)) + 1);
-  const BSpline d1 = curve.derivative();
-  const BSpline d2 = d1.derivative();
   c.points.reserve(count);
+  c.params.reserve(count);
+  int span = -1;
   for (int i = 0; i < count; ++i) {
     const double u = static_cast<double>(i) / (count - 1);
     c.params.push_back(u);
-    c.points.push_back(curve.evaluate(u));
-    const Point2 a = d1.evaluate(u), b = d2.evaluate(u);
-    const double speed = std::sqrt(a.x * a.x + a.y * a.y);
-    c.curvature.push_back(speed > 1e-12 ? (a.x * b.y - a.y * b.x) / (speed * speed * speed) : 0.0);
+    c.points.push_back(curve.evaluate(u, span));
   }
   return c;
+}
+
+// The signed curvature at each of the candidate's points: for the one accepted only, as
+// most candidates of a long route are refitted.
+std::vector<double> curvature(const BSpline& curve, const std::vector<double>& params) {
+  const BSpline d1 = curve.derivative();
+  const BSpline d2 = d1.derivative();
+  std::vector<double> k;
+  k.reserve(params.size());
+  int s1 = -1, s2 = -1;
+  for (const double u : params) {
+    const Point2 a = d1.evaluate(u, s1), b = d2.evaluate(u, s2);
+    const double speed = std::sqrt(a.x * a.x + a.y * a.y);
+    k.push_back(speed > 1e-12 ? (a.x * b.y - a.y * b.x) / (speed * speed * speed) : 0.0);
+  }
+  return k;
 }
 
 std::vector<Point2> without_duplicates(std::span<const Point2> raw) {
@@ -258,7 +270,7 @@ SmoothedPath AdaptiveSmoother::smooth(std::span<const Point2> raw_in, const Smoo
     report.s = s;
     report.max_deviation_m = deviation;
     report.residual = fit.residual;
-    report.curvature = std::move(c.curvature);
+    report.curvature = curvature(fit.curve, c.params);
     out.points = std::move(c.points);
     if (observer) observer->on_result(out.points, true);
     return out;

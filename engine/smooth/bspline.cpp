@@ -40,9 +40,25 @@ int BSpline::span(double u) const {
   return static_cast<int>(it - knots_.begin()) - 1;
 }
 
+int BSpline::span(double u, int from) const {
+  const int n = static_cast<int>(control_.size());
+  // Interior spans only, a few steps on: the ends and long jumps are span(u)'s.
+  if (from >= degree_ && u > knots_[degree_] && u < knots_[n]) {
+    for (int s = from; s < n && s < from + 8 && knots_[s] <= u; ++s) {
+      if (u < knots_[s + 1]) return s;
+    }
+  }
+  return span(u);
+}
+
 Point2 BSpline::evaluate(double u) const {
+  int s = -1;
+  return evaluate(u, s);
+}
+
+Point2 BSpline::evaluate(double u, int& hint) const {
   u = std::clamp(u, u_min(), u_max());
-  const int s = span(u);
+  const int s = hint = span(u, hint);
   // de Boor: repeated convex combinations of the k + 1 active control points.
   Point2 d[11];
   for (int j = 0; j <= degree_; ++j) d[j] = control_[s - degree_ + j];

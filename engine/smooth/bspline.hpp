@@ -22,12 +22,17 @@ class BSpline {
 
   // u is clamped to [u_min, u_max].
   Point2 evaluate(double u) const;
+  // The same, for u rising from one call to the next (sampling along the curve): `span` holds
+  // the last call's knot span (start it at -1), and the search for the next starts there.
+  Point2 evaluate(double u, int& span) const;
   // The curve of the derivative, of degree k - 1 (a degree-0 spline evaluates to its
   // piecewise-constant control points). Needs degree >= 1.
   BSpline derivative() const;
 
   // The index s of the knot span [t_s, t_s+1) holding u, degree <= s < control count.
   int span(double u) const;
+  // The same, looked for from `from` upwards first (a span at or before u's).
+  int span(double u, int from) const;
 
  private:
   int degree_ = 0;

@@ -63,8 +63,9 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
   std::vector<double> basis(static_cast<std::size_t>(m) * (k + 1));
   {
     const BSpline shape(k, knots, std::vector<Point2>(n));
+    int sp = -1;
     for (int i = 0; i < m; ++i) {
-      const int sp = shape.span(u[i]);
+      sp = shape.span(u[i], sp);
       first[i] = sp - k;
       basis_functions(knots, k, sp, u[i], &basis[static_cast<std::size_t>(i) * (k + 1)]);
     }
