@@ -28,6 +28,7 @@ class LazyZeroArray {
   const T& operator[](std::size_t i) const { return data_.get()[i]; }
   T* begin() { return data_.get(); }
   T* end() { return data_.get() + size_; }
+  const T* data() const { return data_.get(); }
 
  private:
   struct Free {

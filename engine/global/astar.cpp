@@ -109,21 +109,19 @@ std::size_t AStar::state_bytes() const { return nodes_.size() * sizeof(Node) + o
 
 SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
                            const CancelToken* cancel, const LandmarkHeuristic* landmarks) {
-  return dispatch(start, goal, params, observer, cancel, {}, landmarks);
+  return dispatch(start, goal, params, observer, cancel, nullptr, landmarks);
 }
 
-SearchResult AStar::search_within(std::span<const std::int64_t> region, Cell start, Cell goal,
-                                  const SearchParams& params, SearchObserver* observer, const CancelToken* cancel,
-                                  const LandmarkHeuristic* landmarks) {
-  for (const std::int64_t i : region) {
-    if (i < 0 || i >= grid_->cell_count()) throw EngineError(ErrorCode::InvalidArgument, "a search region cell is outside the grid");
+SearchResult AStar::search_within(const CellStamps& region, Cell start, Cell goal, const SearchParams& params,
+                                  SearchObserver* observer, const CancelToken* cancel, const LandmarkHeuristic* landmarks) {
+  if (static_cast<std::int64_t>(region.stamps.size()) != grid_->cell_count()) {
+    throw EngineError(ErrorCode::InvalidArgument, "a search region needs one stamp a cell of the grid");
   }
-  return dispatch(start, goal, params, observer, cancel, region, landmarks);
+  return dispatch(start, goal, params, observer, cancel, &region, landmarks);
 }
 
 SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                             const CancelToken* cancel, std::span<const std::int64_t> region,
-                             const LandmarkHeuristic* landmarks) {
+                             const CancelToken* cancel, const CellStamps* region, const LandmarkHeuristic* landmarks) {
   params.validate();
   if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
@@ -148,7 +146,7 @@ SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, 
 
 template <class HeuristicFn, class BoundFn>
 SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
-                        SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region) {
+                        SearchObserver* observer, const CancelToken* cancel, const CellStamps* region) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
   auto finish = [&](SearchStatus status) {
@@ -163,19 +161,18 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   if (!node(padded(goal)).passable) return finish(SearchStatus::GoalBlocked);
   if (cancel && cancel->cancelled()) return finish(SearchStatus::Cancelled);
 
-  // A new generation invalidates every cell's state without touching it. A region search
-  // skips one more, so that no cell is left at 2*generation-1 (the last search's "closed"),
-  // and marks its region with that stamp: every cell below it is outside.
+  if (region && (!region->contains(grid_->index(start)) || !region->contains(grid_->index(goal)))) {
+    return finish(SearchStatus::NoPath);
+  }
+
+  // A new generation invalidates every cell's state without touching it.
   if (generation_ >= 0x7ffffffc) {
     for (Node& n : nodes_) n.stamp = std::min(n.stamp, kInitialised);
     generation_ = 0;
   }
-  generation_ += region.empty() ? 1 : 2;
+  ++generation_;
   const std::uint32_t seen = 2 * generation_;
   const std::uint32_t closed = seen + 1;
-  const std::uint32_t inside = region.empty() ? 0 : seen - 1;
-  for (const std::int64_t i : region) node(padded(grid_->cell_of_index(i))).stamp = inside;
-  if (nodes_[padded(start)].stamp < inside || nodes_[padded(goal)].stamp < inside) return finish(SearchStatus::NoPath);
 
   const double res = grid_->resolution();
   const bool in_g = params.width_term == WidthTerm::InCost && params.lambda > 0.0;
@@ -249,7 +246,10 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
       const std::size_t q = p + offset[d];
       Node& nq = node(q);
       // The footprint must fit on q facing the step's heading.
-      if (!((nq.passable >> d) & 1u) || nq.stamp == closed || nq.stamp < inside) continue;
+      if (!((nq.passable >> d) & 1u) || nq.stamp == closed) continue;
+      const int qx = px + kDx[d];
+      const int qy = py + kDy[d];
+      if (region && !region->contains(static_cast<std::int64_t>(qy) * (padded_width_ - 2) + qx)) continue;
       // paper 2.2: a diagonal step needs both orthogonal neighbours free.
       if (d >= 4 && params.corner_rule &&
           (!node(p + kDx[d]).passable || !node(p + offset[d] - kDx[d]).passable)) {
@@ -259,8 +259,6 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
           gp + (in_g ? width_step_cost(step_len[d], nodes_[p].penalty * kPenaltyStep, nq.penalty * kPenaltyStep, lambda)
                      : step_len[d]);
       if (nq.stamp == seen && gq >= nq.g) continue;
-      const int qx = px + kDx[d];
-      const int qy = py + kDy[d];
       nq.g = gq;
       nq.parent = static_cast<std::uint8_t>(d);
       const OpenList::Entry e{key(gq + estimate(qx, qy, q)), static_cast<float>(gq), static_cast<std::uint32_t>(q)};

@@ -49,6 +49,15 @@ struct SearchResult {
 
 class LandmarkHeuristic;
 
+// A set of the grid's cells, to keep a search in: cell i (row-major index) is in it when
+// stamps[i] == mark. One stamp a cell of the grid; a spread that marks its cells with a new
+// mark each time makes a new set without clearing the old.
+struct CellStamps {
+  std::span<const std::uint32_t> stamps;
+  std::uint32_t mark = 1;
+  bool contains(std::int64_t i) const { return stamps[static_cast<std::size_t>(i)] == mark; }
+};
+
 class AStar {
  public:
   // penalty: the width penalty P(n) for every cell of grid (row-major), or empty when no
@@ -68,10 +77,10 @@ class AStar {
   // the heuristic (the larger of the two) when they hold for params; null for none.
   SearchResult search(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer = nullptr,
                       const CancelToken* cancel = nullptr, const LandmarkHeuristic* landmarks = nullptr);
-  // The same search kept inside `region` (grid indices, row-major): cells outside it are
-  // blocked for this search only (the corner rule still sees them as they are). NoPath when
-  // the start or the goal is outside it.
-  SearchResult search_within(std::span<const std::int64_t> region, Cell start, Cell goal, const SearchParams& params,
+  // The same search kept inside `region`: cells outside it are blocked for this search only
+  // (the corner rule still sees them as they are). NoPath when the start or the goal is
+  // outside it. Throws EngineError when its stamps are not one a cell of the grid.
+  SearchResult search_within(const CellStamps& region, Cell start, Cell goal, const SearchParams& params,
                              SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr,
                              const LandmarkHeuristic* landmarks = nullptr);
 
@@ -81,10 +90,9 @@ class AStar {
  private:
   template <class HeuristicFn, class BoundFn>
   SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
-                   SearchObserver* observer, const CancelToken* cancel, std::span<const std::int64_t> region);
+                   SearchObserver* observer, const CancelToken* cancel, const CellStamps* region);
   SearchResult dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                        const CancelToken* cancel, std::span<const std::int64_t> region,
-                        const LandmarkHeuristic* landmarks);
+                        const CancelToken* cancel, const CellStamps* region, const LandmarkHeuristic* landmarks);
   std::size_t padded(Cell c) const {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }
@@ -93,9 +101,8 @@ class AStar {
   // a search first reaches the cell, so the nodes cost memory only where searches have been.
   struct Node {
     double g;
-    std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; 2*generation-1: in the
-                             // region of a search_within; older: untouched; kFresh: passable
-                             // and penalty not read yet
+    std::uint32_t stamp;     // 2*generation: seen, 2*generation+1: closed; older: untouched;
+                             // kFresh: passable and penalty not read yet
     std::uint16_t penalty;   // P(n) in steps of kPenaltyStep
     std::uint8_t parent;     // direction of the step into the cell
     std::uint8_t passable;   // the heading mask: bit d set when entering by step d is allowed

@@ -83,6 +83,8 @@ struct Budgets {
     stamp[static_cast<std::size_t>(i)] = generation;
     value[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
   }
+  // The cells the last spread reached, as a search region.
+  CellStamps region() const { return {std::span(stamp.data(), stamp.size()), generation}; }
 };
 thread_local Budgets budgets;
 
@@ -192,12 +194,14 @@ std::vector<RoadwayLeg> CorridorSearch::corridor_edges(const Attachment& a, cons
 
 // The free cells within a roadway's reach (its clearance plus the margin) of the corridor's
 // centre lines, its nodes, the start and the goal: a breadth-first spread whose budget
-// falls by one a step.
-std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal,
-                                                         double margin_m, bool with_neighbours) const {
+// falls by one a step. Its buckets hold cells as x and y, so no step divides.
+std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
+                                           bool with_neighbours) const {
   const double res = grid_.resolution();
+  const int w = grid_.width(), h = grid_.height();
+  const CellState* state = grid_.cells().data();
   budgets.begin(static_cast<std::size_t>(grid_.cell_count()));
-  std::vector<std::vector<std::int64_t>> buckets;
+  std::vector<std::vector<Cell>> buckets;
   auto seed = [&](Cell c, double reach_m) {
     if (!grid_.is_free(c)) return;
     const int b = std::min(30000, static_cast<int>(std::ceil(reach_m / res)));
@@ -205,7 +209,7 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
     if (budgets.get(i) >= b) return;
     budgets.set(i, b);
     if (buckets.size() <= static_cast<std::size_t>(b)) buckets.resize(static_cast<std::size_t>(b) + 1);
-    buckets[static_cast<std::size_t>(b)].push_back(i);
+    buckets[static_cast<std::size_t>(b)].push_back(c);
   };
   std::vector<int> edges;
   for (const RoadwayLeg& l : legs) edges.push_back(l.edge);
@@ -228,25 +232,26 @@ std::vector<std::int64_t> CorridorSearch::corridor_cells(const std::vector<Roadw
   for (const Cell c : {start, goal}) {
     if (grid_.contains(c)) seed(c, clearance_.at(c) + margin_m);
   }
-  std::vector<std::int64_t> cells;
+  std::size_t count = 0;
   for (std::size_t b = buckets.size(); b-- > 0;) {
+    const int next = static_cast<int>(b) - 1;
     for (std::size_t k = 0; k < buckets[b].size(); ++k) {
-      const std::int64_t i = buckets[b][k];
+      const Cell c = buckets[b][k];
+      const std::int64_t i = static_cast<std::int64_t>(c.y) * w + c.x;
       if (budgets.get(i) != static_cast<int>(b)) continue;  // reached with more since
-      cells.push_back(i);
+      ++count;
       if (b == 0) continue;
-      const Cell c = grid_.cell_of_index(i);
       for (int d = 0; d < 8; ++d) {
-        const Cell n{c.x + kGridDx[d], c.y + kGridDy[d]};
-        if (!grid_.is_free(n)) continue;
-        const std::int64_t j = grid_.index(n);
-        if (budgets.get(j) >= static_cast<int>(b - 1)) continue;
-        budgets.set(j, static_cast<int>(b - 1));
-        buckets[b - 1].push_back(j);
+        const int nx = c.x + kGridDx[d], ny = c.y + kGridDy[d];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
+        if (state[j] != CellState::Free || budgets.get(j) >= next) continue;
+        budgets.set(j, next);
+        buckets[static_cast<std::size_t>(next)].push_back({nx, ny});
       }
     }
   }
-  return cells;
+  return count;
 }
 
 CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const SearchParams& params,
@@ -276,10 +281,8 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
     else other.clear();
   }
   for (r.widenings = 0; r.widenings <= corridor.max_widenings; ++r.widenings) {
-    const std::vector<std::int64_t> cells =
-        corridor_cells(both, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
-    r.corridor_cells = cells.size();
-    r.search = astar.search_within(cells, start, goal, params, observer, cancel, landmarks_);
+    r.corridor_cells = corridor_cells(both, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
+    r.search = astar.search_within(budgets.region(), start, goal, params, observer, cancel, landmarks_);
     if (r.search.status != SearchStatus::NoPath) {
       if (r.search.status != SearchStatus::Found) r.roadways.clear();
       // Which of the two ways the route took: the one whose corridor holds all of it.

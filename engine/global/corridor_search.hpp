@@ -91,8 +91,10 @@ class CorridorSearch {
   // to take.
   std::vector<RoadwayLeg> corridor_edges(const Attachment& a, const Attachment& b, double lambda,
                                          const std::vector<std::uint8_t>& avoid, double* cost) const;
-  std::vector<std::int64_t> corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
-                                           bool with_neighbours) const;
+  // Marks the corridor's cells in this thread's spread budgets, which hold them as a search
+  // region until its next spread, and counts them.
+  std::size_t corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
+                             bool with_neighbours) const;
 
   const OccupancyGrid& grid_;
   const DistanceField& clearance_;
