@@ -194,22 +194,49 @@ std::vector<RoadwayLeg> CorridorSearch::corridor_edges(const Attachment& a, cons
 
 // The free cells within a roadway's reach (its clearance plus the margin) of the corridor's
 // centre lines, its nodes, the start and the goal: a breadth-first spread whose budget
-// falls by one a step. Its buckets hold cells as x and y, so no step divides.
+// falls by one a step, so a cell keeps the most any seed leaves it. It spreads from one
+// roadway's seeds at a time, which keeps its steps near one another in memory; a cell that
+// already holds as much stops the next spread, which gives the budgets of one spread from all
+// the seeds at once. Its buckets hold cells as x and y, so no step divides.
 std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
                                            bool with_neighbours) const {
   const double res = grid_.resolution();
   const int w = grid_.width(), h = grid_.height();
   const CellState* state = grid_.cells().data();
   budgets.begin(static_cast<std::size_t>(grid_.cell_count()));
+  std::size_t count = 0;  // cells reached, each once
   std::vector<std::vector<Cell>> buckets;
   auto seed = [&](Cell c, double reach_m) {
     if (!grid_.is_free(c)) return;
     const int b = std::min(30000, static_cast<int>(std::ceil(reach_m / res)));
     const std::int64_t i = grid_.index(c);
-    if (budgets.get(i) >= b) return;
+    const int was = budgets.get(i);
+    if (was >= b) return;
+    count += was < 0;
     budgets.set(i, b);
     if (buckets.size() <= static_cast<std::size_t>(b)) buckets.resize(static_cast<std::size_t>(b) + 1);
     buckets[static_cast<std::size_t>(b)].push_back(c);
+  };
+  auto spread = [&] {
+    for (std::size_t b = buckets.size(); b-- > 0;) {
+      const int next = static_cast<int>(b) - 1;
+      for (std::size_t k = 0; k < buckets[b].size(); ++k) {
+        const Cell c = buckets[b][k];
+        if (b == 0 || budgets.get(static_cast<std::int64_t>(c.y) * w + c.x) != static_cast<int>(b)) continue;  // reached with more since
+        for (int d = 0; d < 8; ++d) {
+          const int nx = c.x + kGridDx[d], ny = c.y + kGridDy[d];
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
+          if (state[j] != CellState::Free) continue;
+          const int was = budgets.get(j);
+          if (was >= next) continue;
+          count += was < 0;
+          budgets.set(j, next);
+          buckets[static_cast<std::size_t>(next)].push_back({nx, ny});
+        }
+      }
+      buckets[b].clear();
+    }
   };
   std::vector<int> edges;
   for (const RoadwayLeg& l : legs) edges.push_back(l.edge);
@@ -228,29 +255,12 @@ std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, 
       const Cell c = graph_.nodes[static_cast<std::size_t>(end)].cell;
       seed(c, clearance_.at(c) + margin_m);
     }
+    spread();
   }
   for (const Cell c : {start, goal}) {
     if (grid_.contains(c)) seed(c, clearance_.at(c) + margin_m);
   }
-  std::size_t count = 0;
-  for (std::size_t b = buckets.size(); b-- > 0;) {
-    const int next = static_cast<int>(b) - 1;
-    for (std::size_t k = 0; k < buckets[b].size(); ++k) {
-      const Cell c = buckets[b][k];
-      const std::int64_t i = static_cast<std::int64_t>(c.y) * w + c.x;
-      if (budgets.get(i) != static_cast<int>(b)) continue;  // reached with more since
-      ++count;
-      if (b == 0) continue;
-      for (int d = 0; d < 8; ++d) {
-        const int nx = c.x + kGridDx[d], ny = c.y + kGridDy[d];
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
-        if (state[j] != CellState::Free || budgets.get(j) >= next) continue;
-        budgets.set(j, next);
-        buckets[static_cast<std::size_t>(next)].push_back({nx, ny});
-      }
-    }
-  }
+  spread();
   return count;
 }
 
