@@ -111,7 +111,22 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   // What reaches over a person's height, for both rules below (one dilation of the grid).
   const cv::Mat over = params.max_passer_m2 > 0.0 || params.max_speck_m2 > 0.0 ? reaching_over(above_seen) : cv::Mat();
   if (params.max_passer_m2 > 0.0) {
-    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, over, params.max_passer_m2, geometry);
+    // Steep ground is an obstacle of its own (its floor's returns are walls): kept, as what
+    // reaches over a person is, so a person beside it is measured alone. Widened as the
+    // walls are.
+    cv::Mat kept(h, w, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::int64_t at = ground.patch_of(origin.x + (x + 0.5) * res, origin.y + (y + 0.5) * res);
+        if (at >= 0 && ground.kind[static_cast<std::size_t>(at)] == PatchKind::Steep) kept.at<std::uint8_t>(y, x) = 255;
+      }
+    }
+    if (report.evidence_radius_cells > 0) {
+      const int k = 2 * report.evidence_radius_cells + 1;
+      cv::dilate(kept, kept, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
+    }
+    kept |= over;
+    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, kept, params.max_passer_m2, geometry);
   }
   if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, over, params.max_speck_m2, geometry);
   if (params.close_holes > 0) {

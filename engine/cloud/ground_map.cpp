@@ -120,11 +120,12 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
     }
   }
   first[static_cast<std::size_t>(patches)] = static_cast<std::uint32_t>(nodes.size());
-  zs = {};
 
-  // Join candidates of neighbouring patches within the slope and step limits.
-  Parts parts(nodes.size());
+  // Join candidates of neighbouring patches within the slope and step limits: the most two
+  // patches dx, dy apart may differ in height and be one floor the robot drives.
   const double rise = std::tan(p.max_slope_deg * kDegree);
+  auto step_limit = [&](int dx, int dy) { return rise * cell_m * std::hypot(dx, dy) + p.max_step; };
+  Parts parts(nodes.size());
   const int dxs[4] = {1, 0, 1, -1}, dys[4] = {0, 1, 1, 1};
   for (std::size_t a = 0; a < nodes.size(); ++a) {
     const std::int64_t cx = nodes[a].patch % g.width, cy = nodes[a].patch / g.width;
@@ -132,7 +133,7 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
       const std::int64_t nx = cx + dxs[d], ny = cy + dys[d];
       if (nx < 0 || nx >= g.width || ny >= g.height) continue;
       const std::int64_t n = ny * g.width + nx;
-      const double limit = rise * cell_m * std::hypot(dxs[d], dys[d]) + p.max_step;
+      const double limit = step_limit(dxs[d], dys[d]);
       for (std::uint32_t b = first[static_cast<std::size_t>(n)]; b < first[static_cast<std::size_t>(n) + 1]; ++b) {
         if (std::abs(nodes[a].z - nodes[b].z) <= limit) parts.join(a, b);
       }
@@ -225,22 +226,49 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
       g.kind[c] = PatchKind::Ground;
     }
   }
-  // Grades, and the patches too steep to drive: a least-squares plane through the ground
-  // heights within two patches (central differences of single patches were seen to read a
-  // 5 degree real ramp as 10, from each patch's few centimetres of noise).
+  // Steps: a patch higher than one beside it by more than the joins allow is a step's top
+  // (a ledge the robot must not drive off or climb, or the top of something standing on the
+  // floor, joined where its own floor was hidden): an obstacle, and no slope of the floor, so
+  // it is left out of the grades. Two floors side by side that never joined each count as
+  // floor, so the joins alone do not keep a ledge out.
+  std::vector<std::uint8_t> step_top(g.kind.size(), 0);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+      if (g.kind[i] != PatchKind::Ground) continue;
+      for (int dy = -1; dy <= 1 && !step_top[i]; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
+          const std::size_t j = static_cast<std::size_t>(ny) * g.width + nx;
+          if (g.kind[j] == PatchKind::Ground && g.z[i] - g.z[j] > step_limit(dx, dy)) {
+            step_top[i] = 1;
+            break;
+          }
+        }
+      }
+    }
+  }
+  // Grades, and the patches too steep to drive: a least-squares plane through the floor's
+  // heights within two patches, step tops left out (central differences of single patches
+  // were seen to read a 5 degree real ramp as 10, from each patch's few centimetres of noise).
   std::vector<double> grades;
   std::vector<std::uint8_t> steep(g.kind.size(), 0);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
       if (g.kind[i] != PatchKind::Ground) continue;
+      if (step_top[i]) {
+        steep[i] = 1;
+        continue;
+      }
       double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, sxy = 0, sxz = 0, syz = 0;
       for (int dy = -2; dy <= 2; ++dy) {
         for (int dx = -2; dx <= 2; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
           const std::size_t j = static_cast<std::size_t>(ny) * g.width + nx;
-          if (g.kind[j] != PatchKind::Ground) continue;
+          if (g.kind[j] != PatchKind::Ground || step_top[j]) continue;
           const double px = dx * cell_m, py = dy * cell_m, pz = g.z[j];
           n += 1, sx += px, sy += py, sz += pz, sxx += px * px, syy += py * py, sxy += px * py, sxz += px * pz, syz += py * pz;
         }
@@ -296,6 +324,21 @@ GroundMap find_ground(const std::vector<ScanPoint>& points, const GroundParams& 
     }
     g.z.swap(next);
     if (!grew) break;
+  }
+  // What lies over the floor clear of what stands on it: the lowest point a headroom or more
+  // over the floor with a gap that splits clusters (kClusterGap) below it. From there up is the
+  // roof, or what hangs from it, not something standing on the floor.
+  g.roof.assign(static_cast<std::size_t>(patches), std::numeric_limits<float>::quiet_NaN());
+  for (std::int64_t c = 0; c < patches; ++c) {
+    const auto i = static_cast<std::size_t>(c);
+    if (std::isnan(g.z[i])) continue;
+    const auto b = zs.begin() + start[i], e = zs.begin() + start[i + 1];
+    for (auto k = std::lower_bound(b, e, static_cast<float>(g.z[i] + kHeadroom)); k != e && k != b; ++k) {
+      if (*k - *(k - 1) >= kClusterGap) {
+        g.roof[i] = *k;
+        break;
+      }
+    }
   }
   return g;
 }

@@ -49,6 +49,7 @@ struct GroundMap {
   int width = 0, height = 0;
   std::vector<float> z;           // the chosen level's floor height, NaN where none; filled beside the floor
   std::vector<PatchKind> kind;
+  std::vector<float> roof;        // the lowest point of the roof over the chosen floor, NaN where none was found
   std::vector<GroundLevel> levels;
   int chosen = 0;
   double grade_p50_deg = 0.0, grade_p95_deg = 0.0, grade_max_deg = 0.0;

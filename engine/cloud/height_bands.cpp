@@ -35,7 +35,7 @@ HeightBands split_by_height(const std::vector<ScanPoint>& points, const GroundMa
     } else if (h >= params.wall_min && h <= params.wall_max) {
       b.walls.push_back(q);
       if (h >= kHeadHeight) b.head.push_back(q);
-    } else if (h > params.wall_max + kAboveGap && h <= params.wall_max + kAboveGap + kAboveDepth) {
+    } else if (h > params.wall_max + kAboveGap && h <= params.wall_max + kAboveGap + kAboveDepth && !(q.z >= ground.roof[patch])) {
       b.above.push_back(q);
     }
   }

@@ -147,6 +147,36 @@ TEST_F(CloudTerrain, ARampOfTenDegreesOverAHundredMetresIsFollowed) {
   EXPECT_FALSE(joined(g.grid, low_end, high_end));
 }
 
+// A ledge across every drift, the floor beyond it higher: a step the chassis may take
+// (under --max-step) is driven over; one twice that is an obstacle, wall to wall.
+TEST_F(CloudTerrain, ALedgeOverTheStepLimitIsAnObstacleAndOneUnderItIsNot) {
+  RoadwayCloudParams c;
+  c.seed = 5;
+  c.density = 80;
+  c.tilt_x = c.tilt_y = 0.0;
+  const RoadwayCloud flat = generate_roadway_cloud(layout(170, 40, 3), c);
+  ImportParams p;
+  p.level_floor = false;
+  std::pair<Point2, Point2> ends;
+  for (const double rise : {0.1, 0.25, 0.4, 0.6}) {
+    std::vector<CloudPoint> points = flat.points;
+    for (CloudPoint& q : points) {
+      if (q.x > 85.0f) q.z += static_cast<float>(rise);
+    }
+    const std::string name = file("ledge.pcd");
+    write_cloud(name, points, CloudEncoding::PcdBinary);
+    const ImportResult r = import_cloud(name, p);
+    if (rise == 0.1) ends = far_ends(flat.scanned_truth, r.grid);
+    std::printf("[ numbers  ] a ledge of %.2f m: ", rise);
+    const bool across = joined(r.grid, ends.first, ends.second);
+    if (rise <= 0.1) {
+      EXPECT_TRUE(across) << rise;
+    } else if (rise >= 0.4) {
+      EXPECT_FALSE(across) << rise;
+    }
+  }
+}
+
 TEST_F(CloudTerrain, TwoLevelsCrossingAreToldApartAndNeverMerged) {
   const RoadwayLayout l = layout(60, 60, 7);  // as `drift generate --cloud --size 60x60 --seed 7 --levels 2`
   RoadwayCloudParams c;
@@ -349,6 +379,30 @@ TEST_F(CloudTerrain, PeopleSeenAsTheScannerWentByGoAndWhatHidesItsFloorOrReaches
   for (double along : {-1.0, 0.0, 1.0}) EXPECT_TRUE(stands({tail.x + along, tail.y + 0.4}));
   // The generator's own clutter (a parked vehicle, ore heaps) stays as it was.
   EXPECT_GE(test::free_iou(cloud.scanned_truth, r.grid), test::free_iou(cloud.scanned_truth, kept.grid) - 0.002);
+
+  // Under a roof 3.2 m up, inside the band over the walls (2.3-3.3 m): the roof, clear of
+  // the people under it by a gap, is not something of theirs reaching higher; the prop, up
+  // to the roof without a gap, still is.
+  for (CloudPoint& q : cloud.points) {
+    if (q.z > 2.9f) q.z -= 0.3f;
+  }
+  write_cloud(file("people_low_roof.pcd"), cloud.points, CloudEncoding::PcdBinary);
+  const ImportResult low = import_cloud(file("people_low_roof.pcd"), {});
+  const PlanningMap under(low.grid, {});
+  int cleared_under = 0;
+  for (const Point2& p : people) cleared_under += low.grid.is_free_at(p) && under.clearance().at(*low.grid.cell_at(p)) > 0.5;
+  std::printf("[ numbers  ] under a 3.2 m roof: %d of %zu people cleared (%lld cells)\n", cleared_under, people.size(),
+              static_cast<long long>(low.report.passer_cells));
+  EXPECT_EQ(cleared_under, static_cast<int>(people.size()));
+  auto stands_under = [&](Point2 p) {
+    for (double dy = -0.1; dy <= 0.1001; dy += 0.05) {
+      for (double dx = -0.1; dx <= 0.1001; dx += 0.05) {
+        if (!low.grid.is_free_at({p.x + dx, p.y + dy})) return true;
+      }
+    }
+    return false;
+  };
+  for (const Point2& p : {cabinet, prop, pallet, wide}) EXPECT_TRUE(stands_under(p)) << p.x << ", " << p.y;
 }
 
 TEST_F(CloudTerrain, StrayPointsAHundredMetresAwayAreDroppedAndCounted) {

@@ -115,18 +115,26 @@ TEST(RealScan, AGentleGradeDriftWithCrosscutsJoinsItsEndsAndMatchesItsOutline) {
 }
 
 TEST(RealScan, ADriftUpARampIsFollowedAndMatchesItsOutline) {
-  const Scored s = score("2025-05-13-10-25-38", 1.0);
+  // The drift's ends on the outline's centre line. West of x = 20 a band of returns of a
+  // person's height, 1.3 m thick, crosses the drift from wall to wall (kept: thicker than a
+  // person), and the scan begins with the operator standing at the outline's west end; the
+  // outline's east end is 0.1 m from an object at the junction.
+  const Point2 ends[2] = {{24.0, -1.0}, {190.0, -49.2}};
+  const Scored s = score("2025-05-13-10-25-38", 1.0, ends);
   // The floor climbs the ramp and stays one level (one plane lost it: a third of the drift).
   EXPECT_GE(s.rise, 20.0);
   // The people seen along the drift as the scanner went by are cleared (with them it was
   // IoU 0.64).
   EXPECT_GE(s.iou, 0.75);
   EXPECT_GT(s.report.passer_cells, 10000);
-  // Not asserted, and not met: the ends joined for the chassis. At x = 114-116 m the ramp
-  // pitches up 0.44 m in 1.1 m, which the import reads as steeper than the 15 degree limit
-  // wall to wall; with a 20 degree limit the drift is still closed near x = 168 m by low
-  // returns hiding their floor (rocks, or someone crouching) and, at the west end, by the
-  // operator standing where the scan begins.
+  // Up the ramp for the chassis, at the default 15 degree limit. The ramp's steepest grade is
+  // 15-17 degrees over the north half of the drift at x = 125-128 m and x = 141-146 m (it
+  // rises along x, the drift runs 23 degrees off it); the south half, 13-15 degrees, is the
+  // way. It was closed by things taken for floor where their own floor was hidden (one 1.0 m
+  // over the floor round it read the ramp at x = 115 m as 15-20 degrees wall to wall), by
+  // people under a roof 3.3 m up (the roof taken for something standing over them) and by
+  // people beside the steep ground (measured with it, too large to be a person).
+  EXPECT_TRUE(s.joined);
 }
 
 }  // namespace
