@@ -1,11 +1,13 @@
-// The landmarks' bounds: never over the improved A*'s cost between two cells (the search
-// that knows nothing of them finds that cost), close to it where the straight line is not,
-// and the same routes found with them as without, from fewer expansions; not taken where
-// they would not hold.
+// The landmarks' bounds: their costs are Boost Graph Library's shortest paths on the same
+// graph; never over the improved A*'s cost between two cells (the search that knows
+// nothing of them finds that cost), close to it where the straight line is not, and the same
+// routes found with them as without, from fewer expansions; not taken where they would not
+// hold.
 #include "engine/global/landmark_heuristic.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/nav/random_pairs.hpp"
+#include "tests/support/bgl_grid_astar.hpp"
 #include "tests/support/sanitizer_build.hpp"
 
 namespace drift {
@@ -74,6 +77,32 @@ TEST(LandmarkHeuristic, BoundsTheCostAndFindsTheSameRoutesFromFewerCells) {
   // Stronger than the straight line, and so fewer cells expanded by far.
   EXPECT_GT(t.bound_share, t.octile_share);
   EXPECT_LT(t.with * 2, t.without);
+}
+
+TEST(LandmarkHeuristic, ItsCostsAreTheShortestPathsBoostsSearchFinds) {
+  // From the goal at a landmark, the bound at a cell is that landmark's cost to it (every
+  // other landmark's difference is no more, by the triangle inequality): BGL's optimal
+  // cost on the graph the landmarks were built on (8-connected, no corner rule, the width
+  // term in g), and at most the improved A*'s own graph's (with the corner rule).
+  const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_a.yaml"), PlanningMapParams{});
+  const LandmarkHeuristic landmarks(map.traversable(), map.penalty());
+  test::BglGridAStar relaxed(map.traversable(), false, map.penalty(), kDefaultWidthLambda);
+  test::BglGridAStar cornered(map.traversable(), true, map.penalty(), kDefaultWidthLambda);
+  int checked = 0;
+  for (const Cell l : landmarks.landmarks()) {
+    const LandmarkHeuristic::Goal g = landmarks.goal(l);
+    ASSERT_TRUE(g.known);
+    for (const auto& [a, b] : random_pairs(map, test::samples(12), 100 + checked, 5.0)) {
+      const double cost = relaxed.search(l, a);
+      ASSERT_TRUE(std::isfinite(cost));
+      EXPECT_NEAR(landmarks.bound(g, a.x, a.y), cost, 1e-5 * cost + 1e-6);
+      EXPECT_LE(landmarks.bound(g, a.x, a.y), cornered.search(l, a) + 1e-9);
+      // And between two cells neither of which is a landmark: under BGL's optimum.
+      EXPECT_LE(landmarks.bound(landmarks.goal(b), a.x, a.y), cornered.search(a, b) + 1e-9);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4 * test::samples(12));
 }
 
 TEST(LandmarkHeuristic, IsNotTakenWhereItsBoundsWouldNotHold) {
