@@ -5,8 +5,9 @@
 # two dead ends farthest apart, hierarchical three times (the first on each of the two
 # worker threads takes its search state's pages) and flat three times; the server's engine
 # time of each plan (Server-Timing) and its search time, and the whole process's peak RSS
-# (VmHWM) after each step. Needs a release build and python3.
-# Usage: bench/whole_level.sh [resolution=0.2]
+# (VmHWM) after each step; then the median engine time of PLANS more hierarchical plans
+# (default 15; both worker threads warm by then). Needs a release build and python3.
+# Usage: [PLANS=15] bench/whole_level.sh [resolution=0.2]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/release/server/drift
@@ -48,3 +49,8 @@ for mode in hierarchical hierarchical hierarchical flat flat flat; do
   rss; echo
   python3 -c "import json,sys; p=json.load(open(sys.argv[1])); c=p.get('counters', {}); print('  search %.0f ms, %s cells expanded; corridor %s' % (c.get('time_ms', 0), c.get('closed'), p.get('corridor')))" "$dir/plan"
 done
+body=$(python3 -c "import json,sys; p=json.loads(sys.argv[1]); p.update(map='level', options={'search': 'hierarchical'}); print(json.dumps(p))" "$pair")
+times=$(for _ in $(seq "${PLANS:-15}"); do
+  curl -s -D - -o /dev/null -X POST "$api/plan" -d "$body" | sed -n 's/^[Ss]erver-[Tt]iming: engine;dur=\([0-9.]*\).*/\1/p' | tr -d '\r'
+done)
+echo "hierarchical, ${PLANS:-15} more plans: median $(printf '%s\n' $times | sort -n | awk '{v[NR] = $1} END {printf "%.1f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}') ms of engine time (fastest $(printf '%s\n' $times | sort -n | head -1 | awk '{printf "%.1f", $1}'), slowest $(printf '%s\n' $times | sort -n | tail -1 | awk '{printf "%.1f", $1}')), peak RSS $(rss)"

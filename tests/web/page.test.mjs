@@ -214,14 +214,23 @@ test('the static obstacle tool adds a disc on a click and a box on a drag', asyn
 
 test('a start where the chassis does not fit is refused, and the footprint set in the panel plans and drives', async () => {
   await openMap('demo');
+  // Nothing left from the tests before (the obstacle tool's obstacles, a start and goal).
+  await page.click('#btn-clear');
   await page.check('input[name=tool][value=route]');
   // 0.35 m from the roadway's lower wall, facing along it: a free cell, but the 0.6 m-wide
   // body with its 5 cm margin does not fit.
   const where = await rest('/api/v1/fits', { map: 'demo', pose: [4, 9.75, 0] });
   assert.equal(where.fits, false);
+  await page.waitForFunction(() => window.drift.ui.enabled('route-tool'));
   await clickWorld(4, 9.75);
+  // Seen once to time out in a cold run of the test command (not again in five runs, two
+  // under load): on a timeout, say what the page showed.
   await page.waitForFunction(() => /does not fit/.test(document.querySelector('#message').textContent) && !window.drift.app.start,
-    null, { timeout: 10000 });
+    null, { timeout: 10000 }).catch(async (e) => {
+    const seen = await page.evaluate(() => ({ message: document.querySelector('#message').textContent, start: window.drift.app.start,
+      goal: window.drift.app.goal, state: window.drift.ui.state }));
+    throw new Error(`${e.message}: the page showed ${JSON.stringify(seen)}`);
+  });
   await shot('13-start-refused');
   // The paper's disc, set in the chassis panel, is what the server plans and drives.
   await page.click('#chassis summary');
