@@ -154,14 +154,16 @@ TEST_F(CloudTerrain, ALedgeOverTheStepLimitIsAnObstacleAndOneUnderItIsNot) {
   c.seed = 5;
   c.density = 80;
   c.tilt_x = c.tilt_y = 0.0;
-  const RoadwayCloud flat = generate_roadway_cloud(layout(170, 40, 3), c);
+  const RoadwayCloud flat = generate_roadway_cloud(layout(100, 40, 3), c);
   ImportParams p;
   p.level_floor = false;
   std::pair<Point2, Point2> ends;
-  for (const double rise : {0.1, 0.25, 0.4, 0.6}) {
+  // Under the sanitizers the two that decide: under the limit, and twice it.
+  const std::vector<double> rises = test::kUnderSanitizer ? std::vector<double>{0.1, 0.4} : std::vector<double>{0.1, 0.25, 0.4, 0.6};
+  for (const double rise : rises) {
     std::vector<CloudPoint> points = flat.points;
     for (CloudPoint& q : points) {
-      if (q.x > 85.0f) q.z += static_cast<float>(rise);
+      if (q.x > 50.0f) q.z += static_cast<float>(rise);
     }
     const std::string name = file("ledge.pcd");
     write_cloud(name, points, CloudEncoding::PcdBinary);

@@ -84,7 +84,7 @@ TEST(LandmarkHeuristic, ItsCostsAreTheShortestPathsBoostsSearchFinds) {
   // other landmark's difference is no more, by the triangle inequality): BGL's optimal
   // cost on the graph the landmarks were built on (8-connected, no corner rule, the width
   // term in g), and at most the improved A*'s own graph's (with the corner rule).
-  const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_a.yaml"), PlanningMapParams{});
+  const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml"), PlanningMapParams{});
   const LandmarkHeuristic landmarks(map.traversable(), map.penalty());
   test::BglGridAStar relaxed(map.traversable(), false, map.penalty(), kDefaultWidthLambda);
   test::BglGridAStar cornered(map.traversable(), true, map.penalty(), kDefaultWidthLambda);
