@@ -249,7 +249,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
       if (!((nq.passable >> d) & 1u) || nq.stamp == closed) continue;
       const int qx = px + kDx[d];
       const int qy = py + kDy[d];
-      if (region && !region->contains(static_cast<std::int64_t>(qy) * (padded_width_ - 2) + qx)) continue;
+      if (region && !region->contains(grid_->index({qx, qy}))) continue;
       // paper 2.2: a diagonal step needs both orthogonal neighbours free.
       if (d >= 4 && params.corner_rule &&
           (!node(p + kDx[d]).passable || !node(p + offset[d] - kDx[d]).passable)) {

@@ -60,21 +60,21 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, std::span<const 
   if (grid.cell_count() >= (std::int64_t{1} << 32)) throw EngineError(ErrorCode::TooLarge, "landmarks index cells with 32 bits");
   const std::size_t words = static_cast<std::size_t>((grid.cell_count() + 63) / 64);
 
-  // The largest part: a spread from each free cell not reached yet.
+  // The largest part: a spread from each free cell not reached yet, the cells of the largest
+  // so far kept.
   std::vector<std::uint64_t> seen(words, 0);
-  std::vector<std::uint32_t> queue;
-  std::int64_t best_seed = -1, best_size = 0;
+  std::vector<std::uint32_t> queue, largest;
   for (std::int64_t i = 0; i < grid.cell_count(); ++i) {
     if (grid.cells()[static_cast<std::size_t>(i)] != CellState::Free || bit(seen, i)) continue;
-    const std::int64_t n = spread(grid, i, seen, queue);
-    if (n > best_size) best_size = n, best_seed = i;
+    if (spread(grid, i, seen, queue) > static_cast<std::int64_t>(largest.size())) largest.swap(queue);
   }
+  seen = {};
+  queue = {};
   in_part_.assign(words, 0);
   rank_.assign(words, 0);
-  if (best_seed < 0) return;  // no free cell: no bounds
-  seen = {};
-  spread(grid, best_seed, in_part_, queue);
-  queue = {};
+  if (largest.empty()) return;  // no free cell: no bounds
+  for (const std::uint32_t i : largest) set_bit(in_part_, i);
+  largest = {};
   std::uint32_t before = 0;
   for (std::size_t k = 0; k < words; ++k) {
     rank_[k] = before;
@@ -178,10 +178,6 @@ LandmarkHeuristic::Goal LandmarkHeuristic::goal(Cell c) const {
   for (int k = 0; k < count_; ++k) g.cost[k] = cost_[static_cast<std::size_t>(r) * count_ + static_cast<std::size_t>(k)];
   g.known = true;
   return g;
-}
-
-std::size_t LandmarkHeuristic::bytes() const {
-  return in_part_.size() * sizeof(std::uint64_t) + rank_.size() * sizeof(std::uint32_t) + cost_.size() * sizeof(float);
 }
 
 }  // namespace drift

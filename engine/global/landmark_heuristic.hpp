@@ -68,7 +68,6 @@ class LandmarkHeuristic {
 
   const std::vector<Cell>& landmarks() const { return landmarks_; }
   std::int64_t cells() const { return cells_; }  // traversable cells in the landmarks' part
-  std::size_t bytes() const;
 
  private:
   // The cell's place among the landmarks' part, or -1 outside it.
