@@ -42,15 +42,21 @@ a, b = max(itertools.combinations(ends, 2), key=lambda p: math.dist(*p))
 print(json.dumps({"start": a, "goal": b}))
 PY
 )
+body_for() {  # search mode: the plan request for the pair
+  python3 -c "import json,sys; p=json.loads(sys.argv[1]); p.update(map='level', options={'search': sys.argv[2]}); print(json.dumps(p))" "$pair" "$1"
+}
+engine_ms() {  # request body, where to write the answer: the engine time the server reports
+  curl -s -D - -o "$2" -X POST "$api/plan" -d "$1" | sed -n 's/^[Ss]erver-[Tt]iming: engine;dur=\([0-9.]*\).*/\1/p' | tr -d '\r'
+}
 for mode in hierarchical hierarchical hierarchical flat flat flat; do
-  body=$(python3 -c "import json,sys; p=json.loads(sys.argv[1]); p.update(map='level', options={'search': '$mode'}); print(json.dumps(p))" "$pair")
-  timing=$(curl -s -D - -o "$dir/plan" -X POST "$api/plan" -d "$body" | sed -n 's/^[Ss]erver-[Tt]iming: engine;dur=\([0-9.]*\).*/\1/p' | tr -d '\r')
+  body=$(body_for "$mode")
+  timing=$(engine_ms "$body" "$dir/plan")
   python3 -c "import json,sys; p=json.load(open(sys.argv[1])); print('plan %s: %s, %.0f m, engine %.0f ms, peak RSS ' % (sys.argv[2], p['status'], p.get('length_m', 0), float(sys.argv[3])), end='')" "$dir/plan" "$mode" "$timing"
   rss; echo
   python3 -c "import json,sys; p=json.load(open(sys.argv[1])); c=p.get('counters', {}); print('  search %.0f ms, %s cells expanded; corridor %s' % (c.get('time_ms', 0), c.get('closed'), p.get('corridor')))" "$dir/plan"
 done
-body=$(python3 -c "import json,sys; p=json.loads(sys.argv[1]); p.update(map='level', options={'search': 'hierarchical'}); print(json.dumps(p))" "$pair")
+body=$(body_for hierarchical)
 times=$(for _ in $(seq "${PLANS:-15}"); do
-  curl -s -D - -o /dev/null -X POST "$api/plan" -d "$body" | sed -n 's/^[Ss]erver-[Tt]iming: engine;dur=\([0-9.]*\).*/\1/p' | tr -d '\r'
+  engine_ms "$body" /dev/null
 done)
 echo "hierarchical, ${PLANS:-15} more plans: median $(printf '%s\n' $times | sort -n | awk '{v[NR] = $1} END {printf "%.1f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}') ms of engine time (fastest $(printf '%s\n' $times | sort -n | head -1 | awk '{printf "%.1f", $1}'), slowest $(printf '%s\n' $times | sort -n | tail -1 | awk '{printf "%.1f", $1}')), peak RSS $(rss)"
