@@ -81,6 +81,7 @@ endif()
 # product reads and writes PNG with libpng (engine/grid/map_image.hpp).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the tiles of a tile directory
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -8,6 +8,7 @@ add_library(drift_engine_inputs OBJECT
   grid/map_image.cpp
   grid/movingai_io.cpp
   grid/map_file.cpp
+  grid/tile_directory.cpp
   global/search_params.cpp
   smooth/smoothing_params.cpp
   robot/robot_params.cpp
@@ -28,7 +29,7 @@ add_library(drift_engine_inputs OBJECT
   cloud/cloud_file.cpp
 )
 target_include_directories(drift_engine_inputs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(drift_engine_inputs PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_imgproc ${PCL_LIBRARIES} PNG::PNG)
+target_link_libraries(drift_engine_inputs PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_imgproc ${PCL_LIBRARIES} PNG::PNG ZLIB::ZLIB)
 target_include_directories(drift_engine_inputs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(drift_engine_inputs PRIVATE ${PCL_DEFINITIONS})
 drift_fuzz_coverage(drift_engine_inputs)

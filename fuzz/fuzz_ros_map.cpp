@@ -1,9 +1,11 @@
 // The ROS map reader: the YAML and the image it names. The input is the YAML text, a NUL
-// byte, then the image file's bytes (PNG or PGM; the YAML names map.png or map.pgm).
+// byte, then the image file's bytes (PNG or PGM; the YAML names map.png or map.pgm). The
+// text before the NUL is also read as a tile directory's index (tile_directory.hpp).
 #include <cstring>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/tile_directory.hpp"
 #include "fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -14,6 +16,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   drift::fuzz::scratch_file("map.png", image);
   drift::fuzz::scratch_file("map.pgm", image);
   const std::string path = drift::fuzz::scratch_file("map.yaml", yaml);
+  try {
+    (void)drift::parse_tile_index(std::string(yaml), 4'000'000);
+  } catch (const drift::EngineError&) {
+  }
   try {
     (void)drift::parse_ros_map_yaml(std::string(yaml));
     (void)drift::read_ros_map(path, 4'000'000);

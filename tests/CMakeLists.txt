@@ -37,6 +37,7 @@ add_executable(drift_engine_tests
   engine/grid/roadway_width_test.cpp
   engine/grid/point_clearance_test.cpp
   engine/grid/ros_map_io_test.cpp
+  engine/grid/tile_directory_test.cpp
   engine/grid/movingai_io_test.cpp
   engine/grid/roadway_generator_test.cpp
   engine/grid/roadway_graph_test.cpp

@@ -1,9 +1,10 @@
 #pragma once
 // Numbers from text, strictly: the whole text must be one finite number (std::from_chars,
-// so no locale, no leading spaces, no trailing characters).
+// so no locale, no leading spaces, no trailing characters); and the text of a number.
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace drift {
@@ -23,6 +24,13 @@ inline std::optional<long long> parse_integer(std::string_view text) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return v;
+}
+
+// The shortest text that reads back as exactly v.
+inline std::string number_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace drift

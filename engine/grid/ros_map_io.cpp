@@ -81,13 +81,6 @@ CellState trinary(std::uint8_t value, const RosMapInfo& info) {
   return CellState::Unknown;
 }
 
-// The shortest text that reads back as exactly v.
-std::string format_double(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 }  // namespace
 
 RosMapInfo parse_ros_map_yaml(const std::string& text) {
@@ -166,9 +159,14 @@ OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells)
 }
 
 OccupancyGrid read_ros_map_image(const std::string& image_file, const RosMapInfo& info, std::int64_t max_cells) {
-  const std::filesystem::path image_path(image_file);
   // A PNG/PGM compresses at best ~1000:1 for a map; allow that much above the cell limit.
-  const std::string bytes = read_file(image_path.string(), static_cast<std::uint64_t>(max_cells) + 4096);
+  return ros_map_from_image_bytes(read_file(image_file, static_cast<std::uint64_t>(max_cells) + 4096), image_file,
+                                  info, max_cells);
+}
+
+OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::string& image_file,
+                                       const RosMapInfo& info, std::int64_t max_cells) {
+  const std::filesystem::path image_path(image_file);
   std::int64_t w = 0, h = 0;
   if (!sniff_image_size(bytes, w, h)) {
     throw EngineError(ErrorCode::InvalidFormat,
@@ -237,10 +235,10 @@ RosMapInfo ros_map_info_of(const OccupancyGrid& grid, const std::string& image) 
 }
 
 std::string ros_map_yaml(const RosMapInfo& info) {
-  return "image: " + info.image + "\nmode: " + info.mode + "\nresolution: " + format_double(info.resolution) +
-         "\norigin: [" + format_double(info.origin[0]) + ", " + format_double(info.origin[1]) + ", " +
-         format_double(info.origin[2]) + "]\nnegate: " + (info.negate ? "1" : "0") +
-         "\noccupied_thresh: " + format_double(info.occupied_thresh) + "\nfree_thresh: " + format_double(info.free_thresh) + "\n";
+  return "image: " + info.image + "\nmode: " + info.mode + "\nresolution: " + number_text(info.resolution) +
+         "\norigin: [" + number_text(info.origin[0]) + ", " + number_text(info.origin[1]) + ", " +
+         number_text(info.origin[2]) + "]\nnegate: " + (info.negate ? "1" : "0") +
+         "\noccupied_thresh: " + number_text(info.occupied_thresh) + "\nfree_thresh: " + number_text(info.free_thresh) + "\n";
 }
 
 void write_ros_map(const OccupancyGrid& grid, const std::string& yaml_path, const std::string& image_ext) {

@@ -35,6 +35,9 @@ OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells 
 // the YAML; info.image is not used). Throws as read_ros_map does.
 OccupancyGrid read_ros_map_image(const std::string& image_path, const RosMapInfo& info,
                                  std::int64_t max_cells = kDefaultMaxCells);
+// The same for the image file's bytes (image_path names it in errors).
+OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::string& image_path,
+                                       const RosMapInfo& info, std::int64_t max_cells = kDefaultMaxCells);
 
 // The description map_saver writes for a grid whose image is `image`; and the YAML text of a
 // description, the one writer of map YAML (shortest round-trip numbers).

@@ -1,0 +1,377 @@
+#include "engine/grid/tile_directory.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <charconv>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+#include "engine/core/number_text.hpp"
+#include "engine/grid/map_image.hpp"
+#include "engine/grid/ros_map_io.hpp"
+
+namespace drift {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uint64_t kMaxIndexBytes = 64ull << 20;  // a line a tile: millions of tiles
+constexpr const char* kFormat = "drift-tiles 1";
+
+[[noreturn]] void bad_index(const std::string& what) {
+  throw EngineError(ErrorCode::InvalidFormat, "tile index: " + what);
+}
+
+const char* kind_name(TileIndex::Kind k) {
+  switch (k) {
+    case TileIndex::Kind::Free: return "free";
+    case TileIndex::Kind::Occupied: return "occupied";
+    case TileIndex::Kind::Unknown: return "unknown";
+    case TileIndex::Kind::Image: return "image";
+  }
+  return "";
+}
+
+std::uint32_t crc_of(const std::string& bytes) {
+  // zlib's crc32 takes a uInt length; a tile is far below 4 GB.
+  return static_cast<std::uint32_t>(
+      crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+}
+
+std::vector<std::string> words_of(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+long long whole(const std::string& word, int line, const std::string& what) {
+  const auto v = parse_integer(word);
+  if (!v) bad_index("line " + std::to_string(line) + ": " + what + " '" + word + "' is not a whole number");
+  return *v;
+}
+
+// The cells a tile covers: [x0, x0 + w) x [y0, y0 + h); the last column and row of tiles
+// may be narrower.
+struct TileBox {
+  int x0, y0, w, h;
+};
+TileBox box_of(const TileIndex& index, int tx, int ty) {
+  const int x0 = tx * index.tile_side, y0 = ty * index.tile_side;
+  return {x0, y0, std::min(index.tile_side, index.width - x0), std::min(index.tile_side, index.height - y0)};
+}
+
+// The state every cell of the tile holds, or Image when they differ.
+TileIndex::Kind kind_of(const OccupancyGrid& grid, TileBox b) {
+  const CellState first = grid.at({b.x0, b.y0});
+  for (int y = b.y0; y < b.y0 + b.h; ++y) {
+    for (int x = b.x0; x < b.x0 + b.w; ++x) {
+      if (grid.at({x, y}) != first) return TileIndex::Kind::Image;
+    }
+  }
+  return first == CellState::Free ? TileIndex::Kind::Free
+                                  : (first == CellState::Occupied ? TileIndex::Kind::Occupied : TileIndex::Kind::Unknown);
+}
+
+std::string tile_png(const OccupancyGrid& grid, TileBox b) {
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(b.w) * b.h);
+  for (int j = 0; j < b.h; ++j) {  // image row 0 is the tile's top row
+    for (int x = 0; x < b.w; ++x) {
+      pixels[static_cast<std::size_t>(j) * b.w + x] = map_saver_value(grid.at({b.x0 + x, b.y0 + b.h - 1 - j}));
+    }
+  }
+  return png_bytes(pixels.data(), b.w, b.h);
+}
+
+}  // namespace
+
+std::string tile_index_path(const std::string& dir) { return (fs::path(dir) / "index.txt").string(); }
+
+std::string tile_file_path(const std::string& dir, int tx, int ty) {
+  return (fs::path(dir) / (std::to_string(tx) + "_" + std::to_string(ty) + ".png")).string();
+}
+
+TileIndex parse_tile_index(const std::string& text, std::int64_t max_cells) {
+  TileIndex index;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  std::vector<std::string> seen;  // header keys, each once
+  struct TileLine {
+    int line;
+    std::vector<std::string> words;
+  };
+  std::vector<TileLine> tile_lines;
+  while (std::getline(in, line)) {
+    ++number;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    const std::vector<std::string> words = words_of(line);
+    if (words.empty()) continue;
+    const std::string at = "line " + std::to_string(number) + ": ";
+    if (words[0] == "tile") {
+      tile_lines.push_back({number, words});
+      continue;
+    }
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) bad_index(at + "expected 'key: value' or 'tile X Y KIND [CRC]'");
+    const std::vector<std::string> key_words = words_of(line.substr(0, colon));
+    const std::vector<std::string> values = words_of(line.substr(colon + 1));
+    if (key_words.size() != 1) bad_index(at + "expected one key before ':'");
+    const std::string& key = key_words[0];
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) bad_index(at + "'" + key + "' given twice");
+    seen.push_back(key);
+    auto need = [&](std::size_t n) {
+      if (values.size() != n) bad_index(at + "'" + key + "' takes " + std::to_string(n) + " value(s)");
+    };
+    if (key == "format") {
+      if (words_of(line.substr(colon + 1)) != words_of(kFormat)) bad_index(at + "format must be '" + std::string(kFormat) + "'");
+    } else if (key == "width" || key == "height" || key == "tile_side") {
+      need(1);
+      const long long v = whole(values[0], number, key);
+      const std::int64_t most = std::min<std::int64_t>(max_cells, INT_MAX);
+      if (v < 1 || v > most) bad_index(at + key + " must be 1 to " + std::to_string(most));
+      (key == "width" ? index.width : key == "height" ? index.height : index.tile_side) = static_cast<int>(v);
+    } else if (key == "tiles") {
+      need(2);
+      const long long tx = whole(values[0], number, key), ty = whole(values[1], number, key);
+      if (tx < 1 || ty < 1 || tx > INT_MAX || ty > INT_MAX) bad_index(at + "tiles must be positive whole numbers");
+      index.tiles_x = static_cast<int>(tx);
+      index.tiles_y = static_cast<int>(ty);
+    } else if (key == "resolution") {
+      need(1);
+      const auto v = parse_number(values[0]);
+      if (!v || *v <= 0.0) bad_index(at + "resolution must be a number > 0");
+      index.resolution = *v;
+    } else if (key == "origin") {
+      need(3);
+      for (int k = 0; k < 3; ++k) {
+        const auto v = parse_number(values[static_cast<std::size_t>(k)]);
+        if (!v) bad_index(at + "origin must be three finite numbers");
+        index.origin[k] = *v;
+      }
+    } else if (key == "cells") {
+      need(3);
+      long long n[3];
+      for (int k = 0; k < 3; ++k) {
+        n[k] = whole(values[static_cast<std::size_t>(k)], number, key);
+        if (n[k] < 0) bad_index(at + "cell counts must be >= 0");
+      }
+      index.counts = {n[0], n[1], n[2]};
+    } else {
+      bad_index(at + "unknown key '" + key + "'");
+    }
+  }
+  for (const char* key : {"format", "width", "height", "resolution", "origin", "tile_side", "tiles", "cells"}) {
+    if (std::find(seen.begin(), seen.end(), key) == seen.end()) bad_index(std::string("'") + key + "' is missing");
+  }
+  const std::int64_t cells = static_cast<std::int64_t>(index.width) * index.height;
+  if (cells > max_cells) {
+    throw EngineError(ErrorCode::TooLarge, "tiled map of " + std::to_string(index.width) + " x " + std::to_string(index.height) +
+                                               " exceeds the limit of " + std::to_string(max_cells) + " cells");
+  }
+  if (index.tile_side < 16 || index.tile_side > 4096) bad_index("tile_side must be 16 to 4096");
+  const int want_x = (index.width + index.tile_side - 1) / index.tile_side;
+  const int want_y = (index.height + index.tile_side - 1) / index.tile_side;
+  if (index.tiles_x != want_x || index.tiles_y != want_y) {
+    bad_index("tiles " + std::to_string(index.tiles_x) + " " + std::to_string(index.tiles_y) + " do not cover " +
+              std::to_string(index.width) + " x " + std::to_string(index.height) + " cells in tiles of " +
+              std::to_string(index.tile_side) + " (that takes " + std::to_string(want_x) + " " + std::to_string(want_y) + ")");
+  }
+  if (index.counts.free + index.counts.occupied + index.counts.unknown != cells) {
+    bad_index("the cell counts do not add up to width x height");
+  }
+  index.tiles.resize(static_cast<std::size_t>(want_x) * want_y);
+  std::vector<bool> listed(index.tiles.size(), false);
+  for (const TileLine& t : tile_lines) {
+    const std::string at = "line " + std::to_string(t.line) + ": ";
+    if (t.words.size() < 4 || t.words.size() > 5) bad_index(at + "expected 'tile X Y KIND [CRC]'");
+    const long long tx = whole(t.words[1], t.line, "tile x"), ty = whole(t.words[2], t.line, "tile y");
+    if (tx < 0 || ty < 0 || tx >= want_x || ty >= want_y) {
+      bad_index(at + "tile " + t.words[1] + " " + t.words[2] + " is outside the " + std::to_string(want_x) + " x " +
+                std::to_string(want_y) + " tiles");
+    }
+    const std::size_t k = static_cast<std::size_t>(ty) * want_x + static_cast<std::size_t>(tx);
+    if (listed[k]) bad_index(at + "tile " + t.words[1] + " " + t.words[2] + " is listed twice");
+    listed[k] = true;
+    TileIndex::Tile& tile = index.tiles[k];
+    const std::string& kind = t.words[3];
+    if (kind == "free") tile.kind = TileIndex::Kind::Free;
+    else if (kind == "occupied") tile.kind = TileIndex::Kind::Occupied;
+    else if (kind == "unknown") tile.kind = TileIndex::Kind::Unknown;
+    else if (kind == "image") tile.kind = TileIndex::Kind::Image;
+    else bad_index(at + "a tile's kind must be free, occupied, unknown or image");
+    if ((tile.kind == TileIndex::Kind::Image) != (t.words.size() == 5)) {
+      bad_index(at + "an image tile, and only an image tile, ends with its file's CRC-32");
+    }
+    if (tile.kind == TileIndex::Kind::Image) {
+      const std::string& hex = t.words[4];
+      std::uint32_t crc = 0;
+      const auto [end, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), crc, 16);
+      if (hex.size() != 8 || ec != std::errc() || end != hex.data() + hex.size()) bad_index(at + "a CRC-32 is 8 hex digits");
+      tile.crc = crc;
+    }
+  }
+  for (std::size_t k = 0; k < listed.size(); ++k) {
+    if (!listed[k]) {
+      bad_index("tile " + std::to_string(k % want_x) + " " + std::to_string(k / want_x) + " is not listed");
+    }
+  }
+  return index;
+}
+
+std::string tile_index_text(const TileIndex& index) {
+  std::ostringstream out;
+  out << "# A map as tiles: docs/map_formats.md\n"
+      << "format: " << kFormat << "\nwidth: " << index.width << "\nheight: " << index.height
+      << "\nresolution: " << number_text(index.resolution) << "\norigin: " << number_text(index.origin[0]) << " "
+      << number_text(index.origin[1]) << " " << number_text(index.origin[2]) << "\ntile_side: " << index.tile_side
+      << "\ntiles: " << index.tiles_x << " " << index.tiles_y << "\ncells: " << index.counts.free << " "
+      << index.counts.occupied << " " << index.counts.unknown << "\n";
+  char crc[16];
+  for (std::size_t k = 0; k < index.tiles.size(); ++k) {
+    const TileIndex::Tile& t = index.tiles[k];
+    out << "tile " << k % static_cast<std::size_t>(index.tiles_x) << " " << k / static_cast<std::size_t>(index.tiles_x)
+        << " " << kind_name(t.kind);
+    if (t.kind == TileIndex::Kind::Image) {
+      std::snprintf(crc, sizeof crc, "%08x", static_cast<unsigned>(t.crc));
+      out << " " << crc;
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+void missing_tile(const std::string& dir, int tx, int ty) {
+  throw EngineError(ErrorCode::NotFound, "tiled map: tile " + std::to_string(tx) + " " + std::to_string(ty) +
+                                             " is in the index but its file '" + tile_file_path(dir, tx, ty) + "' is missing");
+}
+}  // namespace
+
+TileIndex read_tile_index(const std::string& dir, std::int64_t max_cells) {
+  TileIndex index = parse_tile_index(read_file(tile_index_path(dir), kMaxIndexBytes), max_cells);
+  std::error_code ec;
+  for (std::size_t k = 0; k < index.tiles.size(); ++k) {
+    const int tx = static_cast<int>(k % static_cast<std::size_t>(index.tiles_x)), ty = static_cast<int>(k / static_cast<std::size_t>(index.tiles_x));
+    if (index.tiles[k].kind == TileIndex::Kind::Image && !fs::is_regular_file(tile_file_path(dir, tx, ty), ec)) {
+      missing_tile(dir, tx, ty);
+    }
+  }
+  return index;
+}
+
+OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells) {
+  const TileIndex index = read_tile_index(dir, max_cells);
+  OccupancyGrid grid(index.width, index.height, index.resolution, {index.origin[0], index.origin[1]},
+                     CellState::Occupied, max_cells);
+  grid.set_origin_yaw(index.origin[2]);
+  RosMapInfo info;  // map_saver's pixels, read by map_server's rule
+  info.resolution = index.resolution;
+  const std::int64_t tile_cells = static_cast<std::int64_t>(index.tile_side) * index.tile_side;
+  for (int ty = 0; ty < index.tiles_y; ++ty) {
+    for (int tx = 0; tx < index.tiles_x; ++tx) {
+      const TileIndex::Tile& t = index.tiles[static_cast<std::size_t>(ty) * index.tiles_x + tx];
+      const TileBox b = box_of(index, tx, ty);
+      const std::string name = "tile " + std::to_string(tx) + " " + std::to_string(ty);
+      if (t.kind != TileIndex::Kind::Image) {
+        const CellState s = t.kind == TileIndex::Kind::Free ? CellState::Free
+                            : (t.kind == TileIndex::Kind::Occupied ? CellState::Occupied : CellState::Unknown);
+        for (int y = b.y0; y < b.y0 + b.h; ++y) {
+          for (int x = b.x0; x < b.x0 + b.w; ++x) grid.set({x, y}, s);
+        }
+        continue;
+      }
+      const std::string path = tile_file_path(dir, tx, ty);
+      std::string bytes;
+      try {
+        bytes = read_file(path, static_cast<std::uint64_t>(tile_cells) * 2 + 65536);
+      } catch (const EngineError& e) {
+        if (e.code() != ErrorCode::NotFound) throw;
+        missing_tile(dir, tx, ty);  // removed since the index was read
+      }
+      if (crc_of(bytes) != t.crc) {
+        throw EngineError(ErrorCode::InvalidFormat, "tiled map: " + name + "'s file '" + path + "' does not match the index (CRC-32)");
+      }
+      const OccupancyGrid tile = ros_map_from_image_bytes(bytes, path, info, tile_cells);
+      if (tile.width() != b.w || tile.height() != b.h) {
+        throw EngineError(ErrorCode::InvalidFormat, "tiled map: " + name + " is " + std::to_string(tile.width()) + " x " +
+                                                        std::to_string(tile.height()) + " cells; the index needs " +
+                                                        std::to_string(b.w) + " x " + std::to_string(b.h));
+      }
+      for (int y = 0; y < b.h; ++y) {
+        for (int x = 0; x < b.w; ++x) grid.set({b.x0 + x, b.y0 + y}, tile.at({x, y}));
+      }
+    }
+  }
+  const OccupancyGrid::StateCounts n = grid.counts();
+  if (n.free != index.counts.free || n.occupied != index.counts.occupied || n.unknown != index.counts.unknown) {
+    throw EngineError(ErrorCode::InvalidFormat, "tiled map '" + dir + "': its tiles hold other cell counts than the index's");
+  }
+  return grid;
+}
+
+void write_tile_directory(const OccupancyGrid& grid, const std::string& dir_path, int tile_side) {
+  require_argument(tile_side >= 16 && tile_side <= 4096, "tile side must be 16 to 4096 cells");
+  const fs::path dir = fs::path(dir_path).lexically_normal();
+  require_argument(dir.extension() == ".tiles", "a tile directory's name must end in .tiles");
+  TileIndex index;
+  index.width = grid.width();
+  index.height = grid.height();
+  index.resolution = grid.resolution();
+  index.origin[0] = grid.origin().x;
+  index.origin[1] = grid.origin().y;
+  index.origin[2] = grid.origin_yaw();
+  index.tile_side = tile_side;
+  index.tiles_x = (grid.width() + tile_side - 1) / tile_side;
+  index.tiles_y = (grid.height() + tile_side - 1) / tile_side;
+  index.counts = grid.counts();
+  index.tiles.resize(static_cast<std::size_t>(index.tiles_x) * index.tiles_y);
+
+  std::random_device rd;
+  const std::string suffix = writer_tag() + "-" + std::to_string(rd());
+  const fs::path tmp = dir.string() + ".tmp-" + suffix;
+  try {
+    std::error_code ec;
+    fs::create_directories(tmp, ec);
+    if (ec) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp.string() + "': " + ec.message());
+    for (int ty = 0; ty < index.tiles_y; ++ty) {
+      for (int tx = 0; tx < index.tiles_x; ++tx) {
+        TileIndex::Tile& t = index.tiles[static_cast<std::size_t>(ty) * index.tiles_x + tx];
+        const TileBox b = box_of(index, tx, ty);
+        t.kind = kind_of(grid, b);
+        if (t.kind != TileIndex::Kind::Image) continue;
+        const std::string png = tile_png(grid, b);
+        t.crc = crc_of(png);
+        write_file_atomically(tile_file_path(tmp.string(), tx, ty), png);
+      }
+    }
+    write_file_atomically(tile_index_path(tmp.string()), tile_index_text(index));
+    // The old map, if any, steps aside first: dir is either the old map or the new one.
+    const fs::path old = dir.string() + ".old-" + suffix;
+    const bool replacing = fs::exists(dir, ec);
+    if (replacing) {
+      fs::rename(dir, old, ec);
+      if (ec) throw EngineError(ErrorCode::IoError, "cannot move the old '" + dir.string() + "' aside: " + ec.message());
+    }
+    fs::rename(tmp, dir, ec);
+    if (ec) {
+      std::error_code ignored;
+      if (replacing) fs::rename(old, dir, ignored);
+      throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp.string() + "' to '" + dir.string() + "': " + ec.message());
+    }
+    if (replacing) fs::remove_all(old, ec);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace drift
