@@ -9,7 +9,7 @@
 #include "engine/core/engine_error.hpp"
 #include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_generator.hpp"
-#include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/map_file.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/run_command.hpp"
@@ -21,14 +21,17 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kGenerateUsage =
-    "usage: drift generate -o|--out MAP.yaml [--size WxH] [--resolution R] [--seed N]\n"
-    "                      [--image pgm|png] [--mine-level]\n"
+    "usage: drift generate -o|--out MAP.yaml|MAP.tiles [--size WxH] [--resolution R] [--seed N]\n"
+    "                      [--image pgm|png] [--mine-level] [--max-cells N]\n"
     "       drift generate --cloud OUT.pcd|OUT.ply [-o TRUTH.yaml] [--size WxH] [--seed N]\n"
     "                      [--density D] [--tilt X,Y] [--grade DEG] [--levels N]\n"
     "                      [--encoding binary_compressed|binary|ascii]\n"
     "                      [--no-clutter]\n"
     "  --size        map extent in metres (default 60x40)\n"
     "  --resolution  [m/cell] (default 0.1)\n"
+    "  -o            a ROS map (.yaml and its image) or a tile directory (.tiles: a whole mine\n"
+    "                level; docs/map_formats.md)\n"
+    "  --max-cells   the largest map written (default 67108864)\n"
     "  --cloud       a lidar-like cloud of the layout; -o then writes the scanned ground truth\n"
     "  --mine-level  a whole mine level (haulage drifts, room-and-pillar panels, sublevel\n"
     "                drifts, a ramp, ventilation connections; --size at least 200x100)\n"
@@ -38,7 +41,8 @@ constexpr const char* kGenerateUsage =
 
 int run_generate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("generate", kGenerateUsage, err, [&]() -> int {
-    const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding", "grade", "levels"},
+    const CliArgs a(args, {"out", "size", "resolution", "seed", "image", "cloud", "density", "tilt", "encoding", "grade", "levels",
+                            "max-cells"},
                     {"help", "no-clutter", "mine-level"});
     if (a.has("help")) {
       out << kGenerateUsage;
@@ -99,7 +103,7 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
       for (std::size_t k = 0; out_path && k < cloud.level_truths.size(); ++k) {
         std::string path = *out_path;
         if (k > 0) path = path.substr(0, path.rfind(".yaml") == std::string::npos ? path.size() : path.rfind(".yaml")) + "_level" + std::to_string(k) + ".yaml";
-        write_ros_map(cloud.level_truths[k], path, "." + image);
+        write_map_file(cloud.level_truths[k], path, "." + image);
         truths.push_back(path);
       }
       out << json{{"cloud", *cloud_path}, {"points", cloud.points.size()}, {"seed", params.seed},
@@ -109,8 +113,8 @@ int run_generate(const std::vector<std::string>& args, std::ostream& out, std::o
           << "\n";
       return 0;
     }
-    const OccupancyGrid grid = rasterize_layout(layout, resolution);
-    write_ros_map(grid, *out_path, "." + image);
+    const OccupancyGrid grid = rasterize_layout(layout, resolution, a.integer_in("max-cells", kDefaultMaxCells, 1, 1LL << 31));
+    write_map_file(grid, *out_path, "." + image);
     out << json{{"map", *out_path},
                 {"width", grid.width()},
                 {"height", grid.height()},

@@ -4,7 +4,7 @@
 
 #include "engine/cloud/cloud_import.hpp"
 #include "engine/core/engine_error.hpp"
-#include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/map_file.hpp"
 #include "server/cli/cli_args.hpp"
 #include "server/cli/commands.hpp"
 #include "server/cli/run_command.hpp"
@@ -17,10 +17,11 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kImportUsage =
-    "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml [--resolution M] [--voxel M]\n"
+    "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml|MAP.tiles [--resolution M] [--voxel M]\n"
     "                    [--up auto|x|y|z|-x|-y|-z] [--level N] [--max-slope DEG] [--max-step M]\n"
     "                    [--no-level] [--max-speck M2] [--max-passer M2] [--wall-band MIN,MAX]\n"
     "                    [--keep-unknown] [--image pgm|png] [--quiet]\n"
+    "  -o            a ROS map (.yaml and its image) or a tile directory (.tiles; docs/map_formats.md)\n"
     "  --up          the cloud's up axis (default: found from its floors and roofs)\n"
     "  --level N     where floors pass over one another, the level to import, 0 the lowest\n"
     "                (default: the one with the most floor)\n"
@@ -77,7 +78,7 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
     StderrProgress progress(err);
     const ImportResult r = import_cloud(a.positional().front(), params, a.has("quiet") ? nullptr : &progress);
-    write_ros_map(r.grid, *out_path, "." + image);
+    write_map_file(r.grid, *out_path, "." + image);
     json j = codec::to_json(r.report);
     j["map"] = *out_path;
     j["width"] = r.grid.width();
