@@ -123,6 +123,7 @@ add_executable(drift_server_tests
   server/http/codec_test.cpp
   server/http/bad_input_test.cpp
   server/http/shared_store_test.cpp
+  server/http/tiled_map_test.cpp
   server/foxglove/mcap_writer_test.cpp
   server/foxglove/foxglove_session_test.cpp
   server/foxglove/client_queue_test.cpp

@@ -7,7 +7,9 @@
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
+#include "engine/grid/map_file.hpp"
 #include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/tile_directory.hpp"
 #include "server/app/api_error.hpp"
 #include "server/app/utc_time.hpp"
 
@@ -24,7 +26,10 @@ std::string iso_of(const fs::file_time_type& ft) {
   return iso_utc(std::chrono::system_clock::to_time_t(sys));
 }
 
-fs::path meta_path(const fs::path& yaml) { return fs::path(yaml).replace_extension(".meta.json"); }
+fs::path meta_path(const fs::path& map) { return fs::path(map).replace_extension(".meta.json"); }
+
+// A map's file in a maps folder: <id>.yaml, or the tile directory <id>.tiles.
+bool is_map_file(const fs::path& p) { return p.extension() == ".yaml" || p.extension() == ".tiles"; }
 
 // The one rule for what is left over, not work in progress: its writer is known to be gone
 // (this host, its process ended), or it is older than kLeftoverAge.
@@ -44,18 +49,29 @@ std::string claim_holder(const fs::path& lock) {
   }
 }
 
-MapInfo describe(const std::string& id, const OccupancyGrid& g) {
+MapInfo describe(const std::string& id, int width, int height, double resolution, Point2 origin,
+                 const OccupancyGrid::StateCounts& n) {
   MapInfo m;
   m.id = id;
-  m.width = g.width();
-  m.height = g.height();
-  m.resolution = g.resolution();
-  m.origin = g.origin();
-  const OccupancyGrid::StateCounts n = g.counts();
+  m.width = width;
+  m.height = height;
+  m.resolution = resolution;
+  m.origin = origin;
   m.free_cells = n.free;
   m.occupied_cells = n.occupied;
   m.unknown_cells = n.unknown;
   return m;
+}
+
+MapInfo describe(const std::string& id, const OccupancyGrid& g) {
+  return describe(id, g.width(), g.height(), g.resolution(), g.origin(), g.counts());
+}
+
+// A map on disk, described without reading a tile directory's tiles.
+MapInfo describe(const std::string& id, const fs::path& file, std::int64_t max_cells) {
+  if (file.extension() != ".tiles") return describe(id, read_map_file(file.string(), max_cells));
+  const TileIndex t = read_tile_index(file.string(), max_cells);
+  return describe(id, t.width, t.height, t.resolution, {t.origin[0], t.origin[1]}, t.counts);
 }
 
 }  // namespace
@@ -70,8 +86,8 @@ bool valid_map_id(const std::string& id) {
   return true;
 }
 
-MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_entries)
-    : bundled_dir_(std::move(bundled_dir)), data_dir_(std::move(data_dir)), cache_entries_(cache_entries) {
+MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_entries, std::int64_t max_cells)
+    : bundled_dir_(std::move(bundled_dir)), data_dir_(std::move(data_dir)), cache_entries_(cache_entries), max_cells_(max_cells) {
   std::error_code ec;
   fs::create_directories(data_dir_ / "maps", ec);
   if (!ec) fs::create_directories(incoming_dir(), ec);
@@ -96,14 +112,14 @@ void MapStore::remove_leftovers() {
   std::map<std::string, std::string> claims;  // id -> the writer holding its .lock
   for (const auto& e : fs::directory_iterator(maps, ec)) {
     const fs::path& p = e.path();
-    if (p.extension() == ".yaml") committed.insert(p.stem().string());
+    if (is_map_file(p)) committed.insert(p.stem().string());
     if (p.extension() == ".lock") claims[p.stem().string()] = claim_holder(p);
   }
   for (const auto& e : fs::directory_iterator(maps, ec)) {
     const std::string name = e.path().filename().string();
     const std::string stem = name.substr(0, name.find('.'));
     if (name.find(".tmp-") != std::string::npos) {
-      if (leftover(e.path(), writer_in_name(name))) fs::remove(e.path(), ec);
+      if (leftover(e.path(), writer_in_name(name))) fs::remove_all(e.path(), ec);  // a file or a tile directory
     } else if (e.path().extension() == ".lock" || !committed.count(stem)) {
       const auto claim = claims.find(stem);
       if (leftover(e.path(), claim == claims.end() ? "" : claim->second)) fs::remove(e.path(), ec);
@@ -122,7 +138,7 @@ void MapStore::refresh() const {
   dir_stamp_ = stamp;
   std::set<std::string> on_disk;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() == ".yaml") on_disk.insert(e.path().stem().string());
+    if (is_map_file(e.path())) on_disk.insert(e.path().stem().string());
   }
   for (auto it = maps_.begin(); it != maps_.end();) {
     if (it->second.info.read_only || on_disk.count(it->first)) {
@@ -137,30 +153,30 @@ void MapStore::refresh() const {
 }
 
 void MapStore::scan(const fs::path& dir, bool bundled, bool quiet) const {
-  std::vector<fs::path> yamls;
+  std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() == ".yaml" && valid_map_id(e.path().stem().string())) yamls.push_back(e.path());
+    if (is_map_file(e.path()) && valid_map_id(e.path().stem().string())) files.push_back(e.path());
   }
-  std::sort(yamls.begin(), yamls.end());
-  for (const fs::path& yaml : yamls) {
-    const std::string id = yaml.stem().string();
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const std::string id = file.stem().string();
     if (maps_.count(id)) {
-      if (!quiet) std::cerr << "drift serve: map '" << id << "' in " << dir << " hides behind the bundled map of that name\n";
+      if (!quiet) std::cerr << "drift serve: map " << file << " hides behind the map '" << id << "' found first\n";
       continue;
     }
     try {
-      Entry e{describe(id, read_ros_map(yaml.string())), yaml};
+      Entry e{describe(id, file, max_cells_), file};
       e.info.read_only = bundled;
       e.info.source = bundled ? "bundled" : "upload";
-      e.info.created = iso_of(fs::last_write_time(yaml));
-      if (!bundled && fs::exists(meta_path(yaml))) {
-        const json meta = json::parse(read_file(meta_path(yaml).string(), 1 << 16));
+      e.info.created = iso_of(fs::last_write_time(file));
+      if (!bundled && fs::exists(meta_path(file))) {
+        const json meta = json::parse(read_file(meta_path(file).string(), 1 << 16));
         e.info.source = meta.value("source", e.info.source);
         e.info.created = meta.value("created", e.info.created);
       }
       maps_.emplace(id, std::move(e));
     } catch (const std::exception& ex) {
-      if (!quiet) std::cerr << "drift serve: skipping map " << yaml << ": " << ex.what() << "\n";
+      if (!quiet) std::cerr << "drift serve: skipping map " << file << ": " << ex.what() << "\n";
     }
   }
 }
@@ -187,12 +203,17 @@ MapInfo MapStore::info(const std::string& id) const {
 }
 
 OccupancyGrid MapStore::grid(const std::string& id) const {
-  fs::path yaml;
+  fs::path file;
   {
     std::lock_guard lock(mutex_);
-    yaml = entry(id).yaml;
+    file = entry(id).file;
   }
-  return read_ros_map(yaml.string());
+  try {
+    return read_map_file(file.string(), max_cells_);
+  } catch (const EngineError& e) {
+    // Listed, then spoilt on disk (a tile removed, a file replaced): the server's fault, not the request's.
+    throw ApiError(500, "map_unreadable", "map '" + id + "' cannot be read: " + e.what());
+  }
 }
 
 std::shared_ptr<const PlanningMap> MapStore::planning_map(const std::string& id, const PlanningMapParams& params) {
@@ -286,7 +307,7 @@ void MapStore::reserve(const std::string& id) {
     throw ApiError(409, "conflict", "a map named '" + id + "' is being written by another server");
   }
   std::error_code ec;
-  if (fs::exists(data_dir_ / "maps" / (id + ".yaml"), ec)) {  // committed by a replica meanwhile
+  if (fs::exists(data_dir_ / "maps" / (id + ".yaml"), ec) || fs::exists(data_dir_ / "maps" / (id + ".tiles"), ec)) {  // committed by a replica meanwhile
     fs::remove(claim, ec);
     throw ApiError(409, "conflict", "a map named '" + id + "' already exists");
   }
@@ -317,19 +338,26 @@ MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const
 }
 
 void MapStore::remove(const std::string& id) {
-  fs::path yaml;
+  fs::path file;
   {
     std::lock_guard lock(mutex_);
     const Entry& e = entry(id);
     if (e.info.read_only) throw ApiError(403, "read_only", "map '" + id + "' is bundled and cannot be deleted");
-    yaml = e.yaml;
+    file = e.file;
     maps_.erase(id);
     cache_.remove_if([&](const CacheEntry& c) { return c.id == id; });
   }
   std::error_code ec;
-  fs::remove(yaml, ec);  // first: without its YAML the rest is a leftover, never a map
-  fs::remove(fs::path(yaml).replace_extension(".png"), ec);
-  fs::remove(meta_path(yaml), ec);
+  if (file.extension() == ".tiles") {
+    // Out of sight in one step, then removed: never a half-deleted map under its name.
+    const fs::path gone = file.string() + ".tmp-" + writer_tag() + "-removed";
+    fs::rename(file, gone, ec);
+    fs::remove_all(ec ? file : gone, ec);
+  } else {
+    fs::remove(file, ec);  // first: without its YAML the rest is a leftover, never a map
+    fs::remove(fs::path(file).replace_extension(".png"), ec);
+  }
+  fs::remove(meta_path(file), ec);
 }
 
 }  // namespace drift::app

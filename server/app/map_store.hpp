@@ -1,6 +1,8 @@
 #pragma once
 // MapStore: the maps the server knows. Bundled maps (maps/, read-only) and uploaded or
-// imported ones (<data-dir>/maps/, which survive a restart). A map is committed when its
+// imported ones (<data-dir>/maps/, which survive a restart): ROS maps (<id>.yaml and its
+// image) and tile directories (<id>.tiles/, for whole-mine maps; listed from their index
+// alone, read when first planned on). Maps over the cell limit are refused. A map is committed when its
 // YAML is renamed into place, after its metadata and image: a crash at any moment leaves
 // either the whole map or nothing visible, and the start-up scan removes the leftovers.
 // Loaded PlanningMaps are cached (a few, least recently used first out). Thread-safe.
@@ -49,7 +51,9 @@ class MapStore {
  public:
   // Scans both folders; creates <data_dir>/maps and <data_dir>/incoming. Throws
   // EngineError(IoError) when the data dir cannot be made.
-  MapStore(std::filesystem::path bundled_dir, std::filesystem::path data_dir, std::size_t cache_entries = 6);
+  MapStore(std::filesystem::path bundled_dir, std::filesystem::path data_dir, std::size_t cache_entries = 6,
+           std::int64_t max_cells = kDefaultMaxCells);
+  std::int64_t max_cells() const { return max_cells_; }  // the largest map it takes [cells]
 
   std::vector<MapInfo> list() const;
   // These throw ApiError: 400 for a bad id, 404 for an unknown one.
@@ -90,7 +94,7 @@ class MapStore {
  private:
   struct Entry {
     MapInfo info;
-    std::filesystem::path yaml;
+    std::filesystem::path file;  // <id>.yaml or <id>.tiles
   };
   void scan(const std::filesystem::path& dir, bool bundled, bool quiet = false) const;  // caller holds mutex_
   void remove_leftovers();
@@ -101,6 +105,7 @@ class MapStore {
 
   std::filesystem::path bundled_dir_, data_dir_;
   std::size_t cache_entries_;
+  std::int64_t max_cells_;
   mutable std::mutex mutex_;
   // Mutable: a refresh from the shared folder is a read of it.
   mutable std::map<std::string, Entry> maps_;

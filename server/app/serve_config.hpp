@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/grid/occupancy_grid.hpp"
 #include "server/codec/bounded_json.hpp"
 #include "server/codec/request_json.hpp"
 
@@ -22,6 +23,7 @@ struct ServeConfig {
   std::size_t max_jobs = 64;          // plans, simulation set-ups and imports waiting for a worker
   std::size_t max_sessions = 128;     // WebSocket sessions at once
   std::uint64_t max_upload_bytes = 512ull << 20;
+  std::int64_t max_cells = kDefaultMaxCells;  // the largest map served, uploaded or imported
   codec::JsonLimits json;             // request bodies and WebSocket messages
   std::size_t max_ws_message_bytes = 1 << 20;
   std::size_t ws_queue_bytes = 8 << 20;   // a session's unsent messages; past it the session ends

@@ -15,7 +15,9 @@ namespace {
 constexpr const char* kServeUsage =
     "usage: drift serve [--host 127.0.0.1] [--port 8080] [--data-dir drift-data] [--maps-dir maps]\n"
     "                   [--web-dir web] [--threads N] [--workers N] [--max-jobs N] [--max-upload-mb N]\n"
-    "                   [--token T] [--allow-origin URL,...] [--drain-seconds S] [--quiet]\n"
+    "                   [--max-cells N] [--token T] [--allow-origin URL,...] [--drain-seconds S] [--quiet]\n"
+    "  --max-cells: the largest map served, uploaded or imported (default 67108864; a 2 km x 1 km\n"
+    "  level at 0.1 m is 200000000).\n"
     "  The token may also come from DRIFT_TOKEN. Binding beyond loopback needs one.\n"
     "  On SIGTERM, health answers 503 for --drain-seconds (default 0) while requests are still\n"
     "  served; then the listener closes and requests in flight finish.\n";
@@ -26,7 +28,7 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
   return run_command("serve", kServeUsage, err, [&]() -> int {
     const CliArgs a(args,
                     {"host", "port", "data-dir", "maps-dir", "web-dir", "threads", "workers", "max-jobs",
-                     "max-upload-mb", "token", "allow-origin", "drain-seconds"},
+                     "max-upload-mb", "max-cells", "token", "allow-origin", "drain-seconds"},
                     {"help", "quiet"});
     if (a.has("help")) {
       out << kServeUsage;
@@ -43,6 +45,7 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
     c.workers = static_cast<std::size_t>(a.integer_in("workers", static_cast<long long>(c.workers), 1, 64));
     c.max_jobs = static_cast<std::size_t>(a.integer_in("max-jobs", static_cast<long long>(c.max_jobs), 1, 10000));
     c.max_upload_bytes = static_cast<std::uint64_t>(a.integer_in("max-upload-mb", static_cast<long long>(c.max_upload_bytes >> 20), 1, 1 << 20)) << 20;
+    c.max_cells = a.integer_in("max-cells", c.max_cells, 1, 1LL << 31);
     if (const char* env = std::getenv("DRIFT_TOKEN")) c.token = env;
     c.token = a.get_or("token", c.token);
     // Pages elsewhere that may open the sockets, e.g. https://app.foxglove.dev.

@@ -59,6 +59,7 @@ void RestApi::upload_map(const ApiRequest& req, const RouteParams&, const Reply&
       params.max_slope = query_number(t, "max_slope", params.max_slope, 1.0, 45.0);
       params.max_step = query_number(t, "max_step", params.max_step, 0.0, 2.0);
       params.level_floor = query_number(t, "level_floor", 1.0, 0.0, 1.0) != 0.0;
+      params.max_cells = store_.max_cells();
       params.validate();
       // The importer reads by extension.
       const fs::path cloud = fs::path(req.upload).replace_extension("." + *format);
@@ -85,7 +86,7 @@ void RestApi::upload_map(const ApiRequest& req, const RouteParams&, const Reply&
     const fs::path image = fs::path(req.upload).replace_extension("." + *format);
     fs::rename(req.upload, image);
     cleanup.path = image;
-    const OccupancyGrid grid = read_ros_map_image(image.string(), info);
+    const OccupancyGrid grid = read_ros_map_image(image.string(), info, store_.max_cells());
     const app::MapInfo stored = store_.commit(*name, grid, "upload");
     ApiResponse r = json_response(201, json_text({{"map", app::to_json(stored)}}));
     r.headers.emplace_back("Location", "/api/v1/maps/" + *name);

@@ -1,0 +1,101 @@
+// Maps as tile directories (<id>.tiles) in drift serve: listed from their index, planned on
+// as their ROS twin is, refused over the cell limit or with a tile missing, deleted whole.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/tile_directory.hpp"
+#include "tests/server/http/test_server.hpp"
+#include "tests/support/bundled_files.hpp"
+#include "tests/support/test_client.hpp"
+
+namespace drift::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A maps folder with the bundled mine_b twice: as its ROS files (ros) and as tiles of 64
+// cells (tiled).
+struct TwinMaps : ScopedDir {
+  TwinMaps() : ScopedDir("tiled_maps") {
+    const OccupancyGrid mine_b = read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml");
+    write_ros_map(mine_b, (path() / "ros.yaml").string(), ".png");
+    write_tile_directory(mine_b, (path() / "tiled.tiles").string(), 64);
+  }
+  std::string tiled() const { return (path() / "tiled.tiles").string(); }
+};
+
+json plan_on(std::uint16_t port, const std::string& map) {
+  const json body = {{"map", map}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}},
+                     {"options", {{"search", "hierarchical"}, {"smoothing", "off"}}}};
+  return http_post_json(port, "/api/v1/plan", body).json();
+}
+
+TEST(TiledMap, IsListedAndPlansAsItsRosTwinDoes) {
+  const TwinMaps maps;
+  TestServer s([&](app::ServeConfig& c) { c.maps_dir = maps.path().string(); });
+  const json ros = http_get(s.port(), "/api/v1/maps/ros").json();
+  const json tiled = http_get(s.port(), "/api/v1/maps/tiled").json();
+  for (const char* key : {"width", "height", "resolution", "cells"}) EXPECT_EQ(tiled[key], ros[key]) << key;
+  const json a = plan_on(s.port(), "ros"), b = plan_on(s.port(), "tiled");
+  ASSERT_EQ(a["status"], "found") << a.dump().substr(0, 300);
+  EXPECT_EQ(b["status"], "found");
+  EXPECT_EQ(b["cost"], a["cost"]);
+  EXPECT_EQ(b["path"], a["path"]);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/tiled/graph").json()["nodes"], http_get(s.port(), "/api/v1/maps/ros/graph").json()["nodes"]);
+}
+
+TEST(TiledMap, OverTheCellLimitItIsNotServedAndAnUploadIsRefused) {
+  const TwinMaps maps;
+  TestServer s([&](app::ServeConfig& c) {
+    c.maps_dir = maps.path().string();
+    c.max_cells = 300'000;  // mine_b is 2.4 M cells, demo 320,000
+  });
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/tiled").status, 404);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/ros").status, 404);
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=big&format=png&resolution=0.1", demo_png(), kBinary);
+  EXPECT_EQ(up.status, 413) << up.body;
+  EXPECT_NE(up.body.find("exceeds the limit of 300000 cells"), std::string::npos) << up.body;
+}
+
+TEST(TiledMap, WithATileMissingItIsNotServedOrItsPlanSaysWhichTile) {
+  const TwinMaps maps;
+  fs::path gone;
+  for (const auto& e : fs::directory_iterator(maps.tiled())) {
+    if (e.path().extension() == ".png") gone = e.path();
+  }
+  ASSERT_FALSE(gone.empty());
+  {
+    fs::rename(gone, gone.string() + ".away");
+    TestServer s([&](app::ServeConfig& c) { c.maps_dir = maps.path().string(); });
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/tiled").status, 404) << "listed without a tile";
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/ros").status, 200);
+    fs::rename(gone.string() + ".away", gone);
+  }
+  TestServer s([&](app::ServeConfig& c) { c.maps_dir = maps.path().string(); });
+  ASSERT_EQ(http_get(s.port(), "/api/v1/maps/tiled").status, 200);
+  fs::remove(gone);  // after listing, before the first plan reads the tiles
+  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", {{"map", "tiled"}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}});
+  EXPECT_EQ(r.status, 500);
+  EXPECT_EQ(r.json()["error"]["code"], "map_unreadable");
+  EXPECT_NE(r.body.find(gone.filename().string()), std::string::npos) << r.body;
+  EXPECT_EQ(http_get(s.port(), "/api/v1/health").status, 200);
+}
+
+TEST(TiledMap, OneInTheDataDirIsDeletedWhole) {
+  const TwinMaps maps;
+  const ScopedDir data("tiled_data");
+  fs::create_directories(data.path() / "maps");
+  fs::copy(maps.tiled(), data.path() / "maps" / "mine.tiles");
+  TestServer s({}, data.path());
+  ASSERT_EQ(http_get(s.port(), "/api/v1/maps/mine").status, 200);
+  EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/mine").status, 200);
+  EXPECT_EQ(http_get(s.port(), "/api/v1/maps/mine").status, 404);
+  for (const auto& e : fs::directory_iterator(data.path() / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
+}
+
+}  // namespace
+}  // namespace drift::test
