@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `drift serve` holding a whole mine level: a generated 2 km x 1 km level at 0.2 m (10000 x
-# 5000 cells), as the page meets it: the first tile (the planning map and the tile pyramid
+# 5000 cells; 0.1 m: 200 M cells) as a tile directory (docs/map_formats.md), as the page
+# meets it: the first tile (the planning map and the tile pyramid
 # are built), a tile of a built pyramid, the roadway graph, then a route between the graph's
 # two dead ends farthest apart, hierarchical three times (the first on each of the two
 # worker threads takes its search state's pages) and flat three times; the server's engine
@@ -16,9 +17,10 @@ dir=$(mktemp -d /tmp/drift-level.XXXXXX)
 trap 'kill "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT
 mkdir -p "$dir/maps" "$dir/data"
 t0=$(date +%s%N)
-"$bin" generate --mine-level --size 2000x1000 --resolution "$res" --image png -o "$dir/maps/level.yaml" >/dev/null
-echo "generate: $(( ($(date +%s%N) - t0) / 1000000 )) ms"
-"$bin" serve --port 0 --data-dir "$dir/data" --maps-dir "$dir/maps" --web-dir web --quiet 2>"$dir/log" &
+cells=$(awk -v r="$res" 'BEGIN {printf "%d", (2000 / r + 1) * (1000 / r + 1)}')
+"$bin" generate --mine-level --size 2000x1000 --resolution "$res" --max-cells "$cells" -o "$dir/maps/level.tiles" >/dev/null
+echo "generate: $(( ($(date +%s%N) - t0) / 1000000 )) ms, $(ls "$dir/maps/level.tiles" | wc -l) files, $(du -sm "$dir/maps/level.tiles" | cut -f1) MB"
+"$bin" serve --port 0 --data-dir "$dir/data" --maps-dir "$dir/maps" --web-dir web --max-cells "$cells" --quiet 2>"$dir/log" &
 pid=$!
 for _ in $(seq 100); do grep -q 'listening on' "$dir/log" && break; sleep 0.1; done
 port=$(sed -n 's|.*listening on http://[^:]*:\([0-9]*\)/.*|\1|p' "$dir/log")
