@@ -13,6 +13,16 @@
 
 namespace drift {
 
+// What libpng's callbacks share with the code that called libpng (outside the anonymous
+// namespace, as MapImageRows::Impl holds one).
+struct PngContext {
+  const std::string* bytes = nullptr;  // read: the file, and how far it has been read
+  std::size_t at = 0;
+  std::string* out = nullptr;  // write: the file so far
+  bool sixteen_bits = false;   // read: refused for its depth, not as corrupt
+  char error[160] = {};
+};
+
 namespace {
 
 [[noreturn]] void bad_image(const std::string& what) { throw EngineError(ErrorCode::InvalidFormat, what); }
@@ -61,6 +71,12 @@ bool pgm_header(const std::string& b, PgmHeader& h, bool with_maxval) {
   return true;
 }
 
+// A PGM's values under a maxval below 255 stretched to 8 bits, as SDL_image does.
+void scale_to_8_bits(std::uint8_t* v, std::size_t n, int maxval) {
+  if (maxval >= 255) return;
+  for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(v[i] * 255 / maxval);
+}
+
 MapImage decode_pgm(const std::string& b) {
   PgmHeader h;
   if (!pgm_header(b, h, true)) bad_image("has a bad PGM header");
@@ -90,23 +106,13 @@ MapImage decode_pgm(const std::string& b) {
       img.pixels[k] = static_cast<std::uint8_t>(v);
     }
   }
-  if (h.maxval < 255) {
-    for (std::uint8_t& v : img.pixels) v = static_cast<std::uint8_t>(v * 255 / h.maxval);
-  }
+  scale_to_8_bits(img.pixels.data(), img.pixels.size(), static_cast<int>(h.maxval));
   return img;
 }
 
 // ---- PNG through libpng. Its errors long-jump back to the setjmp in each function below:
 // no object with a destructor lives between that setjmp and its libpng calls (what the
 // jump would skip), and what they fill belongs to the caller.
-
-struct PngContext {
-  const std::string* bytes = nullptr;  // read: the file, and how far it has been read
-  std::size_t at = 0;
-  std::string* out = nullptr;  // write: the file so far
-  bool sixteen_bits = false;   // read: refused for its depth, not as corrupt
-  char error[160] = {};
-};
 
 void on_png_error(png_structp png, png_const_charp message) {
   auto* c = static_cast<PngContext*>(png_get_error_ptr(png));
@@ -136,6 +142,26 @@ void write_png_bytes(png_structp png, png_bytep data, png_size_t length) {
 
 void flush_png(png_structp) {}
 
+// Reads the header and sets the transformations: 8-bit channels, a palette as RGB. Fills
+// img's size and channels; returns the interlace passes. Called under the caller's setjmp.
+int read_png_header(png_structp png, png_infop info, PngContext& c, MapImage& img) {
+  png_read_info(png, info);
+  const int depth = png_get_bit_depth(png, info), colour = png_get_color_type(png, info);
+  if (depth == 16) {
+    c.sixteen_bits = true;
+    png_error(png, "16-bit pixels");
+  }
+  if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  const int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  img.width = static_cast<int>(png_get_image_width(png, info));
+  img.height = static_cast<int>(png_get_image_height(png, info));
+  img.channels = png_get_channels(png, info);
+  if (png_get_rowbytes(png, info) != static_cast<std::size_t>(img.width) * img.channels) png_error(png, "unexpected row layout");
+  return passes;
+}
+
 // False with c.error set when the PNG cannot be read.
 bool read_png(PngContext& c, MapImage& img) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, on_png_error, on_png_warning);
@@ -150,21 +176,8 @@ bool read_png(PngContext& c, MapImage& img) {
     return false;
   }
   png_set_read_fn(png, &c, read_png_bytes);
-  png_read_info(png, info);
-  const int depth = png_get_bit_depth(png, info), colour = png_get_color_type(png, info);
-  if (depth == 16) {
-    c.sixteen_bits = true;
-    png_error(png, "16-bit pixels");
-  }
-  if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
-  const int passes = png_set_interlace_handling(png);
-  png_read_update_info(png, info);
-  img.width = static_cast<int>(png_get_image_width(png, info));
-  img.height = static_cast<int>(png_get_image_height(png, info));
-  img.channels = png_get_channels(png, info);
-  const std::size_t row = png_get_rowbytes(png, info);
-  if (row != static_cast<std::size_t>(img.width) * img.channels) png_error(png, "unexpected row layout");
+  const int passes = read_png_header(png, info, c, img);
+  const std::size_t row = static_cast<std::size_t>(img.width) * img.channels;
   bool allocated = true;
   try {
     img.pixels.resize(row * static_cast<std::size_t>(img.height));
@@ -214,7 +227,98 @@ bool is_png(const std::string& b) {
   return b.size() >= 8 && std::memcmp(b.data(), signature, 8) == 0;
 }
 
+void read_png_file(png_structp png, png_bytep data, png_size_t length) {
+  if (std::fread(data, 1, length, static_cast<std::FILE*>(png_get_io_ptr(png))) != length) png_error(png, "the file ends early");
+}
+
 }  // namespace
+
+struct MapImageRows::Impl {
+  std::FILE* file = nullptr;
+  bool png = false;
+  int maxval = 255;  // a PGM's
+  MapImage shape;    // the size and channels; no pixels
+  PngContext c;
+  png_structp reader = nullptr;
+  png_infop info = nullptr;
+  int rows_read = 0;
+  ~Impl() {
+    if (reader) png_destroy_read_struct(&reader, &info, nullptr);
+    if (file) std::fclose(file);
+  }
+  // Each libpng call under its own setjmp; nothing with a destructor in between.
+  bool start_png() {
+    reader = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, on_png_error, on_png_warning);
+    info = reader ? png_create_info_struct(reader) : nullptr;
+    if (info == nullptr) {
+      std::snprintf(c.error, sizeof c.error, "out of memory");
+      return false;
+    }
+    if (setjmp(png_jmpbuf(reader))) return false;
+    png_set_read_fn(reader, file, read_png_file);
+    if (read_png_header(reader, info, c, shape) != 1) {
+      std::snprintf(c.error, sizeof c.error, "interlaced");
+      return false;
+    }
+    return true;
+  }
+  bool png_row(std::uint8_t* out) {
+    if (setjmp(png_jmpbuf(reader))) return false;
+    png_read_row(reader, out, nullptr);
+    return true;
+  }
+};
+
+MapImageRows::MapImageRows(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.file = std::fopen(path.c_str(), "rb");
+  if (m.file == nullptr) throw EngineError(ErrorCode::NotFound, "cannot open '" + path + "'");
+  // The header: a PNG's signature, or a PGM's numbers (comments may make it long).
+  std::string head(4096, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), m.file));
+  std::rewind(m.file);
+  if (is_png(head)) {
+    m.png = true;
+    if (!m.start_png()) {
+      if (m.c.sixteen_bits) bad_image("must have 8-bit pixels (this PNG has 16)");
+      if (std::strcmp(m.c.error, "interlaced") == 0) bad_image("is an interlaced PNG, which cannot be read a row at a time: save it without interlacing");
+      bad_image(std::string("is truncated or corrupt (libpng: ") + m.c.error + ")");
+    }
+    return;
+  }
+  PgmHeader h;
+  if (!is_pgm(head)) bad_image("is not a PGM or PNG file");
+  if (!pgm_header(head, h, true)) bad_image("has a bad PGM header (or one over 4 KB)");
+  if (h.text) bad_image("is a text PGM (P2), which cannot be read a row at a time: save it as binary (P5)");
+  if (h.maxval > 255) bad_image("must have 8-bit pixels (its PGM maxval is " + std::to_string(h.maxval) + ")");
+  if (h.maxval == 0) bad_image("has a PGM maxval of 0");
+  if (h.width == 0 || h.height == 0) bad_image("has no pixels");
+  if (h.width > (1 << 30) || h.height > (1 << 30)) bad_image("is larger than 2^30 pixels a side");
+  m.maxval = static_cast<int>(h.maxval);
+  m.shape.width = static_cast<int>(h.width);
+  m.shape.height = static_cast<int>(h.height);
+  std::fseek(m.file, static_cast<long>(h.data), SEEK_SET);
+}
+
+MapImageRows::~MapImageRows() = default;
+int MapImageRows::width() const { return impl_->shape.width; }
+int MapImageRows::height() const { return impl_->shape.height; }
+int MapImageRows::channels() const { return impl_->shape.channels; }
+
+void MapImageRows::read_row(std::uint8_t* out) {
+  Impl& m = *impl_;
+  require_argument(m.rows_read < m.shape.height, "an image has no rows past its last");
+  const std::size_t n = static_cast<std::size_t>(m.shape.width) * m.shape.channels;
+  if (m.png) {
+    if (!m.png_row(out)) bad_image(std::string("is truncated or corrupt (libpng: ") + m.c.error + ")");
+  } else {
+    if (std::fread(out, 1, n, m.file) != n) {
+      bad_image("is truncated (row " + std::to_string(m.rows_read) + " of " + std::to_string(m.shape.height) + ")");
+    }
+    scale_to_8_bits(out, n, m.maxval);
+  }
+  ++m.rows_read;
+}
 
 bool sniff_image_size(const std::string& bytes, std::int64_t& width, std::int64_t& height) {
   if (is_png(bytes)) {
@@ -233,6 +337,15 @@ bool sniff_image_size(const std::string& bytes, std::int64_t& width, std::int64_
   width = h.width;
   height = h.height;
   return true;
+}
+
+bool sniff_image_file_size(const std::string& path, std::int64_t& width, std::int64_t& height) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return false;
+  std::string head(4096, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::fclose(f);
+  return sniff_image_size(head, width, height);
 }
 
 MapImage decode_map_image(const std::string& bytes) {

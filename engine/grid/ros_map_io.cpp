@@ -141,14 +141,27 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
   OccupancyGrid grid(width, height, info.resolution, {info.origin[0], info.origin[1]},
                      CellState::Unknown, max_cells);
   grid.set_origin_yaw(info.origin[2]);
-  // The rule once per grey value: a map is millions of pixels of a few values.
-  CellState state_of[256];
-  for (int v = 0; v < 256; ++v) state_of[v] = trinary(static_cast<std::uint8_t>(v), info);
+  const RosCellRule rule(info);
   for (int j = 0; j < height; ++j) {
     const std::uint8_t* row = pixels + static_cast<std::size_t>(j) * width;
-    for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, state_of[row[x]]);
+    for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, rule.state(row[x]));
   }
   return grid;
+}
+
+RosCellRule::RosCellRule(const RosMapInfo& info) {
+  for (int v = 0; v < 256; ++v) state_of_[v] = trinary(static_cast<std::uint8_t>(v), info);
+}
+
+void grey_pixels(const std::uint8_t* pixels, std::size_t count, int channels, std::uint8_t* grey) {
+  // map_server averages the colour channels of a colour image (alpha is not a colour).
+  const int colour = channels == 4 ? 3 : (channels == 2 ? 1 : channels);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* src = pixels + i * static_cast<std::size_t>(channels);
+    int sum = 0;
+    for (int c = 0; c < colour; ++c) sum += src[c];
+    grey[i] = static_cast<std::uint8_t>(sum / colour);
+  }
 }
 
 OccupancyGrid read_ros_map(const std::string& yaml_path, std::int64_t max_cells) {
@@ -190,17 +203,9 @@ OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::stri
   if (img.width != w || img.height != h) {
     throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' is truncated or corrupt");
   }
-  // map_server averages the colour channels of a colour image (alpha is not a colour).
-  const int ch = img.channels;
-  if (ch == 1) return grid_from_ros_image(img.pixels.data(), img.width, img.height, info, max_cells);
-  const int colour = ch == 4 ? 3 : (ch == 2 ? 1 : ch);
+  if (img.channels == 1) return grid_from_ros_image(img.pixels.data(), img.width, img.height, info, max_cells);
   std::vector<std::uint8_t> gray(static_cast<std::size_t>(w * h));
-  for (std::size_t i = 0; i < gray.size(); ++i) {
-    const std::uint8_t* src = img.pixels.data() + i * static_cast<std::size_t>(ch);
-    int sum = 0;
-    for (int c = 0; c < colour; ++c) sum += src[c];
-    gray[i] = static_cast<std::uint8_t>(sum / colour);
-  }
+  grey_pixels(img.pixels.data(), gray.size(), img.channels, gray.data());
   return grid_from_ros_image(gray.data(), img.width, img.height, info, max_cells);
 }
 

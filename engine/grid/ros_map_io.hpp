@@ -44,6 +44,20 @@ OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::stri
 RosMapInfo ros_map_info_of(const OccupancyGrid& grid, const std::string& image);
 std::string ros_map_yaml(const RosMapInfo& info);
 
+// map_server's rule for a grey pixel (above), taken once per value for a description.
+class RosCellRule {
+ public:
+  explicit RosCellRule(const RosMapInfo& info);
+  CellState state(std::uint8_t grey) const { return state_of_[grey]; }
+
+ private:
+  CellState state_of_[256];
+};
+
+// map_server's grey of each pixel of a colour image: the mean of its colour channels (alpha
+// is not a colour); channels 1-4, count pixels.
+void grey_pixels(const std::uint8_t* pixels, std::size_t count, int channels, std::uint8_t* grey);
+
 // Builds a grid from decoded 8-bit image bytes (row 0 = top) and the description.
 OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int height,
                                   const RosMapInfo& info,

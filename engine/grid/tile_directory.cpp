@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <climits>
 #include <cstdio>
@@ -66,28 +67,6 @@ struct TileBox {
 TileBox box_of(const TileIndex& index, int tx, int ty) {
   const int x0 = tx * index.tile_side, y0 = ty * index.tile_side;
   return {x0, y0, std::min(index.tile_side, index.width - x0), std::min(index.tile_side, index.height - y0)};
-}
-
-// The state every cell of the tile holds, or Image when they differ.
-TileIndex::Kind kind_of(const OccupancyGrid& grid, TileBox b) {
-  const CellState first = grid.at({b.x0, b.y0});
-  for (int y = b.y0; y < b.y0 + b.h; ++y) {
-    for (int x = b.x0; x < b.x0 + b.w; ++x) {
-      if (grid.at({x, y}) != first) return TileIndex::Kind::Image;
-    }
-  }
-  return first == CellState::Free ? TileIndex::Kind::Free
-                                  : (first == CellState::Occupied ? TileIndex::Kind::Occupied : TileIndex::Kind::Unknown);
-}
-
-std::string tile_png(const OccupancyGrid& grid, TileBox b) {
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(b.w) * b.h);
-  for (int j = 0; j < b.h; ++j) {  // image row 0 is the tile's top row
-    for (int x = 0; x < b.w; ++x) {
-      pixels[static_cast<std::size_t>(j) * b.w + x] = map_saver_value(grid.at({b.x0 + x, b.y0 + b.h - 1 - j}));
-    }
-  }
-  return png_bytes(pixels.data(), b.w, b.h);
 }
 
 }  // namespace
@@ -317,61 +296,172 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
   return grid;
 }
 
-void write_tile_directory(const OccupancyGrid& grid, const std::string& dir_path, int tile_side) {
-  require_argument(tile_side >= 16 && tile_side <= 4096, "tile side must be 16 to 4096 cells");
-  const fs::path dir = fs::path(dir_path).lexically_normal();
-  require_argument(dir.extension() == ".tiles", "a tile directory's name must end in .tiles");
-  TileIndex index;
-  index.width = grid.width();
-  index.height = grid.height();
-  index.resolution = grid.resolution();
-  index.origin[0] = grid.origin().x;
-  index.origin[1] = grid.origin().y;
-  index.origin[2] = grid.origin_yaw();
-  index.tile_side = tile_side;
-  index.tiles_x = (grid.width() + tile_side - 1) / tile_side;
-  index.tiles_y = (grid.height() + tile_side - 1) / tile_side;
-  index.counts = grid.counts();
-  index.tiles.resize(static_cast<std::size_t>(index.tiles_x) * index.tiles_y);
+namespace {
 
-  std::random_device rd;
-  const std::string suffix = writer_tag() + "-" + std::to_string(rd());
-  const fs::path tmp = dir.string() + ".tmp-" + suffix;
-  try {
+TileIndex::Kind kind_of_state(CellState s) {
+  return s == CellState::Free ? TileIndex::Kind::Free
+                              : (s == CellState::Occupied ? TileIndex::Kind::Occupied : TileIndex::Kind::Unknown);
+}
+
+// Writes a tile directory from the map's rows, the top row first (as an image holds them),
+// a band of tile_side rows at a time, into a temporary directory beside dir that commit()
+// renames into place; gone with the writer unless committed.
+class TileWriter {
+ public:
+  TileWriter(const std::string& dir_path, int width, int height, double resolution, Point2 origin, double yaw, int tile_side)
+      : dir_(fs::path(dir_path).lexically_normal()) {
+    require_argument(tile_side >= 16 && tile_side <= 4096, "tile side must be 16 to 4096 cells");
+    require_argument(dir_.extension() == ".tiles", "a tile directory's name must end in .tiles");
+    require_argument(width > 0 && height > 0, "a tiled map needs cells");
+    index_.width = width;
+    index_.height = height;
+    index_.resolution = resolution;
+    index_.origin[0] = origin.x;
+    index_.origin[1] = origin.y;
+    index_.origin[2] = yaw;
+    index_.tile_side = tile_side;
+    index_.tiles_x = (width + tile_side - 1) / tile_side;
+    index_.tiles_y = (height + tile_side - 1) / tile_side;
+    index_.tiles.resize(static_cast<std::size_t>(index_.tiles_x) * index_.tiles_y);
+    std::random_device rd;
+    suffix_ = writer_tag() + "-" + std::to_string(rd());
+    tmp_ = dir_.string() + ".tmp-" + suffix_;
     std::error_code ec;
-    fs::create_directories(tmp, ec);
-    if (ec) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp.string() + "': " + ec.message());
-    for (int ty = 0; ty < index.tiles_y; ++ty) {
-      for (int tx = 0; tx < index.tiles_x; ++tx) {
-        TileIndex::Tile& t = index.tiles[static_cast<std::size_t>(ty) * index.tiles_x + tx];
-        const TileBox b = box_of(index, tx, ty);
-        t.kind = kind_of(grid, b);
-        if (t.kind != TileIndex::Kind::Image) continue;
-        const std::string png = tile_png(grid, b);
-        t.crc = crc_of(png);
-        write_file_atomically(tile_file_path(tmp.string(), tx, ty), png);
-      }
+    fs::create_directories(tmp_, ec);
+    if (ec) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp_.string() + "': " + ec.message());
+    next_y_ = height - 1;
+    start_band();
+  }
+  ~TileWriter() {
+    std::error_code ec;
+    if (!committed_) fs::remove_all(tmp_, ec);
+  }
+  TileWriter(const TileWriter&) = delete;
+  TileWriter& operator=(const TileWriter&) = delete;
+
+  // The next row down (grid row height - 1 first): width cells.
+  void add_row(const CellState* row) {
+    require_argument(next_y_ >= 0, "a tiled map has no rows below its last");
+    const auto w = static_cast<std::size_t>(index_.width);
+    std::copy(row, row + w, band_.begin() + static_cast<std::ptrdiff_t>(rows_in_band_ * w));
+    for (std::size_t x = 0; x < w; ++x) {
+      auto& n = row[x] == CellState::Free ? index_.counts.free
+                : (row[x] == CellState::Occupied ? index_.counts.occupied : index_.counts.unknown);
+      ++n;
     }
-    write_file_atomically(tile_index_path(tmp.string()), tile_index_text(index));
-    // The old map, if any, steps aside first: dir is either the old map or the new one.
-    const fs::path old = dir.string() + ".old-" + suffix;
-    const bool replacing = fs::exists(dir, ec);
+    --next_y_;
+    if (++rows_in_band_ == band_rows_) {
+      write_band();
+      if (next_y_ >= 0) start_band();
+    }
+  }
+
+  // Writes the index and renames the directory into place, an old one moved aside first.
+  TileIndex commit() {
+    require_argument(next_y_ < 0, "a tiled map's rows are not all written");
+    write_file_atomically(tile_index_path(tmp_.string()), tile_index_text(index_));
+    std::error_code ec;
+    const fs::path old = dir_.string() + ".old-" + suffix_;
+    const bool replacing = fs::exists(dir_, ec);
     if (replacing) {
-      fs::rename(dir, old, ec);
-      if (ec) throw EngineError(ErrorCode::IoError, "cannot move the old '" + dir.string() + "' aside: " + ec.message());
+      fs::rename(dir_, old, ec);
+      if (ec) throw EngineError(ErrorCode::IoError, "cannot move the old '" + dir_.string() + "' aside: " + ec.message());
     }
-    fs::rename(tmp, dir, ec);
+    fs::rename(tmp_, dir_, ec);
     if (ec) {
       std::error_code ignored;
-      if (replacing) fs::rename(old, dir, ignored);
-      throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp.string() + "' to '" + dir.string() + "': " + ec.message());
+      if (replacing) fs::rename(old, dir_, ignored);
+      throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp_.string() + "' to '" + dir_.string() + "': " + ec.message());
     }
+    committed_ = true;
     if (replacing) fs::remove_all(old, ec);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
+    return index_;
   }
+
+ private:
+  // The tile row holding next_y_: its rows from the top, tile_side of them or what is left.
+  void start_band() {
+    band_ty_ = next_y_ / index_.tile_side;
+    band_rows_ = static_cast<std::size_t>(next_y_ + 1 - band_ty_ * index_.tile_side);
+    band_.resize(band_rows_ * static_cast<std::size_t>(index_.width));
+    rows_in_band_ = 0;
+  }
+
+  void write_band() {
+    const auto w = static_cast<std::size_t>(index_.width);
+    const int side = index_.tile_side;
+    for (int tx = 0; tx < index_.tiles_x; ++tx) {
+      const std::size_t x0 = static_cast<std::size_t>(tx) * side;
+      const std::size_t tw = std::min<std::size_t>(side, w - x0);
+      TileIndex::Tile& t = index_.tiles[static_cast<std::size_t>(band_ty_) * index_.tiles_x + tx];
+      const CellState first = band_[x0];
+      bool mixed = false;
+      for (std::size_t j = 0; j < band_rows_ && !mixed; ++j) {
+        const CellState* row = band_.data() + j * w + x0;
+        mixed = std::any_of(row, row + tw, [first](CellState c) { return c != first; });
+      }
+      if (!mixed) {
+        t.kind = kind_of_state(first);
+        continue;
+      }
+      pixels_.resize(tw * band_rows_);
+      for (std::size_t j = 0; j < band_rows_; ++j) {  // the band's rows are top first, as a PNG's
+        for (std::size_t x = 0; x < tw; ++x) pixels_[j * tw + x] = map_saver_value(band_[j * w + x0 + x]);
+      }
+      const std::string png = png_bytes(pixels_.data(), static_cast<int>(tw), static_cast<int>(band_rows_));
+      t.kind = TileIndex::Kind::Image;
+      t.crc = crc_of(png);
+      write_file_atomically(tile_file_path(tmp_.string(), tx, band_ty_), png);
+    }
+  }
+
+  fs::path dir_, tmp_;
+  std::string suffix_;
+  TileIndex index_;
+  int next_y_ = 0;
+  int band_ty_ = 0;
+  std::size_t band_rows_ = 0, rows_in_band_ = 0;
+  std::vector<CellState> band_;
+  std::vector<std::uint8_t> pixels_;
+  bool committed_ = false;
+};
+
+}  // namespace
+
+void write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side) {
+  TileWriter writer(dir, grid.width(), grid.height(), grid.resolution(), grid.origin(), grid.origin_yaw(), tile_side);
+  for (int y = grid.height() - 1; y >= 0; --y) writer.add_row(grid.cells().data() + grid.index({0, y}));
+  writer.commit();
+}
+
+TileIndex ros_image_to_tile_directory(const std::string& image_path, const RosMapInfo& info, const std::string& dir,
+                                      std::int64_t max_cells, int tile_side) {
+  MapImageRows image(image_path);
+  const std::int64_t w = image.width(), h = image.height();
+  if (w > max_cells || h > max_cells || w * h > max_cells) {
+    throw EngineError(ErrorCode::TooLarge, "map image of " + std::to_string(w) + " x " + std::to_string(h) +
+                                               " exceeds the limit of " + std::to_string(max_cells) + " cells");
+  }
+  require_argument(std::isfinite(info.resolution) && info.resolution > 0.0, "a map's resolution must be > 0");
+  TileWriter writer(dir, image.width(), image.height(), info.resolution, {info.origin[0], info.origin[1]}, info.origin[2], tile_side);
+  const RosCellRule rule(info);
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(w) * image.channels()), grey(static_cast<std::size_t>(w));
+  std::vector<CellState> row(static_cast<std::size_t>(w));
+  for (std::int64_t j = 0; j < h; ++j) {  // image row 0 is the map's top row
+    try {
+      image.read_row(pixels.data());
+    } catch (const EngineError& e) {
+      throw EngineError(e.code(), "map image '" + image_path + "' " + e.what());
+    }
+    const std::uint8_t* g = pixels.data();
+    if (image.channels() > 1) {
+      grey_pixels(pixels.data(), grey.size(), image.channels(), grey.data());
+      g = grey.data();
+    }
+    for (std::size_t x = 0; x < row.size(); ++x) row[x] = rule.state(g[x]);
+    writer.add_row(row.data());
+  }
+  return writer.commit();
 }
 
 }  // namespace drift

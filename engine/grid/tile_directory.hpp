@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/grid/occupancy_grid.hpp"
+#include "engine/grid/ros_map_io.hpp"
 
 namespace drift {
 
@@ -57,5 +58,12 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
 // old map at dir is replaced. Throws EngineError(InvalidArgument) for a tile side outside
 // 16-4096, IoError when writing fails (the temporary directory is removed).
 void write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side = kDefaultTileSide);
+
+// A ROS map's image file (PGM P5 or PNG, read by map_server's rule for info's thresholds)
+// written as a tile directory, a row at a time: for an upload too large to hold. Throws
+// EngineError as MapImageRows does, TooLarge over max_cells (from the header), and as
+// write_tile_directory does; leaves nothing at dir when it throws. Returns the index.
+TileIndex ros_image_to_tile_directory(const std::string& image_path, const RosMapInfo& info, const std::string& dir,
+                                      std::int64_t max_cells = kDefaultMaxCells, int tile_side = kDefaultTileSide);
 
 }  // namespace drift

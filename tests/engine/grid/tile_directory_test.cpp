@@ -9,6 +9,7 @@
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "engine/grid/map_file.hpp"
+#include "engine/grid/map_image.hpp"
 #include "engine/grid/mine_level_generator.hpp"
 #include "engine/grid/roadway_layout.hpp"
 #include "engine/grid/ros_map_io.hpp"
@@ -215,6 +216,89 @@ TEST(TileDirectory, AMapOverTheCellLimitIsRefusedFromItsIndex) {
   EXPECT_THROW((void)read_tile_index(m.map), EngineError) << "the tiles are missing";
   m.replace("width: 40", "width: 2000000000");
   m.expect_refused(ErrorCode::InvalidFormat, "width must be 1 to");
+}
+
+
+// An image read a row at a time holds the pixels the whole-image decoder gives: the ROS test
+// maps (a P5 PGM, a grey PNG), a colour PNG, a PGM under 8 bits.
+TEST(TileDirectory, AnImageReadByRowsIsTheImageDecodedWhole) {
+  const test::ScopedDir dir("tiles");
+  std::vector<std::string> files = {kWorldMaps + "testmap.pgm", kWorldMaps + "testmap.png", kWorldMaps + "turtlebot3_world.pgm",
+                                    std::string(DRIFT_MAPS_DIR) + "/mine_b.png"};
+  std::vector<std::uint8_t> rgb(30 * 20 * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 37 % 256);
+  files.push_back((dir.path() / "rgb.png").string());
+  std::ofstream(files.back(), std::ios::binary) << png_bytes(rgb.data(), 30, 20, 3);
+  files.push_back((dir.path() / "four_bits.pgm").string());
+  std::string pgm = "P5\n# a comment\n7 3\n15\n";
+  for (int i = 0; i < 21; ++i) pgm.push_back(static_cast<char>(i % 16));
+  std::ofstream(files.back(), std::ios::binary) << pgm;
+  for (const std::string& f : files) {
+    const MapImage whole = decode_map_image(read_file(f, 1 << 26));
+    MapImageRows rows(f);
+    ASSERT_EQ(rows.width(), whole.width) << f;
+    ASSERT_EQ(rows.height(), whole.height) << f;
+    ASSERT_EQ(rows.channels(), whole.channels) << f;
+    std::vector<std::uint8_t> read(whole.pixels.size());
+    const std::size_t row = static_cast<std::size_t>(whole.width) * whole.channels;
+    for (int y = 0; y < whole.height; ++y) rows.read_row(read.data() + row * static_cast<std::size_t>(y));
+    EXPECT_TRUE(read == whole.pixels) << f;
+    EXPECT_THROW(rows.read_row(read.data()), EngineError) << "past the last row";
+  }
+}
+
+TEST(TileDirectory, AnImageThatCannotBeReadByRowsSaysWhy) {
+  const test::ScopedDir dir("tiles");
+  auto refused = [&](const std::string& bytes, const std::string& words) {
+    const std::string f = (dir.path() / "x").string();
+    std::ofstream(f, std::ios::binary) << bytes;
+    try {
+      MapImageRows rows(f);
+      std::vector<std::uint8_t> row(static_cast<std::size_t>(rows.width()) * rows.channels());
+      for (int y = 0; y < rows.height(); ++y) rows.read_row(row.data());
+      ADD_FAILURE() << "read: " << words;
+    } catch (const EngineError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  refused("P2\n2 2\n255\n1 2 3 4\n", "text PGM (P2)");
+  refused("P5\n4 4\n255\n0123456789", "truncated (row 2 of 4)");
+  refused("P5\n4 4\n65535\n", "8-bit");
+  refused("GIF89a", "not a PGM or PNG");
+  std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 24);
+  refused(png.substr(0, png.size() / 2), "truncated or corrupt");
+  EXPECT_THROW(MapImageRows((dir.path() / "absent").string()), EngineError);
+}
+
+// An upload too large to hold goes to tiles as it is read: the same map as the ROS reader's,
+// thresholds and negate included; over the cell limit nothing is written.
+TEST(TileDirectory, ARosImageWrittenAsTilesRowByRowIsTheRosMap) {
+  const test::ScopedDir dir("tiles");
+  RosMapInfo world = parse_ros_map_yaml(read_file(kWorldMaps + "turtlebot3_world.yaml", 1 << 16));
+  RosMapInfo negated = world;
+  negated.negate = true;
+  negated.free_thresh = 0.3;
+  for (const RosMapInfo& info : {world, negated}) {
+    const std::string tiles = (dir.path() / "world.tiles").string();
+    const TileIndex index = ros_image_to_tile_directory(kWorldMaps + "turtlebot3_world.pgm", info, tiles, kDefaultMaxCells, 64);
+    const OccupancyGrid expected = read_ros_map_image(kWorldMaps + "turtlebot3_world.pgm", info);
+    expect_same_map(read_tile_directory(tiles), expected);
+    EXPECT_EQ(index.counts.free, expected.count(CellState::Free));
+  }
+  const RosMapInfo mine = parse_ros_map_yaml(read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml", 1 << 16));
+  const std::string tiles = (dir.path() / "mine.tiles").string();
+  ros_image_to_tile_directory(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", mine, tiles);
+  expect_same_map(read_tile_directory(tiles), read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml"));
+  try {
+    ros_image_to_tile_directory(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", mine, (dir.path() / "big.tiles").string(), 1'000'000);
+    ADD_FAILURE() << "over the limit";
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  }
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) entries += e.path().filename() != "world.tiles" && e.path().filename() != "mine.tiles";
+  EXPECT_EQ(entries, 0u) << "nothing left of the refused one";
 }
 
 }  // namespace
