@@ -325,10 +325,34 @@ void MapStore::release(const std::string& id) {
 MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const std::string& source) {
   const fs::path yaml = data_dir_ / "maps" / (id + ".yaml");
   Entry e{describe(id, grid), yaml};
-  e.info.source = source;
-  e.info.created = iso_utc(std::time(nullptr));
-  write_file_atomically(meta_path(yaml).string(), json{{"source", source}, {"created", e.info.created}}.dump());
-  write_ros_map(grid, yaml.string(), ".png");  // the YAML last: the commit point
+  return publish(id, e, source, [&] {
+    write_ros_map(grid, yaml.string(), ".png");  // the YAML last: the commit point
+  });
+}
+
+MapInfo MapStore::commit_tiles(const std::string& id, const std::string& source,
+                               const std::function<TileIndex(const std::string& dir)>& write) {
+  const fs::path dir = data_dir_ / "maps" / (id + ".tiles");
+  Entry e{{}, dir};
+  return publish(id, e, source, [&] {
+    const TileIndex t = write(dir.string());  // renamed into place whole: the commit point
+    e.info = describe(id, t.width, t.height, t.resolution, {t.origin[0], t.origin[1]}, t.counts);
+  });
+}
+
+MapInfo MapStore::publish(const std::string& id, Entry& e, const std::string& source, const std::function<void()>& write) {
+  const std::string created = iso_utc(std::time(nullptr));
+  const fs::path meta = meta_path(e.file);
+  write_file_atomically(meta.string(), json{{"source", source}, {"created", created}}.dump());
+  try {
+    write();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(meta, ec);
+    throw;
+  }
+  e.info.source = source;  // after write, which may describe the map only once written
+  e.info.created = created;
   std::lock_guard lock(mutex_);
   reserved_.erase(id);
   std::error_code ec;

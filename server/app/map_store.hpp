@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -29,6 +30,7 @@
 #include "engine/grid/roadway_graph.hpp"
 #include "engine/grid/map_tiles.hpp"
 #include "engine/grid/occupancy_grid.hpp"
+#include "engine/grid/tile_directory.hpp"
 #include "server/app/derived_cache.hpp"
 
 namespace drift::app {
@@ -81,6 +83,10 @@ class MapStore {
   void release(const std::string& id);
   // Writes a reserved map atomically and makes it visible.
   MapInfo commit(const std::string& id, const OccupancyGrid& grid, const std::string& source);
+  // The same for a map too large to hold: `write` writes it as a tile directory at the path it
+  // is given (renamed into place whole, as write_tile_directory does) and returns its index.
+  MapInfo commit_tiles(const std::string& id, const std::string& source,
+                       const std::function<TileIndex(const std::string& dir)>& write);
   void remove(const std::string& id);  // 403 for a bundled map
 
   // Where uploads are streamed before they become maps; leftovers go at start-up.
@@ -97,6 +103,9 @@ class MapStore {
     std::filesystem::path file;  // <id>.yaml or <id>.tiles
   };
   void scan(const std::filesystem::path& dir, bool bundled, bool quiet = false) const;  // caller holds mutex_
+  // Writes the metadata, then the map (`write`, the commit point: the metadata goes again if
+  // it throws), then makes e visible under the reserved id.
+  MapInfo publish(const std::string& id, Entry& e, const std::string& source, const std::function<void()>& write);
   void remove_leftovers();
   // Picks up maps other replicas added or deleted; caller holds mutex_.
   void refresh() const;

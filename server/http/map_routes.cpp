@@ -6,7 +6,9 @@
 #include <string_view>
 
 #include "engine/core/number_text.hpp"
+#include "engine/grid/map_image.hpp"
 #include "engine/grid/ros_map_io.hpp"
+#include "engine/grid/tile_directory.hpp"
 #include "server/app/api_error.hpp"
 #include "server/app/map_json.hpp"
 #include "server/codec/graph_json.hpp"
@@ -86,8 +88,14 @@ void RestApi::upload_map(const ApiRequest& req, const RouteParams&, const Reply&
     const fs::path image = fs::path(req.upload).replace_extension("." + *format);
     fs::rename(req.upload, image);
     cleanup.path = image;
-    const OccupancyGrid grid = read_ros_map_image(image.string(), info, store_.max_cells());
-    const app::MapInfo stored = store_.commit(*name, grid, "upload");
+    std::int64_t w = 0, h = 0;
+    const std::int64_t over = config_.tile_uploads_over_cells;
+    const bool huge = sniff_image_file_size(image.string(), w, h) && w > 0 && h > 0 && (w > over || h > over || w * h > over);
+    const app::MapInfo stored =
+        huge ? store_.commit_tiles(*name, "upload", [&](const std::string& dir) {
+                 return ros_image_to_tile_directory(image.string(), info, dir, store_.max_cells());
+               })
+             : store_.commit(*name, read_ros_map_image(image.string(), info, store_.max_cells()), "upload");
     ApiResponse r = json_response(201, json_text({{"map", app::to_json(stored)}}));
     r.headers.emplace_back("Location", "/api/v1/maps/" + *name);
     reply(std::move(r));

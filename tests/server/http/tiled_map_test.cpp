@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/file_io.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/grid/tile_directory.hpp"
 #include "tests/server/http/test_server.hpp"
@@ -95,6 +96,38 @@ TEST(TiledMap, OneInTheDataDirIsDeletedWhole) {
   EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/mine").status, 200);
   EXPECT_EQ(http_get(s.port(), "/api/v1/maps/mine").status, 404);
   for (const auto& e : fs::directory_iterator(data.path() / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
+}
+
+
+// An upload over the tiling size is read a row at a time into a tile directory: it lists and
+// plans as the bundled map does, survives a restart, and a broken one leaves nothing.
+TEST(TiledMap, AnUploadOverTheTilingSizeIsStoredAsTilesAndPlansAsTheBundledMap) {
+  const ScopedDir data("tiled_data");
+  const std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 24);
+  auto tiling = [](app::ServeConfig& c) { c.tile_uploads_over_cells = 1'000'000; };  // mine_b: 2.4 M cells
+  {
+    TestServer s(tiling, data.path());
+    const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=up&format=png&resolution=0.1", png, kBinary);
+    ASSERT_EQ(up.status, 201) << up.body;
+    EXPECT_TRUE(fs::is_directory(data.path() / "maps" / "up.tiles"));
+    EXPECT_EQ(up.json()["map"]["source"], "upload");
+    EXPECT_EQ(up.json()["map"]["cells"], http_get(s.port(), "/api/v1/maps/mine_b").json()["cells"]);
+    const json a = plan_on(s.port(), "mine_b"), b = plan_on(s.port(), "up");
+    ASSERT_EQ(b["status"], "found") << b.dump().substr(0, 300);
+    EXPECT_EQ(b["cost"], a["cost"]);
+    const HttpReply broken = http_request(s.port(), "POST", "/api/v1/maps?name=broken&format=png&resolution=0.1",
+                                          png.substr(0, png.size() / 2), kBinary);
+    EXPECT_EQ(broken.status, 400) << broken.body;
+    EXPECT_NE(broken.body.find("truncated or corrupt"), std::string::npos) << broken.body;
+    EXPECT_EQ(http_get(s.port(), "/api/v1/maps/broken").status, 404);
+  }
+  TestServer s(tiling, data.path());  // a restart
+  const json m = http_get(s.port(), "/api/v1/maps/up").json();
+  EXPECT_EQ(m["source"], "upload");
+  EXPECT_EQ(m["width"], 2000);
+  EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/up").status, 200);
+  for (const auto& e : fs::directory_iterator(data.path() / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
+  for (const auto& e : fs::directory_iterator(data.path() / "incoming")) ADD_FAILURE() << "left in incoming/: " << e.path();
 }
 
 }  // namespace
