@@ -16,6 +16,8 @@
 
 namespace drift {
 
+// Maps of more cells are best kept as tile directories (drift serve stores them so).
+inline constexpr std::int64_t kDefaultTileMapsOverCells = 16LL << 20;
 inline constexpr int kDefaultTileSide = 128;  // [cells]: 12.8 m at 0.1 m, a third of a mine level all rock
 
 struct TileIndex {

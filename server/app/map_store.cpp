@@ -86,8 +86,13 @@ bool valid_map_id(const std::string& id) {
   return true;
 }
 
-MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_entries, std::int64_t max_cells)
-    : bundled_dir_(std::move(bundled_dir)), data_dir_(std::move(data_dir)), cache_entries_(cache_entries), max_cells_(max_cells) {
+MapStore::MapStore(fs::path bundled_dir, fs::path data_dir, std::size_t cache_entries, std::int64_t max_cells,
+                   std::int64_t tile_maps_over_cells)
+    : bundled_dir_(std::move(bundled_dir)),
+      data_dir_(std::move(data_dir)),
+      cache_entries_(cache_entries),
+      max_cells_(max_cells),
+      tile_maps_over_(tile_maps_over_cells) {
   std::error_code ec;
   fs::create_directories(data_dir_ / "maps", ec);
   if (!ec) fs::create_directories(incoming_dir(), ec);
@@ -323,6 +328,12 @@ void MapStore::release(const std::string& id) {
 }
 
 MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const std::string& source) {
+  if (stores_as_tiles(grid.width(), grid.height())) {
+    return commit_tiles(id, source, [&](const std::string& dir) {
+      write_tile_directory(grid, dir);
+      return read_tile_index(dir, max_cells_);
+    });
+  }
   const fs::path yaml = data_dir_ / "maps" / (id + ".yaml");
   Entry e{describe(id, grid), yaml};
   return publish(id, e, source, [&] {

@@ -54,8 +54,12 @@ class MapStore {
   // Scans both folders; creates <data_dir>/maps and <data_dir>/incoming. Throws
   // EngineError(IoError) when the data dir cannot be made.
   MapStore(std::filesystem::path bundled_dir, std::filesystem::path data_dir, std::size_t cache_entries = 6,
-           std::int64_t max_cells = kDefaultMaxCells);
+           std::int64_t max_cells = kDefaultMaxCells, std::int64_t tile_maps_over_cells = kDefaultTileMapsOverCells);
   std::int64_t max_cells() const { return max_cells_; }  // the largest map it takes [cells]
+  // Whether a new map of width x height cells is stored as a tile directory.
+  bool stores_as_tiles(std::int64_t width, std::int64_t height) const {
+    return width > tile_maps_over_ || height > tile_maps_over_ || width * height > tile_maps_over_;
+  }
 
   std::vector<MapInfo> list() const;
   // These throw ApiError: 400 for a bad id, 404 for an unknown one.
@@ -81,7 +85,8 @@ class MapStore {
   // Reserves a new id (409 when taken or being written) until commit or release.
   void reserve(const std::string& id);
   void release(const std::string& id);
-  // Writes a reserved map atomically and makes it visible.
+  // Writes a reserved map atomically (as a ROS map, or over the tiling size as a tile
+  // directory) and makes it visible.
   MapInfo commit(const std::string& id, const OccupancyGrid& grid, const std::string& source);
   // The same for a map too large to hold: `write` writes it as a tile directory at the path it
   // is given (renamed into place whole, as write_tile_directory does) and returns its index.
@@ -115,6 +120,7 @@ class MapStore {
   std::filesystem::path bundled_dir_, data_dir_;
   std::size_t cache_entries_;
   std::int64_t max_cells_;
+  std::int64_t tile_maps_over_;
   mutable std::mutex mutex_;
   // Mutable: a refresh from the shared folder is a read of it.
   mutable std::map<std::string, Entry> maps_;

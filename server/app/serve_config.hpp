@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/grid/occupancy_grid.hpp"
+#include "engine/grid/tile_directory.hpp"
 #include "server/codec/bounded_json.hpp"
 #include "server/codec/request_json.hpp"
 
@@ -24,9 +25,9 @@ struct ServeConfig {
   std::size_t max_sessions = 128;     // WebSocket sessions at once
   std::uint64_t max_upload_bytes = 512ull << 20;
   std::int64_t max_cells = kDefaultMaxCells;  // the largest map served, uploaded or imported
-  // An uploaded ROS map of more cells is stored as a tile directory, read a row at a time:
-  // its dense grid is never held (docs/map_formats.md).
-  std::int64_t tile_uploads_over_cells = 16LL << 20;
+  // A map of more cells, uploaded or imported, is stored as a tile directory (an upload read
+  // a row at a time: its dense grid is never held; docs/map_formats.md).
+  std::int64_t tile_maps_over_cells = kDefaultTileMapsOverCells;
   codec::JsonLimits json;             // request bodies and WebSocket messages
   std::size_t max_ws_message_bytes = 1 << 20;
   std::size_t ws_queue_bytes = 8 << 20;   // a session's unsent messages; past it the session ends

@@ -37,7 +37,7 @@ void log_line(const ServerContext& ctx, const std::string& method, const std::st
 struct HttpServer::Impl {
   explicit Impl(app::ServeConfig c)
       : config(std::move(c)),
-        store(config.maps_dir, config.data_dir, 6, config.max_cells),
+        store(config.maps_dir, config.data_dir, 6, config.max_cells, config.tile_maps_over_cells),
         pool(config.workers, config.max_jobs),
         jobs(store, pool),
         api(config, store, jobs, pool, metrics, [this] { return ws_sessions.load(); }, [this] { return stopping.load(); }),

@@ -89,8 +89,7 @@ void RestApi::upload_map(const ApiRequest& req, const RouteParams&, const Reply&
     fs::rename(req.upload, image);
     cleanup.path = image;
     std::int64_t w = 0, h = 0;
-    const std::int64_t over = config_.tile_uploads_over_cells;
-    const bool huge = sniff_image_file_size(image.string(), w, h) && w > 0 && h > 0 && (w > over || h > over || w * h > over);
+    const bool huge = sniff_image_file_size(image.string(), w, h) && w > 0 && h > 0 && store_.stores_as_tiles(w, h);
     const app::MapInfo stored =
         huge ? store_.commit_tiles(*name, "upload", [&](const std::string& dir) {
                  return ros_image_to_tile_directory(image.string(), info, dir, store_.max_cells());

@@ -2,7 +2,9 @@
 // as their ROS twin is, refused over the cell limit or with a tile missing, deleted whole.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/file_io.hpp"
@@ -104,7 +106,7 @@ TEST(TiledMap, OneInTheDataDirIsDeletedWhole) {
 TEST(TiledMap, AnUploadOverTheTilingSizeIsStoredAsTilesAndPlansAsTheBundledMap) {
   const ScopedDir data("tiled_data");
   const std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 24);
-  auto tiling = [](app::ServeConfig& c) { c.tile_uploads_over_cells = 1'000'000; };  // mine_b: 2.4 M cells
+  auto tiling = [](app::ServeConfig& c) { c.tile_maps_over_cells = 1'000'000; };  // mine_b: 2.4 M cells
   {
     TestServer s(tiling, data.path());
     const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=up&format=png&resolution=0.1", png, kBinary);
@@ -128,6 +130,34 @@ TEST(TiledMap, AnUploadOverTheTilingSizeIsStoredAsTilesAndPlansAsTheBundledMap) 
   EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/up").status, 200);
   for (const auto& e : fs::directory_iterator(data.path() / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
   for (const auto& e : fs::directory_iterator(data.path() / "incoming")) ADD_FAILURE() << "left in incoming/: " << e.path();
+}
+
+
+// An imported map over the tiling size is stored as tiles too, and plans as the one stored
+// as a ROS map does.
+TEST(TiledMap, AnImportOverTheTilingSizeIsStoredAsTiles) {
+  json plans[2];
+  for (int tiled = 0; tiled < 2; ++tiled) {
+    const ScopedDir data("tiled_data");
+    TestServer s([&](app::ServeConfig& c) {
+      if (tiled) c.tile_maps_over_cells = 100'000;
+    }, data.path());
+    const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
+    ASSERT_EQ(up.status, 202) << up.body;
+    const std::string job = up.json()["job"]["id"];
+    json done;
+    for (int i = 0; i < 1200; ++i) {
+      done = http_get(s.port(), "/api/v1/jobs/" + job).json();
+      if (done["state"] != "queued" && done["state"] != "running") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ASSERT_EQ(done["state"], "done") << done;
+    EXPECT_EQ(fs::is_directory(data.path() / "maps" / "scanned.tiles"), tiled == 1);
+    EXPECT_EQ(fs::exists(data.path() / "maps" / "scanned.yaml"), tiled == 0);
+    plans[tiled] = http_post_json(s.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}}).json();
+  }
+  ASSERT_EQ(plans[0]["status"], "found") << plans[0].dump().substr(0, 300);
+  EXPECT_EQ(plans[1]["path"], plans[0]["path"]);
 }
 
 }  // namespace
