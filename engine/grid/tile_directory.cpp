@@ -1,6 +1,11 @@
 #include "engine/grid/tile_directory.hpp"
 
+#include <fcntl.h>
+#include <stdio.h>
 #include <zlib.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <cmath>
@@ -324,8 +329,7 @@ class TileWriter {
     index_.tiles_y = (height + tile_side - 1) / tile_side;
     index_.tiles.resize(static_cast<std::size_t>(index_.tiles_x) * index_.tiles_y);
     std::random_device rd;
-    suffix_ = writer_tag() + "-" + std::to_string(rd());
-    tmp_ = dir_.string() + ".tmp-" + suffix_;
+    tmp_ = dir_.string() + ".tmp-" + writer_tag() + "-" + std::to_string(rd());
     std::error_code ec;
     fs::create_directories(tmp_, ec);
     if (ec) throw EngineError(ErrorCode::IoError, "cannot create '" + tmp_.string() + "': " + ec.message());
@@ -356,25 +360,19 @@ class TileWriter {
     }
   }
 
-  // Writes the index and renames the directory into place, an old one moved aside first.
+  // Writes the index and renames the directory into place; an old one there is swapped
+  // with it in one step (renameat2's RENAME_EXCHANGE), then removed under the temporary name.
   TileIndex commit() {
     require_argument(next_y_ < 0, "a tiled map's rows are not all written");
     write_file_atomically(tile_index_path(tmp_.string()), tile_index_text(index_));
     std::error_code ec;
-    const fs::path old = dir_.string() + ".old-" + suffix_;
     const bool replacing = fs::exists(dir_, ec);
-    if (replacing) {
-      fs::rename(dir_, old, ec);
-      if (ec) throw EngineError(ErrorCode::IoError, "cannot move the old '" + dir_.string() + "' aside: " + ec.message());
+    const int swapped = replacing ? ::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE)
+                                  : ::rename(tmp_.c_str(), dir_.c_str());
+    if (swapped != 0) {
+      throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp_.string() + "' to '" + dir_.string() + "': " + std::strerror(errno));
     }
-    fs::rename(tmp_, dir_, ec);
-    if (ec) {
-      std::error_code ignored;
-      if (replacing) fs::rename(old, dir_, ignored);
-      throw EngineError(ErrorCode::IoError, "cannot rename '" + tmp_.string() + "' to '" + dir_.string() + "': " + ec.message());
-    }
-    committed_ = true;
-    if (replacing) fs::remove_all(old, ec);
+    if (!replacing) committed_ = true;  // else tmp_ now holds the old map, which the destructor removes
     return index_;
   }
 
@@ -416,7 +414,6 @@ class TileWriter {
   }
 
   fs::path dir_, tmp_;
-  std::string suffix_;
   TileIndex index_;
   int next_y_ = 0;
   int band_ty_ = 0;
