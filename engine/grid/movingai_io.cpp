@@ -53,11 +53,7 @@ OccupancyGrid parse_movingai_map(const std::string& text, std::int64_t max_cells
   const int height = header_int(in, "height");
   const int width = header_int(in, "width");
   if (!std::getline(in, line) || strip_cr(line) != "map") bad(".map: expected the line 'map'");
-  if (static_cast<std::int64_t>(width) * height > max_cells) {
-    throw EngineError(ErrorCode::TooLarge, ".map of " + std::to_string(width) + " x " +
-                                               std::to_string(height) + " exceeds the limit of " +
-                                               std::to_string(max_cells) + " cells");
-  }
+  require_within_cell_limit(width, height, max_cells, ".map");
   OccupancyGrid grid(width, height, 1.0, {0.0, 0.0}, CellState::Occupied, max_cells);
   for (int y = 0; y < height; ++y) {
     if (!std::getline(in, line)) {

@@ -8,6 +8,13 @@
 
 namespace drift {
 
+void require_within_cell_limit(std::int64_t width, std::int64_t height, std::int64_t max_cells, const std::string& what) {
+  if (width > max_cells || height > max_cells || width * height > max_cells) {
+    throw EngineError(ErrorCode::TooLarge, what + " of " + std::to_string(width) + " x " + std::to_string(height) +
+                                               " cells exceeds the limit of " + std::to_string(max_cells) + " cells");
+  }
+}
+
 OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 origin,
                              CellState fill, std::int64_t max_cells)
     : width_(width), height_(height), resolution_(resolution), origin_(origin) {
@@ -24,11 +31,7 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 or
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y)) {
     throw EngineError(ErrorCode::InvalidArgument, "grid origin must be finite");
   }
-  if (cell_count() > max_cells) {
-    throw EngineError(ErrorCode::TooLarge, "grid of " + std::to_string(width) + " x " +
-                                               std::to_string(height) + " cells exceeds the limit of " +
-                                               std::to_string(max_cells) + " cells");
-  }
+  require_within_cell_limit(width, height, max_cells, "grid");
   cells_.assign(static_cast<std::size_t>(cell_count()), fill);
 }
 

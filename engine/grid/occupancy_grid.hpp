@@ -4,6 +4,7 @@
 // this class holds the one world <-> cell conversion of the engine.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/core/geometry.hpp"
@@ -14,6 +15,11 @@ enum class CellState : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
 
 // The largest grid the engine accepts by default [cells]; callers may pass their own limit.
 inline constexpr std::int64_t kDefaultMaxCells = 64LL * 1024 * 1024;
+
+// The one cell limit: throws EngineError(TooLarge) "<what> of W x H cells exceeds the limit
+// of N cells" when width x height is over max_cells. Each side is checked first, as a file's
+// header may claim sizes whose product overflows (found by fuzzing).
+void require_within_cell_limit(std::int64_t width, std::int64_t height, std::int64_t max_cells, const std::string& what);
 
 class OccupancyGrid {
  public:

@@ -188,12 +188,7 @@ OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::stri
   if (w <= 0 || h <= 0) {
     throw EngineError(ErrorCode::InvalidFormat, "map image '" + image_path.string() + "' has no pixels");
   }
-  // Each side first: a header may claim 4 G x 4 G, whose product overflows (found by fuzzing).
-  if (w > max_cells || h > max_cells || w * h > max_cells) {
-    throw EngineError(ErrorCode::TooLarge, "map image of " + std::to_string(w) + " x " +
-                                               std::to_string(h) + " exceeds the limit of " +
-                                               std::to_string(max_cells) + " cells");
-  }
+  require_within_cell_limit(w, h, max_cells, "map image");
   MapImage img;
   try {
     img = decode_map_image(bytes);

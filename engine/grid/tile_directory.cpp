@@ -1,17 +1,16 @@
 #include "engine/grid/tile_directory.hpp"
 
 #include <fcntl.h>
-#include <stdio.h>
+#include <stdio.h>  // renameat2
 #include <zlib.h>
 
-#include <cerrno>
-#include <cstring>
-
 #include <algorithm>
-#include <cmath>
+#include <cerrno>
 #include <charconv>
 #include <climits>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -156,10 +155,7 @@ TileIndex parse_tile_index(const std::string& text, std::int64_t max_cells) {
     if (std::find(seen.begin(), seen.end(), key) == seen.end()) bad_index(std::string("'") + key + "' is missing");
   }
   const std::int64_t cells = static_cast<std::int64_t>(index.width) * index.height;
-  if (cells > max_cells) {
-    throw EngineError(ErrorCode::TooLarge, "tiled map of " + std::to_string(index.width) + " x " + std::to_string(index.height) +
-                                               " exceeds the limit of " + std::to_string(max_cells) + " cells");
-  }
+  require_within_cell_limit(index.width, index.height, max_cells, "tiled map");
   if (index.tile_side < 16 || index.tile_side > 4096) bad_index("tile_side must be 16 to 4096");
   const int want_x = (index.width + index.tile_side - 1) / index.tile_side;
   const int want_y = (index.height + index.tile_side - 1) / index.tile_side;
@@ -435,10 +431,7 @@ TileIndex ros_image_to_tile_directory(const std::string& image_path, const RosMa
                                       std::int64_t max_cells, int tile_side) {
   MapImageRows image(image_path);
   const std::int64_t w = image.width(), h = image.height();
-  if (w > max_cells || h > max_cells || w * h > max_cells) {
-    throw EngineError(ErrorCode::TooLarge, "map image of " + std::to_string(w) + " x " + std::to_string(h) +
-                                               " exceeds the limit of " + std::to_string(max_cells) + " cells");
-  }
+  require_within_cell_limit(w, h, max_cells, "map image");
   require_argument(std::isfinite(info.resolution) && info.resolution > 0.0, "a map's resolution must be > 0");
   TileWriter writer(dir, image.width(), image.height(), info.resolution, {info.origin[0], info.origin[1]}, info.origin[2], tile_side);
   const RosCellRule rule(info);
