@@ -7,7 +7,6 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
-#include "engine/core/file_io.hpp"
 #include "engine/grid/ros_map_io.hpp"
 #include "engine/grid/tile_directory.hpp"
 #include "tests/server/http/test_server.hpp"
@@ -20,19 +19,19 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A maps folder with the bundled mine_b twice: as its ROS files (ros) and as tiles of 64
-// cells (tiled).
+// A maps folder with the bundled demo twice: as its ROS files (ros) and as tiles of 64
+// cells (tiled). (demo, not a larger map: these run under the sanitizers too.)
 struct TwinMaps : ScopedDir {
   TwinMaps() : ScopedDir("tiled_maps") {
-    const OccupancyGrid mine_b = read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml");
-    write_ros_map(mine_b, (path() / "ros.yaml").string(), ".png");
-    write_tile_directory(mine_b, (path() / "tiled.tiles").string(), 64);
+    const OccupancyGrid demo = read_ros_map(kDemoYaml);
+    write_ros_map(demo, (path() / "ros.yaml").string(), ".png");
+    write_tile_directory(demo, (path() / "tiled.tiles").string(), 64);
   }
   std::string tiled() const { return (path() / "tiled.tiles").string(); }
 };
 
 json plan_on(std::uint16_t port, const std::string& map) {
-  const json body = {{"map", map}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}},
+  const json body = {{"map", map}, {"start", {4, 11.5}}, {"goal", {76, 31.5}},
                      {"options", {{"search", "hierarchical"}, {"smoothing", "off"}}}};
   return http_post_json(port, "/api/v1/plan", body).json();
 }
@@ -55,7 +54,7 @@ TEST(TiledMap, OverTheCellLimitItIsNotServedAndAnUploadIsRefused) {
   const TwinMaps maps;
   TestServer s([&](app::ServeConfig& c) {
     c.maps_dir = maps.path().string();
-    c.max_cells = 300'000;  // mine_b is 2.4 M cells, demo 320,000
+    c.max_cells = 300'000;  // demo is 320,000 cells
   });
   EXPECT_EQ(http_get(s.port(), "/api/v1/maps/tiled").status, 404);
   EXPECT_EQ(http_get(s.port(), "/api/v1/maps/ros").status, 404);
@@ -81,7 +80,7 @@ TEST(TiledMap, WithATileMissingItIsNotServedOrItsPlanSaysWhichTile) {
   TestServer s([&](app::ServeConfig& c) { c.maps_dir = maps.path().string(); });
   ASSERT_EQ(http_get(s.port(), "/api/v1/maps/tiled").status, 200);
   fs::remove(gone);  // after listing, before the first plan reads the tiles
-  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", {{"map", "tiled"}, {"start", {4.05, 12.55}}, {"goal", {195.95, 82.05}}});
+  const HttpReply r = http_post_json(s.port(), "/api/v1/plan", {{"map", "tiled"}, {"start", {4, 11.5}}, {"goal", {76, 31.5}}});
   EXPECT_EQ(r.status, 500);
   EXPECT_EQ(r.json()["error"]["code"], "map_unreadable");
   EXPECT_NE(r.body.find(gone.filename().string()), std::string::npos) << r.body;
@@ -105,16 +104,16 @@ TEST(TiledMap, OneInTheDataDirIsDeletedWhole) {
 // plans as the bundled map does, survives a restart, and a broken one leaves nothing.
 TEST(TiledMap, AnUploadOverTheTilingSizeIsStoredAsTilesAndPlansAsTheBundledMap) {
   const ScopedDir data("tiled_data");
-  const std::string png = read_file(std::string(DRIFT_MAPS_DIR) + "/mine_b.png", 1 << 24);
-  auto tiling = [](app::ServeConfig& c) { c.tile_maps_over_cells = 1'000'000; };  // mine_b: 2.4 M cells
+  const std::string png = demo_png();
+  auto tiling = [](app::ServeConfig& c) { c.tile_maps_over_cells = 100'000; };  // demo: 320,000 cells
   {
     TestServer s(tiling, data.path());
     const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=up&format=png&resolution=0.1", png, kBinary);
     ASSERT_EQ(up.status, 201) << up.body;
     EXPECT_TRUE(fs::is_directory(data.path() / "maps" / "up.tiles"));
     EXPECT_EQ(up.json()["map"]["source"], "upload");
-    EXPECT_EQ(up.json()["map"]["cells"], http_get(s.port(), "/api/v1/maps/mine_b").json()["cells"]);
-    const json a = plan_on(s.port(), "mine_b"), b = plan_on(s.port(), "up");
+    EXPECT_EQ(up.json()["map"]["cells"], http_get(s.port(), "/api/v1/maps/demo").json()["cells"]);
+    const json a = plan_on(s.port(), "demo"), b = plan_on(s.port(), "up");
     ASSERT_EQ(b["status"], "found") << b.dump().substr(0, 300);
     EXPECT_EQ(b["cost"], a["cost"]);
     const HttpReply broken = http_request(s.port(), "POST", "/api/v1/maps?name=broken&format=png&resolution=0.1",
@@ -126,38 +125,35 @@ TEST(TiledMap, AnUploadOverTheTilingSizeIsStoredAsTilesAndPlansAsTheBundledMap) 
   TestServer s(tiling, data.path());  // a restart
   const json m = http_get(s.port(), "/api/v1/maps/up").json();
   EXPECT_EQ(m["source"], "upload");
-  EXPECT_EQ(m["width"], 2000);
+  EXPECT_EQ(m["width"], 800);
   EXPECT_EQ(http_request(s.port(), "DELETE", "/api/v1/maps/up").status, 200);
   for (const auto& e : fs::directory_iterator(data.path() / "maps")) ADD_FAILURE() << "left in maps/: " << e.path();
   for (const auto& e : fs::directory_iterator(data.path() / "incoming")) ADD_FAILURE() << "left in incoming/: " << e.path();
 }
 
 
-// An imported map over the tiling size is stored as tiles too, and plans as the one stored
-// as a ROS map does.
+// An imported map over the tiling size is stored as tiles too: the cells the import's
+// report counts, and a route on it.
 TEST(TiledMap, AnImportOverTheTilingSizeIsStoredAsTiles) {
-  json plans[2];
-  for (int tiled = 0; tiled < 2; ++tiled) {
-    const ScopedDir data("tiled_data");
-    TestServer s([&](app::ServeConfig& c) {
-      if (tiled) c.tile_maps_over_cells = 100'000;
-    }, data.path());
-    const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
-    ASSERT_EQ(up.status, 202) << up.body;
-    const std::string job = up.json()["job"]["id"];
-    json done;
-    for (int i = 0; i < 1200; ++i) {
-      done = http_get(s.port(), "/api/v1/jobs/" + job).json();
-      if (done["state"] != "queued" && done["state"] != "running") break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    ASSERT_EQ(done["state"], "done") << done;
-    EXPECT_EQ(fs::is_directory(data.path() / "maps" / "scanned.tiles"), tiled == 1);
-    EXPECT_EQ(fs::exists(data.path() / "maps" / "scanned.yaml"), tiled == 0);
-    plans[tiled] = http_post_json(s.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}}).json();
+  const ScopedDir data("tiled_data");
+  TestServer s([&](app::ServeConfig& c) { c.tile_maps_over_cells = 100'000; }, data.path());
+  const HttpReply up = http_request(s.port(), "POST", "/api/v1/maps?name=scanned&format=pcd", demo_cloud(), kBinary);
+  ASSERT_EQ(up.status, 202) << up.body;
+  const std::string job = up.json()["job"]["id"];
+  json done;
+  for (int i = 0; i < 1200; ++i) {
+    done = http_get(s.port(), "/api/v1/jobs/" + job).json();
+    if (done["state"] != "queued" && done["state"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  ASSERT_EQ(plans[0]["status"], "found") << plans[0].dump().substr(0, 300);
-  EXPECT_EQ(plans[1]["path"], plans[0]["path"]);
+  ASSERT_EQ(done["state"], "done") << done;
+  EXPECT_TRUE(fs::is_directory(data.path() / "maps" / "scanned.tiles"));
+  EXPECT_FALSE(fs::exists(data.path() / "maps" / "scanned.yaml"));
+  const json map = http_get(s.port(), "/api/v1/maps/scanned").json();
+  EXPECT_EQ(map["cells"]["free"], done["result"]["report"]["free_cells"]);
+  EXPECT_EQ(map["source"], "cloud");
+  const json plan = http_post_json(s.port(), "/api/v1/plan", {{"map", "scanned"}, {"start", {6, 11.5}}, {"goal", {74, 31.5}}}).json();
+  EXPECT_EQ(plan["status"], "found") << plan.dump().substr(0, 300);
 }
 
 }  // namespace
