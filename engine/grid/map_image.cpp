@@ -77,15 +77,20 @@ void scale_to_8_bits(std::uint8_t* v, std::size_t n, int maxval) {
   for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(v[i] * 255 / maxval);
 }
 
+// What a PGM header must hold for either reader: 8-bit values, a maxval, pixels.
+void check_pgm_header(const PgmHeader& h) {
+  if (h.maxval > 255) bad_image("must have 8-bit pixels (its PGM maxval is " + std::to_string(h.maxval) + ")");
+  if (h.maxval == 0) bad_image("has a PGM maxval of 0");
+  if (h.width == 0 || h.height == 0) bad_image("has no pixels");
+}
+
 MapImage decode_pgm(const std::string& b) {
   PgmHeader h;
   if (!pgm_header(b, h, true)) bad_image("has a bad PGM header");
-  if (h.maxval > 255) bad_image("must have 8-bit pixels (its PGM maxval is " + std::to_string(h.maxval) + ")");
-  if (h.maxval == 0) bad_image("has a PGM maxval of 0");
+  check_pgm_header(h);
   // Each pixel takes at least a byte of the file: a header claiming more is refused before
   // anything is allocated (each side first, as their product may overflow).
   const auto left = static_cast<std::int64_t>(b.size() - h.data);
-  if (h.width == 0 || h.height == 0) bad_image("has no pixels");
   if (h.width > left || h.height > left || h.width * h.height > left) {
     bad_image("is truncated or corrupt (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
               " pixels in " + std::to_string(left) + " bytes)");
@@ -227,6 +232,12 @@ bool is_png(const std::string& b) {
   return b.size() >= 8 && std::memcmp(b.data(), signature, 8) == 0;
 }
 
+// Why libpng gave up: 16 bits (refused for its depth), or corrupt data.
+[[noreturn]] void bad_png(const PngContext& c) {
+  if (c.sixteen_bits) bad_image("must have 8-bit pixels (this PNG has 16)");
+  bad_image(std::string("is truncated or corrupt (libpng: ") + c.error + ")");
+}
+
 void read_png_file(png_structp png, png_bytep data, png_size_t length) {
   if (std::fread(data, 1, length, static_cast<std::FILE*>(png_get_io_ptr(png))) != length) png_error(png, "the file ends early");
 }
@@ -280,9 +291,8 @@ MapImageRows::MapImageRows(const std::string& path) : impl_(std::make_unique<Imp
   if (is_png(head)) {
     m.png = true;
     if (!m.start_png()) {
-      if (m.c.sixteen_bits) bad_image("must have 8-bit pixels (this PNG has 16)");
       if (std::strcmp(m.c.error, "interlaced") == 0) bad_image("is an interlaced PNG, which cannot be read a row at a time: save it without interlacing");
-      bad_image(std::string("is truncated or corrupt (libpng: ") + m.c.error + ")");
+      bad_png(m.c);
     }
     return;
   }
@@ -290,9 +300,7 @@ MapImageRows::MapImageRows(const std::string& path) : impl_(std::make_unique<Imp
   if (!is_pgm(head)) bad_image("is not a PGM or PNG file");
   if (!pgm_header(head, h, true)) bad_image("has a bad PGM header (or one over 4 KB)");
   if (h.text) bad_image("is a text PGM (P2), which cannot be read a row at a time: save it as binary (P5)");
-  if (h.maxval > 255) bad_image("must have 8-bit pixels (its PGM maxval is " + std::to_string(h.maxval) + ")");
-  if (h.maxval == 0) bad_image("has a PGM maxval of 0");
-  if (h.width == 0 || h.height == 0) bad_image("has no pixels");
+  check_pgm_header(h);
   if (h.width > (1 << 30) || h.height > (1 << 30)) bad_image("is larger than 2^30 pixels a side");
   m.maxval = static_cast<int>(h.maxval);
   m.shape.width = static_cast<int>(h.width);
@@ -310,7 +318,7 @@ void MapImageRows::read_row(std::uint8_t* out) {
   require_argument(m.rows_read < m.shape.height, "an image has no rows past its last");
   const std::size_t n = static_cast<std::size_t>(m.shape.width) * m.shape.channels;
   if (m.png) {
-    if (!m.png_row(out)) bad_image(std::string("is truncated or corrupt (libpng: ") + m.c.error + ")");
+    if (!m.png_row(out)) bad_png(m.c);
   } else {
     if (std::fread(out, 1, n, m.file) != n) {
       bad_image("is truncated (row " + std::to_string(m.rows_read) + " of " + std::to_string(m.shape.height) + ")");
@@ -355,8 +363,7 @@ MapImage decode_map_image(const std::string& bytes) {
   c.bytes = &bytes;
   MapImage img;
   if (!read_png(c, img)) {
-    if (c.sixteen_bits) bad_image("must have 8-bit pixels (this PNG has 16)");
-    bad_image(std::string("is truncated or corrupt (libpng: ") + c.error + ")");
+    bad_png(c);
   }
   return img;
 }
