@@ -33,7 +33,7 @@ OccupancyGrid read_map_file(const std::string& path, std::int64_t max_cells) {
 void write_map_file(const OccupancyGrid& grid, const std::string& path, const std::string& image_ext) {
   switch (map_file_kind(path)) {
     case MapFileKind::Ros: return write_ros_map(grid, path, image_ext);
-    case MapFileKind::Tiles: return write_tile_directory(grid, path);
+    case MapFileKind::Tiles: write_tile_directory(grid, path); return;
     case MapFileKind::MovingAi: break;
   }
   throw EngineError(ErrorCode::InvalidArgument, "'" + path + "': Moving AI maps are read, never written");

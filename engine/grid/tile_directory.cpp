@@ -44,6 +44,15 @@ const char* kind_name(TileIndex::Kind k) {
   return "";
 }
 
+// A uniform tile's kind and its cells' state, both ways.
+TileIndex::Kind kind_of_state(CellState s) {
+  return s == CellState::Free ? TileIndex::Kind::Free
+                              : (s == CellState::Occupied ? TileIndex::Kind::Occupied : TileIndex::Kind::Unknown);
+}
+CellState state_of_kind(TileIndex::Kind k) {
+  return k == TileIndex::Kind::Free ? CellState::Free : (k == TileIndex::Kind::Occupied ? CellState::Occupied : CellState::Unknown);
+}
+
 std::uint32_t crc_of(const std::string& bytes) {
   // zlib's crc32 takes a uInt length; a tile is far below 4 GB.
   return static_cast<std::uint32_t>(
@@ -248,7 +257,9 @@ TileIndex read_tile_index(const std::string& dir, std::int64_t max_cells) {
 }
 
 OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells) {
-  const TileIndex index = read_tile_index(dir, max_cells);
+  // The index without read_tile_index's look for each tile file: each is read below, and a
+  // missing one named there.
+  const TileIndex index = parse_tile_index(read_file(tile_index_path(dir), kMaxIndexBytes), max_cells);
   OccupancyGrid grid(index.width, index.height, index.resolution, {index.origin[0], index.origin[1]},
                      CellState::Occupied, max_cells);
   grid.set_origin_yaw(index.origin[2]);
@@ -261,8 +272,7 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
       const TileBox b = box_of(index, tx, ty);
       const std::string name = "tile " + std::to_string(tx) + " " + std::to_string(ty);
       if (t.kind != TileIndex::Kind::Image) {
-        const CellState s = t.kind == TileIndex::Kind::Free ? CellState::Free
-                            : (t.kind == TileIndex::Kind::Occupied ? CellState::Occupied : CellState::Unknown);
+        const CellState s = state_of_kind(t.kind);
         for (int y = b.y0; y < b.y0 + b.h; ++y) {
           for (int x = b.x0; x < b.x0 + b.w; ++x) grid.set({x, y}, s);
         }
@@ -274,7 +284,7 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
         bytes = read_file(path, static_cast<std::uint64_t>(tile_cells) * 2 + 65536);
       } catch (const EngineError& e) {
         if (e.code() != ErrorCode::NotFound) throw;
-        missing_tile(dir, tx, ty);  // removed since the index was read
+        missing_tile(dir, tx, ty);
       }
       if (crc_of(bytes) != t.crc) {
         throw EngineError(ErrorCode::InvalidFormat, "tiled map: " + name + "'s file '" + path + "' does not match the index (CRC-32)");
@@ -298,11 +308,6 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
 }
 
 namespace {
-
-TileIndex::Kind kind_of_state(CellState s) {
-  return s == CellState::Free ? TileIndex::Kind::Free
-                              : (s == CellState::Occupied ? TileIndex::Kind::Occupied : TileIndex::Kind::Unknown);
-}
 
 // Writes a tile directory from the map's rows, the top row first (as an image holds them),
 // a band of tile_side rows at a time, into a temporary directory beside dir that commit()
@@ -421,10 +426,10 @@ class TileWriter {
 
 }  // namespace
 
-void write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side) {
+TileIndex write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side) {
   TileWriter writer(dir, grid.width(), grid.height(), grid.resolution(), grid.origin(), grid.origin_yaw(), tile_side);
   for (int y = grid.height() - 1; y >= 0; --y) writer.add_row(grid.cells().data() + grid.index({0, y}));
-  writer.commit();
+  return writer.commit();
 }
 
 TileIndex ros_image_to_tile_directory(const std::string& image_path, const RosMapInfo& info, const std::string& dir,

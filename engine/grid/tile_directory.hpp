@@ -57,9 +57,10 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
 
 // Writes the grid as a tile directory at dir (which must end in ".tiles"): into a temporary
 // directory beside it, renamed into place when complete, so dir is never half written; an
-// old map at dir is swapped out in the same step (renameat2's RENAME_EXCHANGE), then removed. Throws EngineError(InvalidArgument) for a tile side outside
-// 16-4096, IoError when writing fails (the temporary directory is removed).
-void write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side = kDefaultTileSide);
+// old map at dir is swapped out in the same step (renameat2's RENAME_EXCHANGE), then
+// removed. Throws EngineError(InvalidArgument) for a tile side outside 16-4096, IoError when
+// writing fails (the temporary directory is removed). Returns the index it wrote.
+TileIndex write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side = kDefaultTileSide);
 
 // A ROS map's image file (PGM P5 or PNG, read by map_server's rule for info's thresholds)
 // written as a tile directory, a row at a time: for an upload too large to hold. Throws

@@ -329,10 +329,7 @@ void MapStore::release(const std::string& id) {
 
 MapInfo MapStore::commit(const std::string& id, const OccupancyGrid& grid, const std::string& source) {
   if (stores_as_tiles(grid.width(), grid.height())) {
-    return commit_tiles(id, source, [&](const std::string& dir) {
-      write_tile_directory(grid, dir);
-      return read_tile_index(dir, max_cells_);
-    });
+    return commit_tiles(id, source, [&](const std::string& dir) { return write_tile_directory(grid, dir); });
   }
   const fs::path yaml = data_dir_ / "maps" / (id + ".yaml");
   Entry e{describe(id, grid), yaml};
