@@ -5,6 +5,7 @@
 // README): /usr/bin/time -v drift import CLOUD -o MAP.yaml.
 //
 //   build/release/bench/drift_import_bench        (DRIFT_KEEP_CLOUDS=1 keeps the two clouds for /usr/bin/time)
+//   DRIFT_BENCH_CLOUD=FILE drift_import_bench     (that cloud alone, once: bench/import_100m.sh)
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -45,6 +46,16 @@ void Import(benchmark::State& state, const std::string* path, double resolution)
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
+  if (const char* given = std::getenv("DRIFT_BENCH_CLOUD")) {
+    drift::g_cloud = given;
+    benchmark::RegisterBenchmark("pcl_read/given", drift::PclRead, &drift::g_cloud)->Unit(benchmark::kMillisecond)->Iterations(1);
+    benchmark::RegisterBenchmark("import/given", drift::Import, &drift::g_cloud, 0.1)->Unit(benchmark::kMillisecond)->Iterations(1);
+    benchmark::Initialize(&argc, argv);
+    drift::bench::RatioReporter reporter("import/", "pcl_read/");
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+  }
   const fs::path dir = fs::temp_directory_path() / ("drift_import_bench_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   drift::g_cloud = (dir / "mine_a_10M.pcd").string();

@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool ply = in.substr(0, 3) == "ply";
   const std::string path = drift::fuzz::scratch_file(ply ? "cloud.ply" : "cloud.pcd", in);
   drift::ImportParams params;
-  params.max_points = 200'000;
+  params.read.max_whole_points = params.read.max_streamed_points = 200'000;
+  params.read.chunk_points = 97;  // several chunks for a small file
   params.max_cells = 1'000'000;
   try {
     (void)drift::import_cloud(path, params);

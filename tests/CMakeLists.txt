@@ -74,6 +74,7 @@ add_executable(drift_engine_tests
   engine/cloud/cloud_import_test.cpp
   engine/cloud/cloud_terrain_test.cpp
   engine/cloud/real_scan_test.cpp
+  engine/cloud/cloud_stream_test.cpp
 )
 target_link_libraries(drift_engine_tests PRIVATE drift_test_support drift_test_main nlohmann_json::nlohmann_json)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})

@@ -30,9 +30,9 @@ std::string printable(std::string s) {
 // headers with a mangled key or inconsistent sizes. Every line must be a known field; FIELDS,
 // SIZE, TYPE and COUNT must agree; WIDTH x HEIGHT must equal POINTS; the data must be as
 // large as the header says (for binary_compressed, the sizes in front of the stream).
-// Returns POINTS; throws EngineError(InvalidFormat) naming the problem.
-std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) {
-  auto bad = [&](const std::string& why) -> std::int64_t { bad_cloud_file(path, "not a valid PCD file: " + why); };
+// Throws EngineError(InvalidFormat) naming the problem.
+CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
+  auto bad = [&](const std::string& why) -> CloudLayout { bad_cloud_file(path, "not a valid PCD file: " + why); };
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::int64_t width = -1, height = -1, points = -1;
@@ -103,11 +103,18 @@ std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) 
   if (sizes.size() != fields.size() || types.size() != fields.size()) return bad("FIELDS, SIZE and TYPE do not agree");
   if (counts.empty()) counts.assign(fields.size(), 1);
   if (counts.size() != fields.size()) return bad("FIELDS and COUNT do not agree");
+  CloudLayout layout;
+  int found = 0;
   std::int64_t point_step = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) return bad("a SIZE must be 1, 2, 4 or 8");
     if (types[i] != "F" && types[i] != "I" && types[i] != "U") return bad("a TYPE must be F, I or U");
     if (counts[i] < 1 || counts[i] > 4096) return bad("a COUNT must be in 1..4096");
+    const int axis = fields[i] == "x" ? 0 : fields[i] == "y" ? 1 : fields[i] == "z" ? 2 : -1;
+    if (axis >= 0 && types[i] == "F" && sizes[i] == 4 && counts[i] == 1) {
+      layout.xyz[axis] = static_cast<std::size_t>(point_step);
+      found |= 1 << axis;
+    }
     point_step += sizes[i] * counts[i];
   }
   if (width < 0 || height < 0) return bad("missing WIDTH or HEIGHT");
@@ -132,29 +139,41 @@ std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points) 
     }
     if (sizes_in_front[0] + sizeof sizes_in_front > body) return bad("it holds less compressed data than it says");
   }
-  return points;
+  layout.points = points;
+  layout.fields = fields;
+  layout.fixed_records = data == "binary" && found == 7;
+  layout.data_offset = offset;
+  layout.step = static_cast<std::size_t>(point_step);
+  return layout;
 }
 
 // The PLY header, checked before PCL's reader allocates for it: element counts must be
 // numbers >= 0 within the point limit and the file long enough to hold them (a count of -6
 // made PCL allocate 32 GB, found by fuzz_cloud_import).
-void check_ply_header(const std::string& path, std::int64_t max_points) {
+CloudLayout check_ply_header(const std::string& path, std::int64_t max_points) {
   auto bad = [&](const std::string& why) { bad_cloud_file(path, "not a valid PLY file: " + why); };
   std::ifstream in(path, std::ios::binary);
   std::string line, format;
   std::uint64_t offset = 0;
-  std::vector<std::pair<std::int64_t, std::int64_t>> elements;  // count, fixed bytes an item (-1: has a list)
+  struct Element {
+    std::string name;
+    std::int64_t count = 0;
+    std::int64_t bytes = 0;  // fixed bytes an item; -1: it has a list
+    int xyz[3] = {-1, -1, -1};  // offsets of float x, y, z in an item
+    std::vector<std::string> properties;
+  };
+  std::vector<Element> elements;
   bool ended = false;
   for (int n = 0; n < 256 && std::getline(in, line); ++n) {
     offset += line.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream f(line);
-    std::string key, word;
+    std::string key, word, name;
     f >> key;
     if (key == "format") {
       f >> format;
     } else if (key == "element") {
-      f >> word >> word;
+      f >> name >> word;
       if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
         bad("an element count must be a number >= 0");
       const std::int64_t count = parse_integer(word).value_or(0);  // 18 digits at most: it fits
@@ -162,10 +181,13 @@ void check_ply_header(const std::string& path, std::int64_t max_points) {
         throw EngineError(ErrorCode::TooLarge, "'" + path + "' holds " + std::to_string(count) +
                                                    " elements, over the limit of " + std::to_string(max_points));
       }
-      elements.push_back({count, 0});
+      Element e;
+      e.name = name;
+      e.count = count;
+      elements.push_back(std::move(e));
     } else if (key == "property") {
       if (elements.empty()) bad("a property before any element");
-      f >> word;
+      f >> word >> name;
       std::int64_t bytes = 0;
       if (word == "list") bytes = -1;
       else if (word == "char" || word == "uchar" || word == "int8" || word == "uint8") bytes = 1;
@@ -173,8 +195,11 @@ void check_ply_header(const std::string& path, std::int64_t max_points) {
       else if (word == "int" || word == "uint" || word == "float" || word == "int32" || word == "uint32" || word == "float32") bytes = 4;
       else if (word == "double" || word == "float64") bytes = 8;
       else bad("unknown property type '" + printable(word.substr(0, 16)) + "'");
-      auto& item = elements.back().second;
-      item = (bytes < 0 || item < 0) ? -1 : item + bytes;
+      Element& e = elements.back();
+      e.properties.push_back(name);
+      const int axis = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
+      if (axis >= 0 && e.bytes >= 0 && (word == "float" || word == "float32")) e.xyz[axis] = static_cast<int>(e.bytes);
+      e.bytes = (bytes < 0 || e.bytes < 0) ? -1 : e.bytes + bytes;
     } else if (key == "end_header") {
       ended = true;
       break;
@@ -183,10 +208,28 @@ void check_ply_header(const std::string& path, std::int64_t max_points) {
   if (!ended) bad("no end_header line");
   const bool binary = format.rfind("binary", 0) == 0;
   std::int64_t need = 0;  // the least the body can hold: fixed sizes, or a byte (binary) or two (ascii) an item
-  for (const auto& [count, bytes] : elements) need += count * (binary ? std::max<std::int64_t>(1, bytes) : 2);
+  for (const Element& e : elements) need += e.count * (binary ? std::max<std::int64_t>(1, e.bytes) : 2);
   std::error_code ec;
   const std::uint64_t file_size = std::filesystem::file_size(path, ec);
   if (file_size < offset || file_size - offset < static_cast<std::uint64_t>(need)) bad("it holds fewer elements than its header says");
+  // The vertices are fixed records when they and every element before them have no list.
+  CloudLayout layout;
+  std::uint64_t before = 0;
+  for (const Element& e : elements) {
+    if (e.name != "vertex") {
+      if (e.bytes < 0) break;
+      before += static_cast<std::uint64_t>(e.count * e.bytes);
+      continue;
+    }
+    layout.points = e.count;
+    layout.fields = e.properties;
+    layout.fixed_records = format == "binary_little_endian" && e.bytes > 0 && e.xyz[0] >= 0 && e.xyz[1] >= 0 && e.xyz[2] >= 0;
+    layout.data_offset = offset + before;
+    layout.step = static_cast<std::size_t>(std::max<std::int64_t>(0, e.bytes));
+    for (int k = 0; k < 3; ++k) layout.xyz[k] = static_cast<std::size_t>(std::max(0, e.xyz[k]));
+    break;
+  }
+  return layout;
 }
 
 }  // namespace drift

@@ -2,14 +2,29 @@
 // Checks of a cloud file's header before PCL reads it: PCL's readers were seen to crash or
 // to allocate tens of GB on mangled headers (found by fuzz_cloud_import). Each throws
 // EngineError(InvalidFormat) naming the problem, or TooLarge past the point limit.
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace drift {
 
 [[noreturn]] void bad_cloud_file(const std::string& path, const std::string& why);
-// Returns POINTS.
-std::int64_t check_pcd_header(const std::string& path, std::int64_t max_points);
-void check_ply_header(const std::string& path, std::int64_t max_points);
+
+// What a checked header says of where the points lie.
+struct CloudLayout {
+  std::int64_t points = 0;
+  // Fixed records of `step` bytes from `data_offset` in the file, holding float x, y, z at
+  // `xyz`: binary PCD, or a little-endian PLY's vertices. Such a file can be read in chunks;
+  // any other (ascii, binary_compressed, big-endian) only whole, by PCL.
+  bool fixed_records = false;
+  std::uint64_t data_offset = 0;
+  std::size_t step = 0;
+  std::size_t xyz[3] = {0, 0, 0};
+  std::vector<std::string> fields;  // of a point (a PLY's vertex properties)
+};
+
+CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points);
+CloudLayout check_ply_header(const std::string& path, std::int64_t max_points);
 
 }  // namespace drift

@@ -30,6 +30,11 @@ class Stages {
     if (observer_) observer_->on_progress(name, fraction);
     return !(cancel_ && cancel_->cancelled());
   }
+  // Within a long stage; false when the import was cancelled.
+  bool progress(const std::string& name, double fraction) {
+    if (observer_) observer_->on_progress(name, fraction);
+    return !(cancel_ && cancel_->cancelled());
+  }
 
  private:
   ImportReport& report_;
@@ -63,13 +68,14 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
     return result;
   };
 
-  // Load. The raw scan stays in PCL's buffer until the voxels have thinned it: the full
-  // cloud is never held twice, which keeps the peak near the file's size.
-  LoadedCloud cloud(path, params.max_points);
+  // Load: a file of fixed records is read a chunk at a time, twice, by the thinning; any
+  // other is read whole by PCL and stays in its buffer until the voxels have thinned it.
+  CloudReader cloud(path, params.read);
   report.fields = cloud.fields();
-  const RawPoints raw = cloud.points();
-  if (raw.count == 0) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no points");
-  if (!stages.done("load", raw.count, 0.25)) return cancelled();
+  report.streamed = cloud.streamed();
+  const std::int64_t total = cloud.count();
+  if (total == 0) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no points");
+  if (!stages.done("load", total, 0.05)) return cancelled();
 
   // Downsample: hashed voxels, never finer than the grid.
   const double leaf = params.voxel > 0.0 ? std::min(params.voxel, params.resolution) : params.resolution;
@@ -80,12 +86,16 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
   Box3 crop;
   for (int k = 0; k < 3; ++k) crop.lo[k] = params.crop_min[k], crop.hi[k] = params.crop_max[k];
   ThinningCounts counts;
-  VoxelCloud voxels = thin_to_voxels(raw, leaf, crop, &counts);
+  ThinningLimits limits;
+  limits.max_voxels = params.read.max_whole_points;
+  limits.progress = [&](double f) { return stages.progress("downsample", 0.05 + 0.4 * f); };
+  VoxelCloud voxels = thin_to_voxels(cloud, leaf, crop, &counts, limits);
   cloud.release();
+  if (counts.stopped) return cancelled();
   report.non_finite_points = counts.non_finite;
   report.out_of_range_points = counts.out_of_range;
   report.outside_crop_points = counts.outside_crop;
-  if (counts.non_finite == raw.count) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no finite points (all NaN or infinite)");
+  if (counts.non_finite == total) throw EngineError(ErrorCode::InvalidArgument, "the cloud holds no finite points (all NaN or infinite)");
   if (counts.kept == 0) throw EngineError(ErrorCode::InvalidArgument, "no points inside the crop box");
   if (voxels.points.size() == 1) {
     throw EngineError(ErrorCode::InvalidArgument, "every point of the cloud lies in one " + format_metres(leaf) + " m voxel: it is not a scan");

@@ -1,12 +1,14 @@
 #pragma once
-// A cloud file read into memory with PCL's PCD or PLY reader (any fields; its float x, y, z
-// are found), its header checked first. The raw scan is the largest thing an import holds:
-// it stays in PCL's buffer, read in place, until released.
+// A cloud file's points, read a chunk at a time where its records are fixed (binary PCD, a
+// little-endian PLY's vertices: never held whole), else whole with PCL's PCD or PLY reader
+// (any fields; its float x, y, z are found), its header checked first.
 #include <cstdint>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/cloud/import_params.hpp"
 #include "engine/cloud/voxel_thinning.hpp"
 
 namespace pcl {
@@ -15,22 +17,37 @@ struct PCLPointCloud2;
 
 namespace drift {
 
-class LoadedCloud {
+class CloudReader : public PointChunks {
  public:
   // Throws EngineError: NotFound, InvalidFormat (unreadable, no float x, y, z), TooLarge.
-  LoadedCloud(const std::string& path, std::int64_t max_points);
-  ~LoadedCloud();
-  LoadedCloud(const LoadedCloud&) = delete;
-  LoadedCloud& operator=(const LoadedCloud&) = delete;
+  CloudReader(const std::string& path, const CloudReadLimits& limits);
+  ~CloudReader() override;
+  CloudReader(const CloudReader&) = delete;
+  CloudReader& operator=(const CloudReader&) = delete;
 
-  RawPoints points() const;  // empty once released
+  std::int64_t count() const override { return count_; }
+  void rewind() override;
+  // Throws EngineError(InvalidFormat) when a streamed file ends before its header's count.
+  bool next(RawPoints& chunk) override;
+  bool streamed() const { return streamed_; }
   const std::vector<std::string>& fields() const { return fields_; }
-  void release();
+  void release();  // frees the points read whole
 
  private:
-  std::unique_ptr<pcl::PCLPointCloud2> blob_;
+  std::string path_;
+  bool streamed_ = false;
+  std::int64_t count_ = 0;
   std::vector<std::string> fields_;
+  std::size_t step_ = 0;
   std::size_t offset_[3] = {0, 0, 0};
+  // Read whole:
+  std::unique_ptr<pcl::PCLPointCloud2> blob_;
+  bool given_ = false;
+  // Streamed:
+  std::ifstream file_;
+  std::uint64_t data_offset_ = 0;
+  std::int64_t chunk_ = 0, at_ = 0;
+  std::vector<std::uint8_t> buffer_;
 };
 
 }  // namespace drift

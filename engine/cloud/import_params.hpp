@@ -10,6 +10,15 @@
 
 namespace drift {
 
+// How a cloud file is read: a chunk at a time where its records are fixed (binary PCD, a
+// little-endian PLY's vertices), else whole by PCL.
+struct CloudReadLimits {
+  std::int64_t max_whole_points = 60'000'000;        // points held at once
+  std::int64_t max_streamed_points = 4'000'000'000;  // in a file read in chunks
+  std::int64_t chunk_points = 4'000'000;
+  bool whole = false;                                // read every file whole (to compare)
+};
+
 struct ImportParams {
   double resolution = 0.1;          // grid cell size [m]
   // Crop box in the cloud's own frame [m]; the default keeps everything (and the stray
@@ -39,7 +48,7 @@ struct ImportParams {
                                     //   wall_max), up to this size, go [m^2]; 0 = keep them
   bool keep_unknown = false;        // false: unknown cells become occupied (closed)
   std::int64_t max_cells = kDefaultMaxCells;
-  std::int64_t max_points = 60'000'000;
+  CloudReadLimits read;              // its max_whole_points also bounds the voxels held
   void validate() const;            // throws EngineError(InvalidArgument) naming the field
 };
 
@@ -92,6 +101,7 @@ struct ImportReport {
   std::int64_t free_cells = 0, occupied_cells = 0, unknown_cells = 0;
   double total_ms = 0.0;
   std::vector<std::string> fields;  // the fields the file had (x, y, z, rgb, intensity, ...)
+  bool streamed = false;            // read a chunk at a time, never whole
 };
 
 }  // namespace drift

@@ -62,28 +62,89 @@ bool inside(const Box3& b, const float v[3]) {
 
 }  // namespace
 
-VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, ThinningCounts* counts) {
+bool PointsInMemory::next(RawPoints& chunk) {
+  if (at_ >= raw_.count) return false;
+  chunk = raw_;
+  chunk.data = raw_.data + at_ * static_cast<std::int64_t>(raw_.step);
+  chunk.count = std::min(chunk_, raw_.count - at_);
+  at_ += chunk.count;
+  return true;
+}
+
+namespace {
+
+// A voxel's points so far: where in the voxel they lie summed (in 1/65536ths of the leaf),
+// so chunks merge exactly, in any number.
+struct SummedVoxel {
+  std::uint64_t key;
+  std::uint64_t sum[3];
+  std::uint32_t n;
+};
+
+// Two runs sorted by key, one voxel an entry, into one.
+std::vector<SummedVoxel> merge_runs(const std::vector<SummedVoxel>& a, const std::vector<SummedVoxel>& b) {
+  std::vector<SummedVoxel> out;
+  out.reserve(a.size() + b.size());
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].key < b[j].key)) {
+      out.push_back(a[i++]);
+    } else if (i == a.size() || b[j].key < a[i].key) {
+      out.push_back(b[j++]);
+    } else {
+      SummedVoxel v = a[i++];
+      const SummedVoxel& w = b[j++];
+      for (int k = 0; k < 3; ++k) v.sum[k] += w.sum[k];
+      v.n += w.n;
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, ThinningCounts* counts,
+                          const ThinningLimits& limits) {
   ThinningCounts c;
   VoxelCloud out;
   out.leaf = leaf;
-  // One pass counts the finite points and those in range, and takes an even sample for the
-  // centre: its median, so a few far points cannot move it.
+  const std::int64_t total = points.count();
+  std::int64_t read = 0;  // over both passes
+  auto go_on = [&](const RawPoints& chunk) {
+    read += chunk.count;
+    return !limits.progress || limits.progress(0.5 * static_cast<double>(read) / static_cast<double>(std::max<std::int64_t>(1, total)));
+  };
+  auto stopped = [&] {
+    c.stopped = true;
+    if (counts) *counts = c;
+    VoxelCloud none;
+    none.leaf = leaf;
+    return none;
+  };
+  // The first pass counts the finite points and those in range, and takes an even sample
+  // for the centre: its median, so a few far points cannot move it.
   std::int64_t finite_n = 0, ranged = 0, seen = 0;
   std::vector<float> sample[3];
-  const std::int64_t stride = std::max<std::int64_t>(1, raw.count / 100000);
-  for (std::int64_t i = 0; i < raw.count; ++i) {
-    float v[3];
-    read_xyz(raw, i, v);
-    if (!finite(v)) continue;
-    ++finite_n;
-    if (!in_range(v)) continue;
-    ++ranged;
-    if (!inside(crop, v)) continue;
-    if (seen++ % stride == 0) {
-      for (int k = 0; k < 3; ++k) sample[k].push_back(v[k]);
+  const std::int64_t stride = std::max<std::int64_t>(1, total / 100000);
+  RawPoints chunk;
+  points.rewind();
+  while (points.next(chunk)) {
+    for (std::int64_t i = 0; i < chunk.count; ++i) {
+      float v[3];
+      read_xyz(chunk, i, v);
+      if (!finite(v)) continue;
+      ++finite_n;
+      if (!in_range(v)) continue;
+      ++ranged;
+      if (!inside(crop, v)) continue;
+      if (seen++ % stride == 0) {
+        for (int k = 0; k < 3; ++k) sample[k].push_back(v[k]);
+      }
     }
+    if (!go_on(chunk)) return stopped();
   }
-  c.non_finite = raw.count - finite_n;
+  c.non_finite = total - finite_n;
   if (finite_n > 0 && ranged * 2 < finite_n) {
     throw EngineError(ErrorCode::InvalidArgument, "most of the cloud's points lie beyond 1e7 m (" + std::to_string(finite_n - ranged) +
                                                       " of " + std::to_string(finite_n) +
@@ -99,64 +160,81 @@ VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, T
     // Keys run 2 .. 2^21 - 3, so a neighbour's key never wraps.
     out.origin[k] = std::floor(*mid / leaf) * leaf - static_cast<double>(kSpan / 2) * leaf;
   }
-  // A point as its voxel's key and where in the voxel it lies (in 1/65536ths of the leaf):
-  // the centroids then come from the sorted keys alone, read in order, and the raw points
-  // are never gathered out of the file's order (a cache miss each).
+  // The second pass: each point as its voxel's key and where in the voxel it lies. A chunk's
+  // keys are sorted and summed a voxel an entry, read in order (the raw points are never
+  // gathered out of the file's order, a cache miss each), then merged into the run so far.
   struct Keyed {
     std::uint64_t key;
     std::uint16_t at[3];
   };
   std::vector<Keyed> keyed;
-  keyed.reserve(static_cast<std::size_t>(seen));
+  std::vector<SummedVoxel> run, fresh;
   const double per_leaf = 1.0 / leaf;
-  for (std::int64_t i = 0; i < raw.count; ++i) {
-    float v[3];
-    read_xyz(raw, i, v);
-    if (!finite(v)) continue;
-    if (!in_range(v)) {
-      ++c.out_of_range;
-      continue;
+  points.rewind();
+  while (points.next(chunk)) {
+    keyed.clear();
+    keyed.reserve(static_cast<std::size_t>(std::min(chunk.count, seen)));
+    for (std::int64_t i = 0; i < chunk.count; ++i) {
+      float v[3];
+      read_xyz(chunk, i, v);
+      if (!finite(v)) continue;
+      if (!in_range(v)) {
+        ++c.out_of_range;
+        continue;
+      }
+      if (!inside(crop, v)) {
+        ++c.outside_crop;
+        continue;
+      }
+      std::int64_t idx[3];
+      std::uint16_t at[3];
+      bool ok = true;
+      for (int k = 0; k < 3; ++k) {
+        const double u = (v[k] - out.origin[k]) * per_leaf, whole = std::floor(u);
+        idx[k] = static_cast<std::int64_t>(whole);
+        at[k] = static_cast<std::uint16_t>(std::min(65535.0, (u - whole) * 65536.0));
+        ok = ok && idx[k] >= 2 && idx[k] <= kSpan - 3;
+      }
+      if (!ok) {
+        ++c.out_of_range;
+        continue;
+      }
+      keyed.push_back({pack(idx[0], idx[1], idx[2]), {at[0], at[1], at[2]}});
     }
-    if (!inside(crop, v)) {
-      ++c.outside_crop;
-      continue;
+    c.kept += static_cast<std::int64_t>(keyed.size());
+    // Boost's spreadsort (a radix and comparison hybrid, in place) for the 63-bit keys.
+    boost::sort::spreadsort::integer_sort(keyed.begin(), keyed.end(), [](const Keyed& a, unsigned shift) { return a.key >> shift; },
+                                          [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+    fresh.clear();
+    for (const Keyed& k : keyed) {
+      if (fresh.empty() || fresh.back().key != k.key) fresh.push_back({k.key, {0, 0, 0}, 0});
+      SummedVoxel& v = fresh.back();
+      for (int a = 0; a < 3; ++a) v.sum[a] += k.at[a];
+      ++v.n;
     }
-    std::int64_t idx[3];
-    std::uint16_t at[3];
-    bool ok = true;
-    for (int k = 0; k < 3; ++k) {
-      const double u = (v[k] - out.origin[k]) * per_leaf, whole = std::floor(u);
-      idx[k] = static_cast<std::int64_t>(whole);
-      at[k] = static_cast<std::uint16_t>(std::min(65535.0, (u - whole) * 65536.0));
-      ok = ok && idx[k] >= 2 && idx[k] <= kSpan - 3;
+    if (run.empty()) run.swap(fresh);
+    else run = merge_runs(run, fresh);
+    if (static_cast<std::int64_t>(run.size()) > limits.max_voxels) {
+      throw EngineError(ErrorCode::TooLarge, "the cloud's points fill more than " + std::to_string(limits.max_voxels) +
+                                                 " voxels, over the limit");
     }
-    if (!ok) {
-      ++c.out_of_range;
-      continue;
-    }
-    keyed.push_back({pack(idx[0], idx[1], idx[2]), {at[0], at[1], at[2]}});
+    if (!go_on(chunk)) return stopped();
   }
-  c.kept = static_cast<std::int64_t>(keyed.size());
-  // Boost's spreadsort (a radix and comparison hybrid, in place) for the 63-bit keys.
-  boost::sort::spreadsort::integer_sort(keyed.begin(), keyed.end(), [](const Keyed& a, unsigned shift) { return a.key >> shift; },
-                                        [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
-  for (std::size_t i = 0; i < keyed.size();) {
-    std::size_t j = i;
-    std::uint64_t sum[3] = {0, 0, 0};
-    for (; j < keyed.size() && keyed[j].key == keyed[i].key; ++j) {
-      for (int k = 0; k < 3; ++k) sum[k] += keyed[j].at[k];
-    }
-    const double n = static_cast<double>(j - i);
-    const std::uint64_t key = keyed[i].key;
-    const std::uint64_t idx[3] = {key & kMask, (key >> kBits) & kMask, key >> (2 * kBits)};
+  keyed = {};
+  fresh = {};
+  out.keys.reserve(run.size());
+  out.points.reserve(run.size());
+  out.counts.reserve(run.size());
+  for (const SummedVoxel& v : run) {
+    const double n = static_cast<double>(v.n);
+    const std::uint64_t idx[3] = {v.key & kMask, (v.key >> kBits) & kMask, v.key >> (2 * kBits)};
     float centre[3];
     for (int k = 0; k < 3; ++k) {
-      centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(sum[k]) / n + 0.5) / 65536.0) * leaf);
+      centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(v.sum[k]) / n + 0.5) / 65536.0) * leaf);
     }
-    out.keys.push_back(key);
+    out.keys.push_back(v.key);
     out.points.push_back({centre[0], centre[1], centre[2]});
-    out.counts.push_back(static_cast<std::uint32_t>(j - i));
-    i = j;
+    out.counts.push_back(v.n);
   }
   if (counts) *counts = c;
   return out;

@@ -3,11 +3,13 @@
 //
 // Points are keyed by their voxel, 21 bits an axis around the scan's centre, sorted and
 // averaged: memory follows the points, never the extent (1 km x 1 km x 200 m at 0.1 m is
-// 2e11 voxels, almost all empty). Then the isolated voxels go (a radius outlier removal
+// 2e11 voxels, almost all empty). The points come in chunks, each thinned and merged into
+// the voxels so far, so a scan of 100 M points is never held at once. Then the isolated voxels go (a radius outlier removal
 // with the radius one voxel), and the stray returns far from the dense scan: coarse cells
 // joined across small gaps, and the parts holding a tiny share of the points dropped.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace drift {
@@ -22,6 +24,30 @@ struct RawPoints {
   std::int64_t count = 0;
   std::size_t step = 0;
   std::size_t offset[3] = {0, 0, 0};
+};
+
+// A cloud's points a chunk at a time, as often as asked from the start.
+class PointChunks {
+ public:
+  virtual ~PointChunks() = default;
+  virtual std::int64_t count() const = 0;  // all the points, over the chunks
+  virtual void rewind() = 0;
+  // The next chunk, valid until the next call; false after the last.
+  virtual bool next(RawPoints& chunk) = 0;
+};
+
+// Points in memory, in chunks of `chunk` points.
+class PointsInMemory : public PointChunks {
+ public:
+  explicit PointsInMemory(const RawPoints& raw, std::int64_t chunk = INT64_MAX) : raw_(raw), chunk_(chunk) {}
+  std::int64_t count() const override { return raw_.count; }
+  void rewind() override { at_ = 0; }
+  bool next(RawPoints& chunk) override;
+
+ private:
+  RawPoints raw_;
+  std::int64_t chunk_;
+  std::int64_t at_ = 0;
 };
 
 struct Box3 {
@@ -42,14 +68,27 @@ struct ThinningCounts {
   std::int64_t out_of_range = 0;  // beyond the 21-bit key range round the centre, or |coordinate| > 1e7 m
   std::int64_t outside_crop = 0;
   std::int64_t kept = 0;          // raw points averaged into voxels
+  bool stopped = false;           // `progress` said stop: the voxels are empty
+};
+
+struct ThinningLimits {
+  std::int64_t max_voxels = INT64_MAX;  // TooLarge past this
+  // After each chunk of each of the two passes, the fraction done; false stops.
+  std::function<bool(double)> progress;
 };
 
 // Coordinates beyond this are not metres of a mine scan.
 inline constexpr double kMaxCoordinate = 1e7;
 
-// Throws EngineError(InvalidArgument) when most finite points are out of range (a cloud not
-// in metres, or at 1e30).
-VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, ThinningCounts* counts);
+// Two passes over the chunks: the first counts and takes the centre, the second keys the
+// points. Throws EngineError(InvalidArgument) when most finite points are out of range (a
+// cloud not in metres, or at 1e30), TooLarge past the voxel limit.
+VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, ThinningCounts* counts,
+                          const ThinningLimits& limits = {});
+inline VoxelCloud thin_to_voxels(const RawPoints& raw, double leaf, const Box3& crop, ThinningCounts* counts) {
+  PointsInMemory points(raw);
+  return thin_to_voxels(points, leaf, crop, counts);
+}
 
 // Drops voxels with fewer than `needed` occupied voxels among their 26 neighbours; returns
 // the raw points dropped. When more than `max_share` of the voxels would go, the points

@@ -84,6 +84,7 @@ json to_json(const ImportReport& r) {
   return {{"stages", std::move(stages)},
           {"warnings", r.warnings},
           {"fields", r.fields},
+          {"streamed", r.streamed},
           {"up_axis", r.up_axis},
           {"up_detected", r.up_detected},
           {"floor_plane", {r.floor_plane[0], r.floor_plane[1], r.floor_plane[2], r.floor_plane[3]}},

@@ -1,0 +1,215 @@
+// Clouds read a chunk at a time: the points our reader takes from a file of fixed records are
+// PCL's reading of the same file, on real scans (tests/data/jinchuan) written out by PCL's own
+// writers; the voxels and the import it feeds are those of the file read whole.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <tuple>
+
+#include "engine/cloud/cloud_file.hpp"
+#include "engine/cloud/cloud_import.hpp"
+#include "engine/cloud/cloud_load.hpp"
+#include "engine/core/cancel_token.hpp"
+#include "engine/core/engine_error.hpp"
+#include "tests/support/scoped_dir.hpp"
+
+namespace drift {
+namespace {
+
+const std::string kScan = std::string(DRIFT_MAPS_DIR) + "/../tests/data/jinchuan/2025-04-21-11-04-46.pcd";
+
+struct Xyz {
+  float v[3];
+};
+
+// Every point a reader gives, over all its chunks; `chunks` counts them.
+std::vector<Xyz> read_all(CloudReader& reader, int* chunks = nullptr) {
+  std::vector<Xyz> out;
+  RawPoints c;
+  int n = 0;
+  reader.rewind();
+  while (reader.next(c)) {
+    ++n;
+    for (std::int64_t i = 0; i < c.count; ++i) {
+      Xyz p;
+      for (int k = 0; k < 3; ++k) std::memcpy(&p.v[k], c.data + i * static_cast<std::int64_t>(c.step) + c.offset[k], sizeof(float));
+      out.push_back(p);
+    }
+  }
+  if (chunks) *chunks = n;
+  return out;
+}
+
+CloudReadLimits whole() {
+  CloudReadLimits l;
+  l.whole = true;
+  return l;
+}
+
+CloudReadLimits chunked(std::int64_t chunk) {
+  CloudReadLimits l;
+  l.chunk_points = chunk;
+  return l;
+}
+
+class CloudStream : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_.emplace("cloud_stream");
+    // The real scan (binary_compressed, so read whole by PCL), with an intensity of its order.
+    CloudReader scan(kScan, {});
+    ASSERT_FALSE(scan.streamed());
+    const std::vector<Xyz> xyz = read_all(scan);
+    points_ = new std::vector<CloudPoint>();
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+      points_->push_back({xyz[i].v[0], xyz[i].v[1], xyz[i].v[2], static_cast<float>(i % 256) / 255.0f});
+    }
+    write_cloud(file("scan.pcd"), *points_, CloudEncoding::PcdBinary);
+    write_cloud(file("scan.ply"), *points_, CloudEncoding::Ply);
+    write_cloud(file("scan_rgb.pcd"), *points_, CloudEncoding::PcdBinary, CloudExtraField::Rgb);
+    write_cloud(file("scan_ascii.pcd"), *points_, CloudEncoding::PcdAscii);
+  }
+  static void TearDownTestSuite() {
+    delete points_;
+    dir_.reset();
+  }
+  static std::string file(const std::string& name) { return dir_->file(name); }
+
+  static inline std::optional<test::ScopedDir> dir_;
+  static inline std::vector<CloudPoint>* points_ = nullptr;
+};
+
+TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
+  for (const char* name : {"scan.pcd", "scan.ply", "scan_rgb.pcd"}) {
+    CloudReader pcl(file(name), whole());
+    CloudReader ours(file(name), chunked(7001));
+    EXPECT_FALSE(pcl.streamed()) << name;
+    EXPECT_TRUE(ours.streamed()) << name;
+    EXPECT_EQ(ours.fields(), pcl.fields()) << name;
+    ASSERT_EQ(ours.count(), pcl.count()) << name;
+    int chunks = 0;
+    const std::vector<Xyz> a = read_all(pcl), b = read_all(ours, &chunks);
+    EXPECT_EQ(chunks, static_cast<int>((points_->size() + 7000) / 7001)) << name;
+    ASSERT_EQ(a.size(), points_->size()) << name;
+    ASSERT_EQ(b.size(), a.size()) << name;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) differ += std::memcmp(a[i].v, b[i].v, sizeof a[i].v) != 0;
+    EXPECT_EQ(differ, 0u) << name;
+    // A second pass reads the same.
+    EXPECT_EQ(read_all(ours).size(), a.size()) << name;
+  }
+  // Text and compressed files are read whole, by PCL.
+  EXPECT_FALSE(CloudReader(file("scan_ascii.pcd"), {}).streamed());
+  EXPECT_FALSE(CloudReader(kScan, {}).streamed());
+}
+
+TEST_F(CloudStream, VoxelsThinnedInChunksAreTheVoxelsThinnedWhole) {
+  RawPoints raw;
+  raw.data = reinterpret_cast<const std::uint8_t*>(points_->data());
+  raw.count = static_cast<std::int64_t>(points_->size());
+  raw.step = sizeof(CloudPoint);
+  raw.offset[0] = 0, raw.offset[1] = 4, raw.offset[2] = 8;
+  const Box3 all;
+  const VoxelCloud ref = thin_to_voxels(raw, 0.1, all, nullptr);
+  ASSERT_GT(ref.keys.size(), 10000u);
+  for (std::int64_t chunk : {997, 50000}) {
+    PointsInMemory in_chunks(raw, chunk);
+    ThinningCounts counts;
+    const VoxelCloud v = thin_to_voxels(in_chunks, 0.1, all, &counts);
+    EXPECT_EQ(counts.kept, raw.count) << chunk;
+    EXPECT_EQ(v.keys, ref.keys) << chunk;
+    EXPECT_EQ(v.counts, ref.counts) << chunk;
+    ASSERT_EQ(v.points.size(), ref.points.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < v.points.size(); ++i) differ += std::memcmp(&v.points[i], &ref.points[i], sizeof(ScanPoint)) != 0;
+    EXPECT_EQ(differ, 0u) << chunk;
+  }
+}
+
+TEST_F(CloudStream, AnImportReadInChunksIsTheImportReadWhole) {
+  ImportParams in_chunks, at_once;
+  in_chunks.read.chunk_points = 10000;
+  at_once.read.whole = true;
+  const ImportResult a = import_cloud(file("scan.pcd"), in_chunks), b = import_cloud(file("scan.pcd"), at_once);
+  EXPECT_TRUE(a.report.streamed);
+  EXPECT_FALSE(b.report.streamed);
+  ASSERT_EQ(a.grid.width(), b.grid.width());
+  ASSERT_EQ(a.grid.height(), b.grid.height());
+  EXPECT_EQ(a.grid.cells(), b.grid.cells());
+  ASSERT_EQ(a.report.stages.size(), b.report.stages.size());
+  for (std::size_t i = 0; i < a.report.stages.size(); ++i) EXPECT_EQ(a.report.stages[i].points, b.report.stages[i].points) << a.report.stages[i].name;
+  EXPECT_GT(a.report.free_cells, 10000);
+}
+
+TEST_F(CloudStream, AFileCutShortWhileReadIsRefused) {
+  const std::string cut = file("cut.pcd");
+  std::filesystem::copy_file(file("scan.pcd"), cut);
+  CloudReader reader(cut, chunked(10000));
+  std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
+  try {
+    read_all(reader);
+    FAIL() << "a cut file was read";
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+    EXPECT_NE(std::string(e.what()).find("fewer points than its header says"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CloudStream, LimitsHoldForEachWayOfReading) {
+  auto code_and_message = [](const std::string& path, const ImportParams& p) {
+    try {
+      (void)import_cloud(path, p);
+    } catch (const EngineError& e) {
+      return std::pair<std::optional<ErrorCode>, std::string>(e.code(), e.what());
+    }
+    return std::pair<std::optional<ErrorCode>, std::string>(std::nullopt, "imported");
+  };
+  ImportParams streamed;
+  streamed.read.max_streamed_points = 1000;
+  auto [code, message] = code_and_message(file("scan.pcd"), streamed);
+  EXPECT_EQ(code, ErrorCode::TooLarge);
+  EXPECT_NE(message.find("over the limit of 1000 for a file read in chunks"), std::string::npos) << message;
+  // A file read whole is held to the whole-read limit, streamed or not.
+  ImportParams held;
+  held.read.max_whole_points = 1000;
+  std::tie(code, message) = code_and_message(file("scan_ascii.pcd"), held);
+  EXPECT_EQ(code, ErrorCode::TooLarge);
+  EXPECT_NE(message.find("over the limit of 1000 for a file read whole"), std::string::npos) << message;
+  // Read in chunks, the voxels held are.
+  std::tie(code, message) = code_and_message(file("scan.pcd"), held);
+  EXPECT_EQ(code, ErrorCode::TooLarge);
+  EXPECT_NE(message.find("more than 1000 voxels"), std::string::npos) << message;
+}
+
+class CancelAt : public ImportObserver {
+ public:
+  CancelAt(CancelToken& t, int calls) : token_(t), left_(calls) {}
+  void on_progress(const std::string& stage, double fraction) override {
+    stage_ = stage;
+    fraction_ = fraction;
+    if (--left_ == 0) token_.cancel();
+  }
+  std::string stage_;
+  double fraction_ = 0;
+
+ private:
+  CancelToken& token_;
+  int left_;
+};
+
+TEST_F(CloudStream, ProgressComesEachChunkAndCancelStopsBetweenThem) {
+  ImportParams p;
+  p.read.chunk_points = 10000;
+  CancelToken token;
+  CancelAt obs(token, 5);  // load, then four chunks of the first pass
+  const ImportResult r = import_cloud(file("scan.pcd"), p, &obs, &token);
+  EXPECT_EQ(r.status, ImportStatus::Cancelled);
+  EXPECT_EQ(obs.stage_, "downsample");
+  EXPECT_GT(obs.fraction_, 0.05);
+  EXPECT_LT(obs.fraction_, 0.25);
+}
+
+}  // namespace
+}  // namespace drift
