@@ -35,6 +35,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr std::size_t kUploadReadBytes = 1 << 20;  // room for each read of an upload's body
+
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
@@ -176,6 +178,9 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
     if (ec) return respond(error_response(500, "io_error", "cannot store the upload: " + ec.message()), true);
     // An empty upload has no body to read: the API answers it (as a bad file) at once.
     if (file_->is_done()) return finish_upload();
+    // Beast reads what the buffer has room for, at least 512 bytes: left at the header's
+    // size, a 1.6 GB upload took 3 M reads and 37 s on loopback.
+    buffer_.reserve(kUploadReadBytes);
     read_upload_chunk();
   }
 
