@@ -112,16 +112,19 @@ SearchResult AStar::search(Cell start, Cell goal, const SearchParams& params, Se
   return dispatch(start, goal, params, observer, cancel, nullptr, landmarks);
 }
 
-SearchResult AStar::search_within(const CellStamps& region, Cell start, Cell goal, const SearchParams& params,
+SearchResult AStar::search_within(const SearchRegion& region, Cell start, Cell goal, const SearchParams& params,
                                   SearchObserver* observer, const CancelToken* cancel, const LandmarkHeuristic* landmarks) {
-  if (static_cast<std::int64_t>(region.stamps.size()) != grid_->cell_count()) {
-    throw EngineError(ErrorCode::InvalidArgument, "a search region needs one stamp a cell of the grid");
+  const int side = 1 << std::clamp(region.block_shift, 0, 16);
+  const std::int64_t bx = (grid_->width() + side - 1) / side, by = (grid_->height() + side - 1) / side;
+  if (region.block_shift < 0 || region.block_shift > 16 || region.blocks_x != bx ||
+      static_cast<std::int64_t>(region.stamps.size()) != bx * by) {
+    throw EngineError(ErrorCode::InvalidArgument, "a search region needs one stamp a block of the grid");
   }
   return dispatch(start, goal, params, observer, cancel, &region, landmarks);
 }
 
 SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                             const CancelToken* cancel, const CellStamps* region, const LandmarkHeuristic* landmarks) {
+                             const CancelToken* cancel, const SearchRegion* region, const LandmarkHeuristic* landmarks) {
   params.validate();
   if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
@@ -146,7 +149,7 @@ SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, 
 
 template <class HeuristicFn, class BoundFn>
 SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
-                        SearchObserver* observer, const CancelToken* cancel, const CellStamps* region) {
+                        SearchObserver* observer, const CancelToken* cancel, const SearchRegion* region) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
   auto finish = [&](SearchStatus status) {
@@ -161,7 +164,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   if (!node(padded(goal)).passable) return finish(SearchStatus::GoalBlocked);
   if (cancel && cancel->cancelled()) return finish(SearchStatus::Cancelled);
 
-  if (region && (!region->contains(grid_->index(start)) || !region->contains(grid_->index(goal)))) {
+  if (region && (!region->contains(start) || !region->contains(goal))) {
     return finish(SearchStatus::NoPath);
   }
 
@@ -182,10 +185,11 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
   std::ptrdiff_t offset[8];
   for (int d = 0; d < 8; ++d) offset[d] = kDy[d] * static_cast<std::ptrdiff_t>(padded_width_) + kDx[d];
 
+  const double weight = params.heuristic_weight;
   auto estimate = [&](int x, int y, std::size_t p) {
     double e = std::max(h(std::abs(x - goal.x), std::abs(y - goal.y)), bound(x, y));
     if (in_h) e += lambda * (nodes_[p].penalty * kPenaltyStep);
-    return e;
+    return weight * e;
   };
 
   std::vector<Cell> opened_batch, closed_batch;
@@ -249,7 +253,7 @@ SearchResult AStar::run(Cell start, Cell goal, const SearchParams& params, Heuri
       if (!((nq.passable >> d) & 1u) || nq.stamp == closed) continue;
       const int qx = px + kDx[d];
       const int qy = py + kDy[d];
-      if (region && !region->contains(grid_->index({qx, qy}))) continue;
+      if (region && !region->contains({qx, qy})) continue;
       // paper 2.2: a diagonal step needs both orthogonal neighbours free.
       if (d >= 4 && params.corner_rule &&
           (!node(p + kDx[d]).passable || !node(p + offset[d] - kDx[d]).passable)) {

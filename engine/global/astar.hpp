@@ -49,13 +49,21 @@ struct SearchResult {
 
 class LandmarkHeuristic;
 
-// A set of the grid's cells, to keep a search in: cell i (row-major index) is in it when
-// stamps[i] == mark. One stamp a cell of the grid; a spread that marks its cells with a new
-// mark each time makes a new set without clearing the old.
-struct CellStamps {
+// A set of the grid's cells, to keep a search in, by blocks of 2^block_shift cells a side:
+// block (bx, by) is in it when the upper 16 bits of stamps[by * blocks_x + bx] are the mark
+// (the lower 16 are the owner's). A spread that marks its blocks with a new mark each time
+// makes a new set without clearing the old.
+struct SearchRegion {
+  static constexpr int kMarkShift = 16;
+  static constexpr std::uint32_t kValueMask = 0xffff, kMaxMark = 0xffff;
   std::span<const std::uint32_t> stamps;
   std::uint32_t mark = 1;
-  bool contains(std::int64_t i) const { return stamps[static_cast<std::size_t>(i)] == mark; }
+  int block_shift = 0;  // 0: a block is a cell
+  int blocks_x = 0;     // blocks a row: the grid's width over the block side, rounded up
+  std::size_t block(Cell c) const {
+    return static_cast<std::size_t>(c.y >> block_shift) * static_cast<std::size_t>(blocks_x) + static_cast<std::size_t>(c.x >> block_shift);
+  }
+  bool contains(Cell c) const { return (stamps[block(c)] >> kMarkShift) == mark; }
 };
 
 class AStar {
@@ -79,8 +87,8 @@ class AStar {
                       const CancelToken* cancel = nullptr, const LandmarkHeuristic* landmarks = nullptr);
   // The same search kept inside `region`: cells outside it are blocked for this search only
   // (the corner rule still sees them as they are). NoPath when the start or the goal is
-  // outside it. Throws EngineError when its stamps are not one a cell of the grid.
-  SearchResult search_within(const CellStamps& region, Cell start, Cell goal, const SearchParams& params,
+  // outside it. Throws EngineError when its stamps are not one a block of the grid.
+  SearchResult search_within(const SearchRegion& region, Cell start, Cell goal, const SearchParams& params,
                              SearchObserver* observer = nullptr, const CancelToken* cancel = nullptr,
                              const LandmarkHeuristic* landmarks = nullptr);
 
@@ -90,9 +98,9 @@ class AStar {
  private:
   template <class HeuristicFn, class BoundFn>
   SearchResult run(Cell start, Cell goal, const SearchParams& params, HeuristicFn h, BoundFn bound,
-                   SearchObserver* observer, const CancelToken* cancel, const CellStamps* region);
+                   SearchObserver* observer, const CancelToken* cancel, const SearchRegion* region);
   SearchResult dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
-                        const CancelToken* cancel, const CellStamps* region, const LandmarkHeuristic* landmarks);
+                        const CancelToken* cancel, const SearchRegion* region, const LandmarkHeuristic* landmarks);
   std::size_t padded(Cell c) const {
     return static_cast<std::size_t>(c.y + 1) * padded_width_ + static_cast<std::size_t>(c.x + 1);
   }

@@ -19,6 +19,7 @@ void CorridorParams::validate() const {
   if (!(margin_m >= 0 && margin_m <= 100)) bad("corridor margin must be 0-100 m");
   if (max_widenings < 0 || max_widenings > 8) bad("corridor widenings must be 0-8");
   if (!(attach_m > 0 && attach_m <= 1000)) bad("corridor attach distance must be 0-1000 m");
+  if (!(refine_weight >= 1 && refine_weight <= 2)) bad("corridor refine weight must be 1-2");
 }
 
 RoadwayIndex::RoadwayIndex(const RoadwayGraph& graph, const OccupancyGrid& grid) {
@@ -41,9 +42,17 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
       graph_(graph),
       index_(graph, free_space),
       penalty_along_(graph.edges.size(), 0.0),
-      landmarks_(landmarks) {
+      landmarks_(landmarks),
+      blocks_x_((free_space.width() + kBlock - 1) / kBlock),
+      blocks_y_((free_space.height() + kBlock - 1) / kBlock),
+      block_free_(static_cast<std::size_t>(blocks_x_) * static_cast<std::size_t>(blocks_y_), 0) {
   if (clearance.width() != free_space.width() || clearance.height() != free_space.height()) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the distance field is not the grid's size");
+  }
+  for (int y = 0; y < free_space.height(); ++y) {
+    const CellState* row = free_space.cells().data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(free_space.width());
+    std::uint8_t* blocks = block_free_.data() + static_cast<std::size_t>(y >> kBlockShift) * static_cast<std::size_t>(blocks_x_);
+    for (int x = 0; x < free_space.width(); ++x) blocks[x >> kBlockShift] |= row[x] == CellState::Free;
   }
   if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != free_space.cell_count()) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the width penalty is not the grid's size");
@@ -60,31 +69,25 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
 
 namespace {
 
-// A spread's budget per cell, kept between searches on this thread and invalidated by a new
-// generation instead of cleared: a search touches its corridor, not the whole map. Up to 6
-// bytes a cell of the last map this thread routed on, in pages taken only where corridors
-// have been (LazyZeroArray; a map of another size replaces it).
+// A spread's budget per block, kept between searches on this thread and invalidated by a new
+// generation instead of cleared: a search touches its corridor, not the whole map. 4 bytes a
+// block of the last map this thread routed on, the generation over the budget, in pages
+// taken only where corridors have been (LazyZeroArray; a map of another size replaces it).
 struct Budgets {
-  LazyZeroArray<std::uint32_t> stamp;
-  LazyZeroArray<std::int16_t> value;
+  LazyZeroArray<std::uint32_t> slot;
   std::uint32_t generation = 0;
-  void begin(std::size_t cells) {
-    if (stamp.size() != cells || generation == 0xffffffffu) {
-      stamp = LazyZeroArray<std::uint32_t>(cells);  // a new buffer: a smaller map frees the larger one
-      value = LazyZeroArray<std::int16_t>(cells);
+  void begin(std::size_t blocks) {
+    if (slot.size() != blocks || generation == SearchRegion::kMaxMark) {
+      slot = LazyZeroArray<std::uint32_t>(blocks);  // a new buffer: a smaller map frees the larger one
       generation = 0;
     }
     ++generation;
   }
-  int get(std::int64_t i) const {
-    return stamp[static_cast<std::size_t>(i)] == generation ? value[static_cast<std::size_t>(i)] : -1;
+  int get(std::size_t i) const {
+    const std::uint32_t v = slot[i];
+    return (v >> SearchRegion::kMarkShift) == generation ? static_cast<int>(v & SearchRegion::kValueMask) : -1;
   }
-  void set(std::int64_t i, int v) {
-    stamp[static_cast<std::size_t>(i)] = generation;
-    value[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(v);
-  }
-  // The cells the last spread reached, as a search region.
-  CellStamps region() const { return {std::span(stamp.data(), stamp.size()), generation}; }
+  void set(std::size_t i, int v) { slot[i] = (generation << SearchRegion::kMarkShift) | static_cast<std::uint32_t>(v); }
 };
 thread_local Budgets budgets;
 
@@ -198,41 +201,48 @@ std::vector<RoadwayLeg> CorridorSearch::corridor_edges(const Attachment& a, cons
 // roadway's seeds at a time, which keeps its steps near one another in memory; a cell that
 // already holds as much stops the next spread, which gives the budgets of one spread from all
 // the seeds at once. Its buckets hold cells as x and y, so no step divides.
+SearchRegion CorridorSearch::region() const {
+  return {std::span(budgets.slot.data(), budgets.slot.size()), budgets.generation, kBlockShift, blocks_x_};
+}
+
 std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
                                            bool with_neighbours) const {
-  const double res = grid_.resolution();
-  const int w = grid_.width(), h = grid_.height();
-  const CellState* state = grid_.cells().data();
-  budgets.begin(static_cast<std::size_t>(grid_.cell_count()));
-  std::size_t count = 0;  // cells reached, each once
-  std::vector<std::vector<Cell>> buckets;
+  // Blocks, not cells: a spread over the cells of a 3.5 km corridor at 0.1 m (1.9 M) took
+  // 45 ms, twice the search inside it. A block within a cell's reach of a seed is reached
+  // in as many blocks, rounded up, so the blocks hold every cell the cells' spread would.
+  const double block_m = grid_.resolution() * kBlock;
+  const int bw = blocks_x_, bh = blocks_y_;
+  budgets.begin(block_free_.size());
+  std::size_t count = 0;  // blocks reached, each once
+  std::vector<std::vector<std::int32_t>> buckets;  // block indices by budget
   auto seed = [&](Cell c, double reach_m) {
     if (!grid_.is_free(c)) return;
-    const int b = std::min(30000, static_cast<int>(std::ceil(reach_m / res)));
-    const std::int64_t i = grid_.index(c);
+    const int b = std::min(30000, static_cast<int>(std::ceil(reach_m / block_m)));
+    const std::size_t i = static_cast<std::size_t>(c.y >> kBlockShift) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(c.x >> kBlockShift);
     const int was = budgets.get(i);
     if (was >= b) return;
     count += was < 0;
     budgets.set(i, b);
     if (buckets.size() <= static_cast<std::size_t>(b)) buckets.resize(static_cast<std::size_t>(b) + 1);
-    buckets[static_cast<std::size_t>(b)].push_back(c);
+    buckets[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(i));
   };
   auto spread = [&] {
     for (std::size_t b = buckets.size(); b-- > 0;) {
       const int next = static_cast<int>(b) - 1;
       for (std::size_t k = 0; k < buckets[b].size(); ++k) {
-        const Cell c = buckets[b][k];
-        if (b == 0 || budgets.get(static_cast<std::int64_t>(c.y) * w + c.x) != static_cast<int>(b)) continue;  // reached with more since
+        const auto i = static_cast<std::size_t>(buckets[b][k]);
+        if (b == 0 || budgets.get(i) != static_cast<int>(b)) continue;  // reached with more since
+        const int bx = static_cast<int>(i % static_cast<std::size_t>(bw)), by = static_cast<int>(i / static_cast<std::size_t>(bw));
         for (int d = 0; d < 8; ++d) {
-          const int nx = c.x + kGridDx[d], ny = c.y + kGridDy[d];
-          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-          const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
-          if (state[j] != CellState::Free) continue;
+          const int nx = bx + kGridDx[d], ny = by + kGridDy[d];
+          if (nx < 0 || ny < 0 || nx >= bw || ny >= bh) continue;
+          const std::size_t j = static_cast<std::size_t>(ny) * static_cast<std::size_t>(bw) + static_cast<std::size_t>(nx);
+          if (!block_free_[j]) continue;
           const int was = budgets.get(j);
           if (was >= next) continue;
           count += was < 0;
           budgets.set(j, next);
-          buckets[static_cast<std::size_t>(next)].push_back({nx, ny});
+          buckets[static_cast<std::size_t>(next)].push_back(static_cast<std::int32_t>(j));
         }
       }
       buckets[b].clear();
@@ -261,7 +271,7 @@ std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, 
     if (grid_.contains(c)) seed(c, clearance_.at(c) + margin_m);
   }
   spread();
-  return count;
+  return count * kBlock * kBlock;
 }
 
 CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const SearchParams& params,
@@ -290,18 +300,25 @@ CorridorRoute CorridorSearch::search(AStar& astar, Cell start, Cell goal, const 
     if (!other.empty() && second <= kAlternative * best) both.insert(both.end(), other.begin(), other.end());
     else other.clear();
   }
+  SearchParams refine = params;
+  refine.heuristic_weight = std::max(params.heuristic_weight, corridor.refine_weight);
   for (r.widenings = 0; r.widenings <= corridor.max_widenings; ++r.widenings) {
     r.corridor_cells = corridor_cells(both, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
-    r.search = astar.search_within(budgets.region(), start, goal, params, observer, cancel, landmarks_);
+    r.search = astar.search_within(region(), start, goal, refine, observer, cancel, landmarks_);
     if (r.search.status != SearchStatus::NoPath) {
       if (r.search.status != SearchStatus::Found) r.roadways.clear();
-      // Which of the two ways the route took: the one whose corridor holds all of it.
+      // Which of the two ways the route took: the one whose corridor holds all of it, or
+      // else more of it (a route may cross from one to the other where they meet).
       if (r.search.status == SearchStatus::Found && !other.empty()) {
-        // The spread's budgets of the first way's corridor mark its cells until the next spread.
-        corridor_cells(r.roadways, start, goal, corridor.margin_m * std::pow(2.0, r.widenings), r.widenings > 0);
-        const bool first = std::all_of(r.search.path.begin(), r.search.path.end(),
-                                       [&](Cell c) { return budgets.get(grid_.index(c)) >= 0; });
-        if (!first) r.roadways = other;
+        // The spread's budgets of a way's corridor mark its cells until the next spread.
+        const double margin = corridor.margin_m * std::pow(2.0, r.widenings);
+        auto held = [&](const std::vector<RoadwayLeg>& way) {
+          corridor_cells(way, start, goal, margin, r.widenings > 0);
+          const SearchRegion in = region();
+          return std::count_if(r.search.path.begin(), r.search.path.end(), [&](Cell c) { return in.contains(c); });
+        };
+        const auto by_first = held(r.roadways);
+        if (by_first < static_cast<std::ptrdiff_t>(r.search.path.size()) && held(other) > by_first) r.roadways = other;
       }
       return r;
     }

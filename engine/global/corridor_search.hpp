@@ -25,6 +25,11 @@ struct CorridorParams {
   double margin_m = 1.0;        // free space kept beyond a roadway's walls' reach [m]
   int max_widenings = 2;        // each doubles the margin and adds the next roadways
   double attach_m = 30.0;       // how far from a roadway's centre line a start or goal may be [m]
+  // The refinement's heuristic weight (SearchParams::heuristic_weight; the full search keeps
+  // the request's): at most 0.5 % over the corridor's best cost. On the 2 km level at 0.1 m
+  // the landmarks fall 1.7 m short all along a 3.8 km route, and the search expanded the
+  // roadway's whole width: 502 k cells, against 61 k at this weight for the same cost.
+  double refine_weight = 1.002;
   void validate() const;        // throws EngineError(InvalidArgument)
 };
 
@@ -39,7 +44,7 @@ struct CorridorRoute {
   std::vector<RoadwayLeg> roadways;  // start to goal; empty after the full search
   int widenings = 0;
   bool full_search = false;          // the corridor failed; the route is the full search's
-  std::size_t corridor_cells = 0;    // of the last corridor tried
+  std::size_t corridor_cells = 0;    // of the last corridor tried (of its 4 x 4 blocks)
 };
 
 // Which edge or node each skeleton cell of a graph is: built once per graph.
@@ -91,10 +96,12 @@ class CorridorSearch {
   // to take.
   std::vector<RoadwayLeg> corridor_edges(const Attachment& a, const Attachment& b, double lambda,
                                          const std::vector<std::uint8_t>& avoid, double* cost) const;
-  // Marks the corridor's cells in this thread's spread budgets, which hold them as a search
-  // region until its next spread, and counts them.
+  // Marks the corridor's blocks in this thread's spread budgets, which hold them as a search
+  // region (region()) until its next spread; returns the cells of those blocks.
   std::size_t corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
                              bool with_neighbours) const;
+  SearchRegion region() const;
+  static constexpr int kBlockShift = 2, kBlock = 1 << kBlockShift;  // the corridor's blocks: 4 x 4 cells
 
   const OccupancyGrid& grid_;
   const DistanceField& clearance_;
@@ -102,6 +109,8 @@ class CorridorSearch {
   RoadwayIndex index_;
   std::vector<double> penalty_along_;  // each edge's width penalty integrated along it [m]
   const LandmarkHeuristic* landmarks_;
+  int blocks_x_, blocks_y_;
+  std::vector<std::uint8_t> block_free_;  // a block holds a free cell
 };
 
 // Hierarchical routing on one planning map: its landmarks (built here, a few seconds on a

@@ -32,6 +32,9 @@ void SearchParams::validate() const {
   if (!std::isfinite(max_time_ms) || max_time_ms < 0.0) {
     throw EngineError(ErrorCode::InvalidArgument, "max_time_ms must be a finite number >= 0");
   }
+  if (!(heuristic_weight >= 1.0 && heuristic_weight <= 2.0)) {
+    throw EngineError(ErrorCode::InvalidArgument, "heuristic_weight must be in [1, 2]");
+  }
   if (batch_size < 1 || batch_size > 1'000'000) {
     throw EngineError(ErrorCode::InvalidArgument, "batch_size must be in [1, 1000000]");
   }

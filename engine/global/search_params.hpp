@@ -26,6 +26,10 @@ struct SearchParams {
   std::int64_t max_expansions = 0;     // stop with LimitReached after this many; 0 = no limit
   double max_time_ms = 0.0;            // stop with LimitReached after this long [ms]; 0 = none
   int batch_size = 2048;               // cells per observer batch
+  // f = g + w h (weighted A*): a route costs at most w times the best, found with far fewer
+  // cells expanded where the heuristic falls short of the cost everywhere by about the same
+  // (a landmark beside the goal); 1 = optimal.
+  double heuristic_weight = 1.0;
 
   // Throws EngineError(InvalidArgument) naming the bad field.
   void validate() const;

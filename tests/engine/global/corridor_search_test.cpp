@@ -116,17 +116,18 @@ TEST(CorridorSearch, AStartOffTheGraphOrABlockedCorridorFallsBack) {
   // A region keeps the search in: every cell, the full search's route; the cells of that
   // route but one, none (the start and goal inside, the way between them cut).
   const SearchResult whole = astar.search(start, goal, improved_search_params());
-  std::vector<std::uint32_t> stamps(static_cast<std::size_t>(map.grid().cell_count()), 7);
-  const SearchResult everywhere = astar.search_within(CellStamps{stamps, 7}, start, goal, improved_search_params());
+  const std::uint32_t in = 7u << SearchRegion::kMarkShift, out = 6u << SearchRegion::kMarkShift;
+  std::vector<std::uint32_t> stamps(static_cast<std::size_t>(map.grid().cell_count()), in | 42u);
+  const SearchResult everywhere = astar.search_within(SearchRegion{stamps, 7, 0, map.grid().width()}, start, goal, improved_search_params());
   EXPECT_EQ(everywhere.path, whole.path);
   std::fill(stamps.begin(), stamps.end(), 0);
-  for (const Cell c : whole.path) stamps[static_cast<std::size_t>(map.grid().index(c))] = 7;
-  EXPECT_EQ(astar.search_within(CellStamps{stamps, 7}, start, goal, improved_search_params()).path, whole.path);
-  stamps[static_cast<std::size_t>(map.grid().index(whole.path[whole.path.size() / 2]))] = 6;
-  EXPECT_EQ(astar.search_within(CellStamps{stamps, 7}, start, goal, improved_search_params()).status, SearchStatus::NoPath);
+  for (const Cell c : whole.path) stamps[static_cast<std::size_t>(map.grid().index(c))] = in;
+  EXPECT_EQ(astar.search_within(SearchRegion{stamps, 7, 0, map.grid().width()}, start, goal, improved_search_params()).path, whole.path);
+  stamps[static_cast<std::size_t>(map.grid().index(whole.path[whole.path.size() / 2]))] = out | 7u;
+  EXPECT_EQ(astar.search_within(SearchRegion{stamps, 7, 0, map.grid().width()}, start, goal, improved_search_params()).status, SearchStatus::NoPath);
   // Stamps that are not one a cell are refused.
-  const std::vector<std::uint32_t> few(10, 7);
-  EXPECT_THROW(astar.search_within(CellStamps{few, 7}, start, goal, improved_search_params()), EngineError);
+  const std::vector<std::uint32_t> few(10, in);
+  EXPECT_THROW(astar.search_within(SearchRegion{few, 7, 0, map.grid().width()}, start, goal, improved_search_params()), EngineError);
 }
 
 TEST(CorridorSearch, ARoadwayBlockedSinceTheGraphWasMadeIsGoneRound) {
