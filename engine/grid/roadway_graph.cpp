@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 #include <utility>
 #include <cstdio>
 #include <cstdlib>
@@ -39,21 +40,26 @@ struct RawEdge {
 };
 
 struct Nodes {
-  std::vector<int> of;        // node id of each pixel, -1 for none
+  // The node id of each node pixel: a few thousand pixels of a map's hundreds of millions
+  // (4 bytes a cell were 0.8 GB at 200 M cells).
+  std::unordered_map<Index, int> of;
   std::vector<Index> pixel;   // each node's pixel
   std::vector<RoadwayNodeKind> kind;
   int add(Index i, RoadwayNodeKind k) {
     pixel.push_back(i);
     kind.push_back(k);
-    of[static_cast<std::size_t>(i)] = static_cast<int>(pixel.size()) - 1;
+    of[i] = static_cast<int>(pixel.size()) - 1;
     return static_cast<int>(pixel.size()) - 1;
+  }
+  int at(Index i) const {  // -1 for none
+    const auto it = of.find(i);
+    return it == of.end() ? -1 : it->second;
   }
 };
 
 // Ends are dead ends; touching junction pixels are one junction, at its widest pixel.
 Nodes find_nodes(const Skeleton& s) {
   Nodes n;
-  n.of.assign(s.size(), -1);
   std::vector<std::uint8_t> junction(s.size(), 0);
   for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
     if (!s.on(i)) continue;
@@ -73,15 +79,15 @@ Nodes find_nodes(const Skeleton& s) {
   }
   junction = std::move(member);
   for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
-    if (!junction[static_cast<std::size_t>(i)] || n.of[static_cast<std::size_t>(i)] >= 0) continue;
+    if (!junction[static_cast<std::size_t>(i)] || n.at(i) >= 0) continue;
     std::vector<Index> cluster{i}, todo{i};
     const int id = n.add(i, RoadwayNodeKind::Junction);
     while (!todo.empty()) {
       const Index c = todo.back();
       todo.pop_back();
       for (const Index q : s.around(c)) {
-        if (q < 0 || !junction[static_cast<std::size_t>(q)] || n.of[static_cast<std::size_t>(q)] >= 0) continue;
-        n.of[static_cast<std::size_t>(q)] = id;
+        if (q < 0 || !junction[static_cast<std::size_t>(q)] || n.at(q) >= 0) continue;
+        n.of[q] = id;
         cluster.push_back(q);
         todo.push_back(q);
       }
@@ -102,7 +108,7 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
     std::vector<Index> members{nodes.pixel[static_cast<std::size_t>(id)]};
     for (std::size_t m = 0; m < members.size(); ++m) {
       for (const Index q : s.around(members[m])) {
-        if (q >= 0 && nodes.of[static_cast<std::size_t>(q)] == id && std::find(members.begin(), members.end(), q) == members.end()) {
+        if (q >= 0 && nodes.at(q) == id && std::find(members.begin(), members.end(), q) == members.end()) {
           members.push_back(q);
         }
       }
@@ -110,7 +116,7 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
     for (const Index m : members) {
       for (const Index q : s.around(m)) {
         if (q < 0) continue;
-        const int other = nodes.of[static_cast<std::size_t>(q)];
+        const int other = nodes.at(q);
         if (other == id) continue;
         if (other >= 0) {  // two nodes side by side
           if (direct.insert({std::min(id, other), std::max(id, other)}).second) {
@@ -125,16 +131,16 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
           // A node next to us ends the edge (our own node only once we have left it).
           Index end = -1;
           for (const Index n : s.around(cur)) {
-            const int at = n < 0 ? -1 : nodes.of[static_cast<std::size_t>(n)];
+            const int at = n < 0 ? -1 : nodes.at(n);
             if (at >= 0 && (at != id || e.pixels.size() > 2)) end = n;
           }
           if (end >= 0) {
-            e.to = nodes.of[static_cast<std::size_t>(end)];
+            e.to = nodes.at(end);
             e.length_m += s.step_m(cur, end);
             break;
           }
           const Index next = next_pixel(s, cur, [&](Index n) {
-            return visited[static_cast<std::size_t>(n)] || nodes.of[static_cast<std::size_t>(n)] >= 0;
+            return visited[static_cast<std::size_t>(n)] || nodes.at(n) >= 0;
           });
           if (next < 0) {
             // A corner pixel of a staircase beside its own node is no roadway; anything

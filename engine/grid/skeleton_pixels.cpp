@@ -1,5 +1,7 @@
 #include "engine/grid/skeleton_pixels.hpp"
 
+#include <unordered_map>
+
 #include "engine/grid/free_space_skeleton.hpp"
 
 namespace drift {
@@ -51,7 +53,13 @@ void make_minimal(Skeleton& s) {
 // Removes spurs (branches from the centre line into a bump of the wall) and specks, until
 // none is left: a removed spur can leave its junction a plain line with another spur.
 void prune(Skeleton& s, double spur_share, double min_piece_m) {
-  std::vector<int> stamp(s.size(), -1);
+  // The walk each pixel was last met in: the walks keep to the ends' chains (4 bytes a
+  // cell were 0.8 GB at 200 M cells).
+  std::unordered_map<SkeletonIndex, int> stamp;
+  auto in_walk = [&](SkeletonIndex n, int walk) {
+    const auto it = stamp.find(n);
+    return it != stamp.end() && it->second == walk;
+  };
   int walk = 0;
   for (int round = 0; round < 16; ++round) {
     bool changed = false;
@@ -66,18 +74,18 @@ void prune(Skeleton& s, double spur_share, double min_piece_m) {
       if (runs != 1) continue;
       ++walk;
       std::vector<SkeletonIndex> path{e};
-      stamp[static_cast<std::size_t>(e)] = walk;
+      stamp[e] = walk;
       double length = 0;
       SkeletonIndex junction = -1;
       for (SkeletonIndex cur = e;;) {
-        const SkeletonIndex next = next_pixel(s, cur, [&](SkeletonIndex n) { return stamp[static_cast<std::size_t>(n)] == walk; });
+        const SkeletonIndex next = next_pixel(s, cur, [&](SkeletonIndex n) { return in_walk(n, walk); });
         if (next < 0) break;  // the other end of a piece with no junction
         length += s.step_m(cur, next);
         if (s.branches(next)) {
           junction = next;
           break;
         }
-        stamp[static_cast<std::size_t>(next)] = walk;
+        stamp[next] = walk;
         path.push_back(next);
         cur = next;
       }
