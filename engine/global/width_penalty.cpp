@@ -48,10 +48,8 @@ TurningRoom turning_room(const DistanceField& clearance, const Footprint& footpr
 
 std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params) {
   params.validate();
-  const auto& w = width.widths();
-  const auto& o = width.centre_offsets();
-  std::vector<float> p(w.size());
-  for (std::size_t k = 0; k < w.size(); ++k) p[k] = width_term(w[k], o[k], params);
+  std::vector<float> p(width.chords().size());
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = width_term(width.width_at(k), width.centre_offset_at(k), params);
   return p;
 }
 
@@ -67,11 +65,9 @@ void update_penalty(std::vector<float>& penalty, const RoadwayWidth& width, cons
                     const Footprint& footprint, double margin, const WidthPenaltyParams& params,
                     std::span<const std::size_t> cells) {
   const TurningRoom room = turning_room(clearance, footprint, margin);
-  const auto& w = width.widths();
-  const auto& o = width.centre_offsets();
   const auto& c = clearance.values();
   for (const std::size_t k : cells) {
-    penalty[k] = width_term(w[k], o[k], params);
+    penalty[k] = width_term(width.width_at(k), width.centre_offset_at(k), params);
     if (room.applies()) penalty[k] = room.add(penalty[k], c[k], params);
   }
 }

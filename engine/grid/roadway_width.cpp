@@ -1,6 +1,8 @@
 #include "engine/grid/roadway_width.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <unordered_map>
 
@@ -10,30 +12,49 @@ namespace {
 
 constexpr int kDirections[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};  // the order W's ties follow
 
-double step_of(const OccupancyGrid& grid, int dx, int dy) {
-  return grid.resolution() * std::sqrt(double(dx * dx + dy * dy));
-}
+// A cell's chord in 32 bits: its length in cells (0: none), half the distance in cells from
+// the cell to its midpoint doubled, rounded down (the parity is the length's), and whether
+// it runs diagonally. A chord is only kept if it is the shortest of the four through the
+// cell, so its length is at most the grid's shorter side: under 2^16 cells within A*'s
+// 2^32-cell limit; longer runs are offered as none (a chord of 65535 cells stands for them,
+// never the shortest).
+struct Chord {
+  static constexpr std::uint32_t kLengthBits = 16, kMaxLength = (1u << kLengthBits) - 1;
+  static std::uint32_t pack(int length, int i, bool diagonal) {
+    const auto l = static_cast<std::uint32_t>(std::min<int>(length, kMaxLength));
+    const auto twice_offset = static_cast<std::uint32_t>(std::abs(2 * i - (length - 1)));
+    return l | (std::min(twice_offset >> 1, 0x7fffu) << kLengthBits) | (diagonal ? 1u << 31 : 0u);
+  }
+  static int length(std::uint32_t v) { return static_cast<int>(v & kMaxLength); }
+  static double step(std::uint32_t v, double res) { return (v >> 31) ? res * std::sqrt(2.0) : res; }
+  static float width(std::uint32_t v, double res) {
+    return length(v) == 0 ? 0.0f : static_cast<float>(length(v) * step(v, res));
+  }
+  static float offset(std::uint32_t v, double res) {
+    if (length(v) == 0) return 0.0f;
+    const std::uint32_t twice = (((v >> kLengthBits) & 0x7fffu) << 1) | static_cast<std::uint32_t>((length(v) - 1) & 1);
+    return static_cast<float>(static_cast<double>(twice) / 2.0 * step(v, res));
+  }
+};
 
 // The chord through a run of `length` free cells, offered to its cell `i`: kept if shorter
 // than what the cell has (the one rule for W and o, for the whole grid and for an update).
-void offer(std::size_t k, int length, int i, double step, std::vector<float>& width_m, std::vector<float>& offset_m) {
-  const float chord = static_cast<float>(length * step);
-  if (chord < width_m[k]) {
-    width_m[k] = chord;
-    offset_m[k] = static_cast<float>(std::abs(i - (length - 1) / 2.0) * step);
-  }
+void offer(std::size_t k, int length, int i, int dx, int dy, double res, std::vector<std::uint32_t>& chords) {
+  const bool diagonal = dx != 0 && dy != 0;
+  const std::uint32_t mine = Chord::pack(length, i, diagonal);
+  const std::uint32_t had = chords[k];
+  if (Chord::length(had) == 0 || Chord::width(mine, res) < Chord::width(had, res)) chords[k] = mine;
 }
 
 // Walks every line of the grid in direction (dx, dy) and, for each free run, offers each of
 // its cells the run's chord length and the cell's offset from the run's midpoint.
-void scan_direction(const OccupancyGrid& grid, int dx, int dy, std::vector<float>& width_m,
-                    std::vector<float>& offset_m) {
+void scan_direction(const OccupancyGrid& grid, int dx, int dy, std::vector<std::uint32_t>& chords) {
   const int w = grid.width();
   const int h = grid.height();
-  const double step = step_of(grid, dx, dy);
+  const double res = grid.resolution();
   auto offer_run = [&](Cell first, int length) {
     for (int i = 0; i < length; ++i) {
-      offer(static_cast<std::size_t>(first.y + i * dy) * w + (first.x + i * dx), length, i, step, width_m, offset_m);
+      offer(static_cast<std::size_t>(first.y + i * dy) * w + (first.x + i * dx), length, i, dx, dy, res, chords);
     }
   };
   // A line starts at every cell whose predecessor (x - dx, y - dy) lies outside the grid.
@@ -67,14 +88,25 @@ std::pair<Cell, int> run_through(const OccupancyGrid& grid, Cell c, int dx, int 
 
 }  // namespace
 
-RoadwayWidth::RoadwayWidth(const OccupancyGrid& grid) : width_(grid.width()), height_(grid.height()) {
-  const auto n = static_cast<std::size_t>(grid.cell_count());
-  width_m_.assign(n, std::numeric_limits<float>::infinity());
-  offset_m_.assign(n, 0.0f);
-  for (const auto& [dx, dy] : kDirections) scan_direction(grid, dx, dy, width_m_, offset_m_);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(width_m_[k])) width_m_[k] = 0.0f;
-  }
+RoadwayWidth::RoadwayWidth(const OccupancyGrid& grid)
+    : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()) {
+  chords_.assign(static_cast<std::size_t>(grid.cell_count()), 0u);
+  for (const auto& [dx, dy] : kDirections) scan_direction(grid, dx, dy, chords_);
+}
+
+float RoadwayWidth::width_at(std::size_t k) const { return Chord::width(chords_[k], resolution_); }
+float RoadwayWidth::centre_offset_at(std::size_t k) const { return Chord::offset(chords_[k], resolution_); }
+
+std::vector<float> RoadwayWidth::widths() const {
+  std::vector<float> out(chords_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = width_at(k);
+  return out;
+}
+
+std::vector<float> RoadwayWidth::centre_offsets() const {
+  std::vector<float> out(chords_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = centre_offset_at(k);
+  return out;
 }
 
 std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const Cell> blocked) {
@@ -112,8 +144,7 @@ std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const
   // Each of them again from scratch, its four chords in the constructor's order.
   for (Changed& ch : changed) {
     const std::size_t k = idx(ch.c);
-    width_m_[k] = std::numeric_limits<float>::infinity();
-    offset_m_[k] = 0.0f;
+    chords_[k] = 0u;
     if (grid.at(ch.c) == CellState::Free) {
       for (int d = 0; d < 4; ++d) {
         const auto [dx, dy] = kDirections[d];
@@ -122,10 +153,9 @@ std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const
           const auto [first, length] = run_through(grid, ch.c, dx, dy);
           run = {length, dx != 0 ? ch.c.x - first.x : ch.c.y - first.y};
         }
-        offer(k, run.length, run.i, step_of(grid, dx, dy), width_m_, offset_m_);
+        offer(k, run.length, run.i, dx, dy, grid.resolution(), chords_);
       }
     }
-    if (!std::isfinite(width_m_[k])) width_m_[k] = 0.0f;
   }
   std::vector<Cell> cells;
   cells.reserve(changed.size());

@@ -7,7 +7,10 @@
 // and the roadway centre at n is that chord's midpoint, so the centre offset o(n) [m] is
 // the distance from n to that midpoint. In a straight roadway this is the perpendicular
 // width (within 8% at any heading) and the distance to the centre line.
-// Non-free cells have W = 0 and o = 0.
+// Non-free cells have W = 0 and o = 0. Each cell keeps its chord in 4 bytes (its length in
+// cells, the cell's place on it, whether it is a diagonal), from which W and o are read
+// exactly as they were computed: two floats a cell were 1.6 GB at 200 M cells.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -28,17 +31,20 @@ class RoadwayWidth {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  float width_at(Cell c) const { return width_m_[idx(c)]; }          // W(n) [m]
-  float centre_offset_at(Cell c) const { return offset_m_[idx(c)]; }  // o(n) [m]
-  const std::vector<float>& widths() const { return width_m_; }
-  const std::vector<float>& centre_offsets() const { return offset_m_; }
+  float width_at(Cell c) const { return width_at(idx(c)); }                  // W(n) [m]
+  float centre_offset_at(Cell c) const { return centre_offset_at(idx(c)); }  // o(n) [m]
+  float width_at(std::size_t k) const;                                       // by row-major index
+  float centre_offset_at(std::size_t k) const;
+  std::vector<float> widths() const;          // W of every cell, row-major (a copy)
+  std::vector<float> centre_offsets() const;  // o of every cell
+  std::span<const std::uint32_t> chords() const { return chords_; }  // as kept
 
  private:
   std::size_t idx(Cell c) const { return static_cast<std::size_t>(c.y) * width_ + c.x; }
   int width_ = 0;
   int height_ = 0;
-  std::vector<float> width_m_;
-  std::vector<float> offset_m_;
+  double resolution_ = 0.0;
+  std::vector<std::uint32_t> chords_;  // roadway_width.cpp: Chord
 };
 
 }  // namespace drift

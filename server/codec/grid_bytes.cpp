@@ -10,11 +10,11 @@ namespace drift::codec {
 std::string grid_layer_bytes(const PlanningMap& map, GridLayer layer) {
   const OccupancyGrid& g = map.grid();
   std::string out(g.cells().size(), '\0');
-  const std::vector<float>& widths = map.roadway_width().widths();
+  const RoadwayWidth& width = map.roadway_width();
   for (std::size_t i = 0; i < g.cells().size(); ++i) {
     const CellState s = g.cells()[i];
     if (layer == GridLayer::Width) {
-      out[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(widths[i] / kWidthStep)) : 255);
+      out[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(width.width_at(i) / kWidthStep)) : 255);
     } else {
       out[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
     }

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
 
+#include "engine/grid/ros_map_io.hpp"
 #include "tests/support/ascii_map.hpp"
 
 namespace drift {
@@ -52,6 +56,41 @@ TEST(RoadwayWidth, SingleFreeCell) {
   const RoadwayWidth w(m.grid);
   EXPECT_FLOAT_EQ(w.width_at({1, 1}), 0.1f);
   EXPECT_FLOAT_EQ(w.centre_offset_at({1, 1}), 0.0f);
+}
+
+// W and o as floats, cell by cell, the plain way: each free cell's four runs walked from the
+// cell itself, the shortest kept (the first of equals, in the order x, y and the two
+// diagonals). The 4-byte chords must read back as exactly these bits.
+TEST(RoadwayWidth, ChordsReadBackAsTheFloatsOfAPlainWalk) {
+  const OccupancyGrid g = read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml");
+  const RoadwayWidth w(g);
+  const int dirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  std::int64_t checked = 0, differ = 0;
+  for (int y = 0; y < g.height(); y += 3) {
+    for (int x = 0; x < g.width(); x += 3) {
+      float width = 0.0f, offset = 0.0f;
+      if (g.is_free({x, y})) {
+        width = std::numeric_limits<float>::infinity();
+        for (const auto& d : dirs) {
+          int back = 0, ahead = 0;
+          while (g.is_free({x - (back + 1) * d[0], y - (back + 1) * d[1]})) ++back;
+          while (g.is_free({x + (ahead + 1) * d[0], y + (ahead + 1) * d[1]})) ++ahead;
+          const int length = back + ahead + 1;
+          const double step = g.resolution() * std::sqrt(double(d[0] * d[0] + d[1] * d[1]));
+          const auto chord = static_cast<float>(length * step);
+          if (chord < width) {
+            width = chord;
+            offset = static_cast<float>(std::abs(back - (length - 1) / 2.0) * step);
+          }
+        }
+      }
+      ++checked;
+      const float got_w = w.width_at(Cell{x, y}), got_o = w.centre_offset_at(Cell{x, y});
+      differ += std::memcmp(&got_w, &width, sizeof width) != 0 || std::memcmp(&got_o, &offset, sizeof offset) != 0;
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  EXPECT_EQ(differ, 0);
 }
 
 }  // namespace
