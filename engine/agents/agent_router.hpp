@@ -17,7 +17,7 @@ class AgentRouter {
  public:
   // The world (with static obstacles burnt in), its DistanceField and the width penalty of
   // its cells (width_penalty.hpp); all must outlive the router.
-  AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, std::span<const float> penalty);
+  AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, std::span<const std::uint16_t> penalty);
   AgentRouter(const OccupancyGrid&&, const DistanceField&, std::span<const float>) = delete;
   AgentRouter(const OccupancyGrid&, const DistanceField&&, std::span<const float>) = delete;
 
@@ -34,7 +34,7 @@ class AgentRouter {
   std::vector<Point2> smoothed(std::vector<Point2> path, const AgentSpec& agent) const;
   const OccupancyGrid* world_;
   const DistanceField* clearance_;
-  std::span<const float> penalty_;
+  std::span<const std::uint16_t> penalty_;
 };
 
 }  // namespace drift

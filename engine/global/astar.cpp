@@ -69,7 +69,7 @@ const char* to_string(SearchStatus s) {
   return "no_path";
 }
 
-AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty, std::span<const std::uint8_t> headings)
+AStar::AStar(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty, std::span<const std::uint8_t> headings)
     : grid_(&grid), penalty_(penalty), headings_(headings), padded_width_(grid.width() + 2) {
   if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != grid.cell_count()) {
     throw EngineError(ErrorCode::InvalidArgument, "width penalty size does not match the grid");
@@ -83,9 +83,6 @@ AStar::AStar(const OccupancyGrid& grid, std::span<const float> penalty, std::spa
   }
   nodes_ = LazyZeroArray<Node>(n);
   has_penalty_ = !penalty.empty();
-  for (const float v : penalty) {
-    if (!(v >= 0.0f && v <= kPenaltyLimit)) throw EngineError(ErrorCode::InvalidArgument, "width penalty values must be in [0, 8]");
-  }
 }
 
 // A node's passability and penalty, from the grid, the heading masks and the penalty field,
@@ -99,7 +96,7 @@ inline AStar::Node& AStar::node(std::size_t p) {
     if (grid_->contains({x, y})) {
       const auto i = static_cast<std::size_t>(grid_->index({x, y}));
       n.passable = grid_->at({x, y}) == CellState::Free ? (headings_.empty() ? std::uint8_t{0xFF} : headings_[i]) : 0;
-      if (has_penalty_) n.penalty = static_cast<std::uint16_t>(std::lround(penalty_[i] / kPenaltyStep));
+      if (has_penalty_) n.penalty = penalty_[i];
     }
   }
   return n;

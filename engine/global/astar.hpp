@@ -68,16 +68,15 @@ struct SearchRegion {
 
 class AStar {
  public:
-  // penalty: the width penalty P(n) for every cell of grid (row-major), or empty when no
-  // width term will be used; values are held in steps of kPenaltyStep (width_penalty()
-  // rounds to them). Throws EngineError if its size does not match the grid or a value is
-  // outside [0, kPenaltyLimit].
+  // penalty: the width penalty P(n) for every cell of grid (row-major) in steps of
+  // kPenaltyStep (width_penalty.hpp), or empty when no width term will be used. Throws
+  // EngineError if its size does not match the grid.
   // headings: for every cell the heading mask of heading_masks.hpp (bit d: the footprint may
   // stand there facing step d); a step into a cell needs its heading's bit. Empty: every
   // free cell at every heading.
   // The grid, penalty and headings are read as searches reach their cells: they must
   // outlive the AStar (a PlanningMap's do, as its RoutePlanner holds it).
-  explicit AStar(const OccupancyGrid& grid, std::span<const float> penalty = {},
+  explicit AStar(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty = {},
                  std::span<const std::uint8_t> headings = {});
   AStar(const OccupancyGrid&&, std::span<const float> = {}, std::span<const std::uint8_t> = {}) = delete;
 
@@ -120,7 +119,7 @@ class AStar {
   Node& node(std::size_t p);  // nodes_[p], its passability and penalty read on first use
 
   const OccupancyGrid* grid_;
-  std::span<const float> penalty_;
+  std::span<const std::uint16_t> penalty_;
   std::span<const std::uint8_t> headings_;
   int padded_width_;
   bool has_penalty_ = false;

@@ -36,7 +36,7 @@ const RoadwayIndex::Owner* RoadwayIndex::find(std::int64_t cell) const {
 }
 
 CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                               std::span<const float> penalty, const LandmarkHeuristic* landmarks)
+                               std::span<const std::uint16_t> penalty, const LandmarkHeuristic* landmarks)
     : grid_(free_space),
       clearance_(clearance),
       graph_(graph),
@@ -61,7 +61,7 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
     const auto& cells = graph.edges[e].cells;
     double sum = 0;
-    for (const Cell c : cells) sum += penalty[static_cast<std::size_t>(free_space.index(c))];
+    for (const Cell c : cells) sum += penalty_of(penalty[static_cast<std::size_t>(free_space.index(c))]);
     // The mean along the centre line, over its length.
     if (!cells.empty()) penalty_along_[e] = sum / static_cast<double>(cells.size()) * graph.edges[e].length_m;
   }

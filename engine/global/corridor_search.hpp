@@ -72,13 +72,13 @@ class CorridorSearch {
   // traversable), taken by the refinement and the full search where they hold; null for
   // none. It must outlive the search.
   CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                 std::span<const float> penalty = {}, const LandmarkHeuristic* landmarks = nullptr);
+                 std::span<const std::uint16_t> penalty = {}, const LandmarkHeuristic* landmarks = nullptr);
   // It keeps references: no temporaries.
-  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const float> = {},
+  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const std::uint16_t> = {},
                  const LandmarkHeuristic* = nullptr) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const float> = {},
+  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const std::uint16_t> = {},
                  const LandmarkHeuristic* = nullptr) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const float> = {},
+  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const std::uint16_t> = {},
                  const LandmarkHeuristic* = nullptr) = delete;
   static constexpr double kAlternative = 1.25;
   CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},

@@ -35,7 +35,7 @@ class LandmarkHeuristic {
   // traversable: the cells the robot's centre may take (PlanningMap::traversable); penalty:
   // its width penalty (PlanningMap::penalty), or empty for none (then lambda is taken as 0).
   // It keeps a pointer to traversable, to tell the grid it serves.
-  LandmarkHeuristic(const OccupancyGrid& traversable, std::span<const float> penalty, const LandmarkParams& params = {});
+  LandmarkHeuristic(const OccupancyGrid& traversable, std::span<const std::uint16_t> penalty, const LandmarkParams& params = {});
   LandmarkHeuristic(const OccupancyGrid&&, std::span<const float>, const LandmarkParams& = {}) = delete;
 
   // Whether it was built on this grid (the same object), and whether its bounds hold for a

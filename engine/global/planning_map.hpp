@@ -41,7 +41,7 @@ class PlanningMap {
   const OccupancyGrid& traversable() const { return traversable_; } // fits at some grid heading
   const DistanceField& clearance() const { return clearance_; }
   const RoadwayWidth& roadway_width() const { return width_; }
-  std::span<const float> penalty() const { return penalty_; }
+  std::span<const std::uint16_t> penalty() const { return penalty_; }  // in steps (width_penalty.hpp)
   std::span<const std::uint8_t> headings() const { return headings_; }  // heading_masks.hpp
   const FootprintChecker& checker() const { return checker_; }         // on grid()
   const PlanningMapParams& params() const { return params_; }
@@ -56,7 +56,7 @@ class PlanningMap {
   RoadwayWidth width_;
   std::vector<std::uint8_t> headings_;
   OccupancyGrid traversable_;
-  std::vector<float> penalty_;
+  PenaltySteps penalty_;
   FootprintChecker checker_;
 };
 

@@ -19,10 +19,10 @@ void WidthPenaltyParams::validate() const {
 
 namespace {
 
-float rounded(double v) { return static_cast<float>(std::round(v / kPenaltyStep)) * kPenaltyStep; }
+std::uint16_t rounded(double v) { return static_cast<std::uint16_t>(std::round(v / kPenaltyStep)); }
 
-// P(n) from W(n) and o(n).
-float width_term(float w, float o, const WidthPenaltyParams& params) {
+// P(n) from W(n) and o(n), in steps.
+std::uint16_t width_term(float w, float o, const WidthPenaltyParams& params) {
   if (w <= 0.0f) return rounded(params.max_penalty);
   const double centring = 2.0 * o / w;
   const double narrowness = std::max(0.0, params.reference_width_m / w - 1.0);
@@ -33,9 +33,9 @@ float width_term(float w, float o, const WidthPenaltyParams& params) {
 struct TurningRoom {
   double inner, outer, margin, half_diagonal;
   bool applies() const { return outer - inner >= 1e-6; }
-  float add(float p, float c, const WidthPenaltyParams& params) const {
+  std::uint16_t add(std::uint16_t p, float c, const WidthPenaltyParams& params) const {
     const double t = std::clamp((outer + margin - (c - half_diagonal)) / (outer - inner), 0.0, 1.0);
-    return t <= 0.0 ? p : rounded(std::min(p + t, params.max_penalty));
+    return t <= 0.0 ? p : rounded(std::min(penalty_of(p) + t, params.max_penalty));
   }
 };
 
@@ -46,14 +46,14 @@ TurningRoom turning_room(const DistanceField& clearance, const Footprint& footpr
 
 }  // namespace
 
-std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params) {
+PenaltySteps width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params) {
   params.validate();
-  std::vector<float> p(width.chords().size());
+  PenaltySteps p(width.chords().size());
   for (std::size_t k = 0; k < p.size(); ++k) p[k] = width_term(width.width_at(k), width.centre_offset_at(k), params);
   return p;
 }
 
-void add_turning_room_penalty(std::vector<float>& penalty, const DistanceField& clearance, const Footprint& footprint,
+void add_turning_room_penalty(PenaltySteps& penalty, const DistanceField& clearance, const Footprint& footprint,
                               double margin, const WidthPenaltyParams& params) {
   const TurningRoom room = turning_room(clearance, footprint, margin);
   if (!room.applies()) return;
@@ -61,7 +61,7 @@ void add_turning_room_penalty(std::vector<float>& penalty, const DistanceField& 
   for (std::size_t k = 0; k < penalty.size(); ++k) penalty[k] = room.add(penalty[k], c[k], params);
 }
 
-void update_penalty(std::vector<float>& penalty, const RoadwayWidth& width, const DistanceField& clearance,
+void update_penalty(PenaltySteps& penalty, const RoadwayWidth& width, const DistanceField& clearance,
                     const Footprint& footprint, double margin, const WidthPenaltyParams& params,
                     std::span<const std::size_t> cells) {
   const TurningRoom room = turning_room(clearance, footprint, margin);

@@ -7,7 +7,9 @@
 // The first term is 0 on the roadway centre and 1 against a wall (the path should keep to
 // the centre); the second is 0 where the roadway is at least W_ref wide and grows as it
 // narrows (the path should prefer spacious roadways). Non-free cells get P_max.
-// Values are rounded to steps of kPenaltyStep, so A* can hold them in 16 bits exactly.
+// Values are rounded to steps of kPenaltyStep and kept as that many steps, 16 bits a cell
+// (a float a cell was 0.8 GB at 200 M cells); penalty_of reads one back exactly.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -19,6 +21,8 @@ namespace drift {
 
 inline constexpr float kPenaltyStep = 1.0f / 8192.0f;
 inline constexpr float kPenaltyLimit = 65535.0f * kPenaltyStep;  // about 8
+using PenaltySteps = std::vector<std::uint16_t>;  // P(n) of each cell, in steps of kPenaltyStep
+inline float penalty_of(std::uint16_t steps) { return static_cast<float>(steps) * kPenaltyStep; }
 
 struct WidthPenaltyParams {
   double reference_width_m = 4.0;  // W_ref: the usual roadway width [m]
@@ -26,19 +30,19 @@ struct WidthPenaltyParams {
   void validate() const;           // throws EngineError(InvalidArgument)
 };
 
-std::vector<float> width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params);
+PenaltySteps width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params);
 
 // Room to turn: where the clearance is below the footprint's circumscribed radius plus the
 // margin, the chassis cannot turn on the spot; adds
 //   t(n) = clamp((R_c + margin - c(n)) / (R_c - R_i), 0, 1)
 // to P(n) (c(n) the clearance less half a cell diagonal, R_i / R_c the inscribed and
 // circumscribed radii), clamped to P_max, so routes prefer room to turn. 0 for a circle.
-void add_turning_room_penalty(std::vector<float>& penalty, const DistanceField& clearance, const Footprint& footprint,
+void add_turning_room_penalty(PenaltySteps& penalty, const DistanceField& clearance, const Footprint& footprint,
                               double margin, const WidthPenaltyParams& params);
 
 // Both terms again for the cells listed (indices), as width_penalty and then
 // add_turning_room_penalty give them: for a change of W, o or the clearance there.
-void update_penalty(std::vector<float>& penalty, const RoadwayWidth& width, const DistanceField& clearance,
+void update_penalty(PenaltySteps& penalty, const RoadwayWidth& width, const DistanceField& clearance,
                     const Footprint& footprint, double margin, const WidthPenaltyParams& params,
                     std::span<const std::size_t> cells);
 

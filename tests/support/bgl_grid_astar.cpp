@@ -59,7 +59,7 @@ struct BglGridAStar::Impl {
   std::vector<boost::default_color_type> color;
 };
 
-BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const float> penalty,
+BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const std::uint16_t> penalty,
                            double lambda, std::span<const std::uint8_t> headings)
     : impl_(std::make_unique<Impl>()) {
   impl_->width = grid.width();
@@ -83,7 +83,7 @@ BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::spa
           const auto a = static_cast<std::uint32_t>(grid.index({x, y}));
           const auto b = static_cast<std::uint32_t>(grid.index(n));
           edges.emplace_back(a, b);
-          weights.push_back(penalty.empty() ? step : width_step_cost(step, penalty[a], penalty[b], lambda));
+          weights.push_back(penalty.empty() ? step : width_step_cost(step, penalty_of(penalty[a]), penalty_of(penalty[b]), lambda));
         }
       }
     }

@@ -17,7 +17,7 @@ class BglGridAStar {
   // penalty may be empty (classic costs); otherwise steps cost width_step_cost(..., lambda).
   // headings (heading_masks.hpp) may be empty; otherwise a step into a cell needs the bit of
   // its direction.
-  BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const float> penalty = {},
+  BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const std::uint16_t> penalty = {},
                double lambda = 0.0, std::span<const std::uint8_t> headings = {});
   ~BglGridAStar();
   // The optimal path cost from start to goal [m], or infinity when there is none.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/global/width_penalty.hpp"
 #include "tests/support/ascii_map.hpp"
 
 namespace drift {
@@ -244,8 +245,8 @@ TEST(AStar, InvalidParametersAreRejected) {
 TEST(AStar, PenaltyInCostSteersAwayFromPenalisedCells) {
   // An open 3-row corridor: with the middle row cheap, the path keeps to it.
   const OccupancyGrid g(10, 3, 1.0);
-  std::vector<float> penalty(30, 1.0f);
-  for (int x = 0; x < 10; ++x) penalty[static_cast<std::size_t>(10 + x)] = 0.0f;
+  PenaltySteps penalty(30, static_cast<std::uint16_t>(1.0f / kPenaltyStep));  // 1 everywhere
+  for (int x = 0; x < 10; ++x) penalty[static_cast<std::size_t>(10 + x)] = 0;
   AStar a(g, penalty);
   SearchParams p;
   p.width_term = WidthTerm::InCost;

@@ -39,7 +39,7 @@ void expect_same_fields(const PlanningMap& incremental, const PlanningMap& scrat
   const std::vector<std::uint8_t> ha(a.headings().begin(), a.headings().end()), hb(b.headings().begin(), b.headings().end());
   EXPECT_TRUE(same_bits(ha, hb)) << what << ": heading masks first differ at " << first_difference(ha, hb);
   EXPECT_TRUE(same_bits(a.traversable().cells(), b.traversable().cells())) << what;
-  const std::vector<float> pa(a.penalty().begin(), a.penalty().end()), pb(b.penalty().begin(), b.penalty().end());
+  const std::vector<std::uint16_t> pa(a.penalty().begin(), a.penalty().end()), pb(b.penalty().begin(), b.penalty().end());
   EXPECT_TRUE(same_bits(pa, pb)) << what << ": penalty first differs at " << first_difference(pa, pb);
 }
 
