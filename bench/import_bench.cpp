@@ -41,6 +41,19 @@ void Import(benchmark::State& state, const std::string* path, double resolution)
   state.counters["cells"] = static_cast<double>(r.grid.cell_count());
 }
 
+// A cloud's import and PCL's reading of it, `iterations` times each, as a ratio.
+void register_pair(const char* name, const std::string* path, double resolution, int iterations) {
+  benchmark::RegisterBenchmark((std::string("pcl_read/") + name).c_str(), PclRead, path)->Unit(benchmark::kMillisecond)->Iterations(iterations);
+  benchmark::RegisterBenchmark((std::string("import/") + name).c_str(), Import, path, resolution)->Unit(benchmark::kMillisecond)->Iterations(iterations);
+}
+
+void run_all(int& argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  bench::RatioReporter reporter("import/", "pcl_read/");
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+}
+
 }  // namespace
 }  // namespace drift
 
@@ -48,12 +61,8 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   if (const char* given = std::getenv("DRIFT_BENCH_CLOUD")) {
     drift::g_cloud = given;
-    benchmark::RegisterBenchmark("pcl_read/given", drift::PclRead, &drift::g_cloud)->Unit(benchmark::kMillisecond)->Iterations(1);
-    benchmark::RegisterBenchmark("import/given", drift::Import, &drift::g_cloud, 0.1)->Unit(benchmark::kMillisecond)->Iterations(1);
-    benchmark::Initialize(&argc, argv);
-    drift::bench::RatioReporter reporter("import/", "pcl_read/");
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-    benchmark::Shutdown();
+    drift::register_pair("given", &drift::g_cloud, 0.1, 1);
+    drift::run_all(argc, argv);
     return 0;
   }
   const fs::path dir = fs::temp_directory_path() / ("drift_import_bench_" + std::to_string(::getpid()));
@@ -90,14 +99,9 @@ int main(int argc, char** argv) {
     drift::write_cloud(drift::g_kilometre, pts, drift::CloudEncoding::PcdBinary);
     std::printf("generated %zu points in %s, 1.06 x 1.04 km x 204 m\n", pts.size(), drift::g_kilometre.c_str());
   }
-  benchmark::RegisterBenchmark("pcl_read/mine_a_10M", drift::PclRead, &drift::g_cloud)->Unit(benchmark::kMillisecond)->Iterations(3);
-  benchmark::RegisterBenchmark("import/mine_a_10M", drift::Import, &drift::g_cloud, 0.1)->Unit(benchmark::kMillisecond)->Iterations(3);
-  benchmark::RegisterBenchmark("pcl_read/kilometre", drift::PclRead, &drift::g_kilometre)->Unit(benchmark::kMillisecond)->Iterations(3);
-  benchmark::RegisterBenchmark("import/kilometre", drift::Import, &drift::g_kilometre, 0.2)->Unit(benchmark::kMillisecond)->Iterations(3);
-  benchmark::Initialize(&argc, argv);
-  drift::bench::RatioReporter reporter("import/", "pcl_read/");
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  drift::register_pair("mine_a_10M", &drift::g_cloud, 0.1, 3);
+  drift::register_pair("kilometre", &drift::g_kilometre, 0.2, 3);
+  drift::run_all(argc, argv);
   if (std::getenv("DRIFT_KEEP_CLOUDS")) std::printf("clouds kept in %s\n", dir.c_str());
   else fs::remove_all(dir);
 }
