@@ -272,7 +272,7 @@ test('a start where the chassis does not fit is refused, and the footprint set i
 
 test('a generated cloud uploads, its import reaches 100 % and the new map opens', async () => {
   const cloud = path.join(server.dataDir, 'scan_small.pcd');
-  execFileSync(drift, ['generate', '--cloud', cloud, '--size', '30x20', '--seed', '3']);
+  execFileSync(drift, ['generate', '--cloud', cloud, '--size', '30x20', '--seed', '3', '--encoding', 'binary']);
   const progress = [];
   await page.exposeFunction('recordProgress', (v) => progress.push(v));
   await page.evaluate(() => new MutationObserver(() => window.recordProgress(document.querySelector('#upload-text').textContent))
@@ -285,8 +285,10 @@ test('a generated cloud uploads, its import reaches 100 % and the new map opens'
   assert.ok(progress.some((t) => t.startsWith('import')), progress.join(' | '));
   const maps = await rest('/api/v1/maps');
   assert.ok(maps.maps.some((m) => m.id === 'scan_small'));
-  // The import's report: the axis found, the stages, and the ground's height drawn.
+  // The import's report: the file read in chunks, the axis found, the stages, and the
+  // ground's height drawn.
   assert.equal(await page.$eval('#import-report', (e) => e.hidden), false);
+  assert.match(await page.textContent('#import-table'), /read\s*in chunks/);
   assert.match(await page.textContent('#import-table'), /up axis\s*\+z \(found\)/);
   assert.match(await page.textContent('#import-table'), /stage raster/);
   assert.equal(await page.$eval('#import-ground', (e) => e.hidden), false);

@@ -41,6 +41,7 @@ export function showImportReport(report) {
   if (!report) { box.hidden = true; return; }
   box.hidden = false;
   box.open = true;
+  row(table, 'read', report.streamed ? 'in chunks' : 'whole');
   row(table, 'up axis', `${report.up_axis} (${report.up_detected ? 'found' : 'given'})`);
   row(table, 'floor tilt levelled', `${fmt(report.floor_tilt_deg, 2)}°`);
   row(table, 'grade p50 / p95 / max', `${fmt(report.grade_deg?.p50)}° / ${fmt(report.grade_deg?.p95)}° / ${fmt(report.grade_deg?.max)}°`);
