@@ -207,6 +207,7 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
   void finish_upload() {
     beast::error_code close_ec;
     file_->get().body().file().close(close_ec);
+    buffer_.shrink_to_fit();  // the reads' room goes back: a kept-alive connection needs little
     ApiRequest r;
     r.method = method_;
     r.target = target_;
