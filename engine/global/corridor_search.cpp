@@ -195,16 +195,16 @@ std::vector<RoadwayLeg> CorridorSearch::corridor_edges(const Attachment& a, cons
   return legs;
 }
 
-// The free cells within a roadway's reach (its clearance plus the margin) of the corridor's
-// centre lines, its nodes, the start and the goal: a breadth-first spread whose budget
-// falls by one a step, so a cell keeps the most any seed leaves it. It spreads from one
-// roadway's seeds at a time, which keeps its steps near one another in memory; a cell that
-// already holds as much stops the next spread, which gives the budgets of one spread from all
-// the seeds at once. Its buckets hold cells as x and y, so no step divides.
 SearchRegion CorridorSearch::region() const {
   return {std::span(budgets.slot.data(), budgets.slot.size()), budgets.generation, kBlockShift, blocks_x_};
 }
 
+// The blocks holding free cells within a roadway's reach (its clearance plus the margin) of
+// the corridor's centre lines, its nodes, the start and the goal: a breadth-first spread
+// whose budget falls by one a step, so a block keeps the most any seed leaves it. It spreads
+// from one roadway's seeds at a time, which keeps its steps near one another in memory; a
+// block that already holds as much stops the next spread, which gives the budgets of one
+// spread from all the seeds at once.
 std::size_t CorridorSearch::corridor_cells(const std::vector<RoadwayLeg>& legs, Cell start, Cell goal, double margin_m,
                                            bool with_neighbours) const {
   // Blocks, not cells: a spread over the cells of a 3.5 km corridor at 0.1 m (1.9 M) took
