@@ -26,9 +26,9 @@ struct CorridorParams {
   int max_widenings = 2;        // each doubles the margin and adds the next roadways
   double attach_m = 30.0;       // how far from a roadway's centre line a start or goal may be [m]
   // The refinement's heuristic weight (SearchParams::heuristic_weight; the full search keeps
-  // the request's): at most 0.5 % over the corridor's best cost. On the 2 km level at 0.1 m
-  // the landmarks fall 1.7 m short all along a 3.8 km route, and the search expanded the
-  // roadway's whole width: 502 k cells, against 61 k at this weight for the same cost.
+  // the request's): at most 0.2 % over the corridor's best cost. On the 2 km level at 0.1 m
+  // the landmarks fall 1.7 m short all along a 3.5 km route, and the search expanded the
+  // roadway's whole width: 502 k cells, against 99 k at this weight for the same cost.
   double refine_weight = 1.002;
   void validate() const;        // throws EngineError(InvalidArgument)
 };
