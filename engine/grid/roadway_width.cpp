@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <unordered_map>
 
 namespace drift {
@@ -96,18 +95,6 @@ RoadwayWidth::RoadwayWidth(const OccupancyGrid& grid)
 
 float RoadwayWidth::width_at(std::size_t k) const { return Chord::width(chords_[k], resolution_); }
 float RoadwayWidth::centre_offset_at(std::size_t k) const { return Chord::offset(chords_[k], resolution_); }
-
-std::vector<float> RoadwayWidth::widths() const {
-  std::vector<float> out(chords_.size());
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = width_at(k);
-  return out;
-}
-
-std::vector<float> RoadwayWidth::centre_offsets() const {
-  std::vector<float> out(chords_.size());
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = centre_offset_at(k);
-  return out;
-}
 
 std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const Cell> blocked) {
   // The cells whose chord in some direction ran through a blocked cell: the free runs beside

@@ -35,9 +35,7 @@ class RoadwayWidth {
   float centre_offset_at(Cell c) const { return centre_offset_at(idx(c)); }  // o(n) [m]
   float width_at(std::size_t k) const;                                       // by row-major index
   float centre_offset_at(std::size_t k) const;
-  std::vector<float> widths() const;          // W of every cell, row-major (a copy)
-  std::vector<float> centre_offsets() const;  // o of every cell
-  std::span<const std::uint32_t> chords() const { return chords_; }  // as kept
+  std::span<const std::uint32_t> chords() const { return chords_; }  // as kept, row-major
 
  private:
   std::size_t idx(Cell c) const { return static_cast<std::size_t>(c.y) * width_ + c.x; }

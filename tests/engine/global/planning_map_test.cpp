@@ -31,11 +31,10 @@ void expect_same_fields(const PlanningMap& incremental, const PlanningMap& scrat
   EXPECT_TRUE(same_bits(a.grid().cells(), b.grid().cells())) << what;
   EXPECT_TRUE(same_bits(a.clearance().values(), b.clearance().values()))
       << what << ": clearance first differs at " << first_difference(a.clearance().values(), b.clearance().values());
-  EXPECT_TRUE(same_bits(a.roadway_width().widths(), b.roadway_width().widths()))
-      << what << ": W first differs at " << first_difference(a.roadway_width().widths(), b.roadway_width().widths());
-  EXPECT_TRUE(same_bits(a.roadway_width().centre_offsets(), b.roadway_width().centre_offsets()))
-      << what << ": o first differs at "
-      << first_difference(a.roadway_width().centre_offsets(), b.roadway_width().centre_offsets());
+  // W and o, as the chords they are read from.
+  const std::vector<std::uint32_t> wa(a.roadway_width().chords().begin(), a.roadway_width().chords().end()),
+      wb(b.roadway_width().chords().begin(), b.roadway_width().chords().end());
+  EXPECT_TRUE(same_bits(wa, wb)) << what << ": W and o first differ at " << first_difference(wa, wb);
   const std::vector<std::uint8_t> ha(a.headings().begin(), a.headings().end()), hb(b.headings().begin(), b.headings().end());
   EXPECT_TRUE(same_bits(ha, hb)) << what << ": heading masks first differ at " << first_difference(ha, hb);
   EXPECT_TRUE(same_bits(a.traversable().cells(), b.traversable().cells())) << what;
