@@ -9,7 +9,7 @@
 namespace drift {
 
 void require_within_cell_limit(std::int64_t width, std::int64_t height, std::int64_t max_cells, const std::string& what) {
-  if (width > max_cells || height > max_cells || width * height > max_cells) {
+  if (!within_cell_limit(width, height, max_cells)) {
     throw EngineError(ErrorCode::TooLarge, what + " of " + std::to_string(width) + " x " + std::to_string(height) +
                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells");
   }

@@ -16,9 +16,13 @@ enum class CellState : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
 // The largest grid the engine accepts by default [cells]; callers may pass their own limit.
 inline constexpr std::int64_t kDefaultMaxCells = 64LL * 1024 * 1024;
 
-// The one cell limit: throws EngineError(TooLarge) "<what> of W x H cells exceeds the limit
-// of N cells" when width x height is over max_cells. Each side is checked first, as a file's
-// header may claim sizes whose product overflows (found by fuzzing).
+// The one cell limit: whether width x height cells are at most max_cells. Each side is
+// checked first, as a file's header may claim sizes whose product overflows (found by
+// fuzzing).
+inline bool within_cell_limit(std::int64_t width, std::int64_t height, std::int64_t max_cells) {
+  return width <= max_cells && height <= max_cells && width * height <= max_cells;
+}
+// Throws EngineError(TooLarge) "<what> of W x H cells exceeds the limit of N cells" past it.
 void require_within_cell_limit(std::int64_t width, std::int64_t height, std::int64_t max_cells, const std::string& what);
 
 class OccupancyGrid {

@@ -57,9 +57,7 @@ class MapStore {
            std::int64_t max_cells = kDefaultMaxCells, std::int64_t tile_maps_over_cells = kDefaultTileMapsOverCells);
   std::int64_t max_cells() const { return max_cells_; }  // the largest map it takes [cells]
   // Whether a new map of width x height cells is stored as a tile directory.
-  bool stores_as_tiles(std::int64_t width, std::int64_t height) const {
-    return width > tile_maps_over_ || height > tile_maps_over_ || width * height > tile_maps_over_;
-  }
+  bool stores_as_tiles(std::int64_t width, std::int64_t height) const { return !within_cell_limit(width, height, tile_maps_over_); }
 
   std::vector<MapInfo> list() const;
   // These throw ApiError: 400 for a bad id, 404 for an unknown one.
