@@ -26,6 +26,8 @@ std::string printable(std::string s) {
 
 }  // namespace
 
+int axis_of(const std::string& field) { return field == "x" ? 0 : field == "y" ? 1 : field == "z" ? 2 : -1; }
+
 // Checks a PCD header strictly before PCL reads the file: PCL's reader was seen to crash on
 // headers with a mangled key or inconsistent sizes. Every line must be a known field; FIELDS,
 // SIZE, TYPE and COUNT must agree; WIDTH x HEIGHT must equal POINTS; the data must be as
@@ -110,7 +112,7 @@ CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) return bad("a SIZE must be 1, 2, 4 or 8");
     if (types[i] != "F" && types[i] != "I" && types[i] != "U") return bad("a TYPE must be F, I or U");
     if (counts[i] < 1 || counts[i] > 4096) return bad("a COUNT must be in 1..4096");
-    const int axis = fields[i] == "x" ? 0 : fields[i] == "y" ? 1 : fields[i] == "z" ? 2 : -1;
+    const int axis = axis_of(fields[i]);
     if (axis >= 0 && types[i] == "F" && sizes[i] == 4 && counts[i] == 1) {
       layout.xyz[axis] = static_cast<std::size_t>(point_step);
       found |= 1 << axis;
@@ -197,7 +199,7 @@ CloudLayout check_ply_header(const std::string& path, std::int64_t max_points) {
       else bad("unknown property type '" + printable(word.substr(0, 16)) + "'");
       Element& e = elements.back();
       e.properties.push_back(name);
-      const int axis = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
+      const int axis = axis_of(name);
       if (axis >= 0 && e.bytes >= 0 && (word == "float" || word == "float32")) e.xyz[axis] = static_cast<int>(e.bytes);
       e.bytes = (bytes < 0 || e.bytes < 0) ? -1 : e.bytes + bytes;
     } else if (key == "end_header") {

@@ -10,6 +10,8 @@
 namespace drift {
 
 [[noreturn]] void bad_cloud_file(const std::string& path, const std::string& why);
+// The axis a field names: x 0, y 1, z 2, any other -1.
+int axis_of(const std::string& field);
 
 // What a checked header says of where the points lie.
 struct CloudLayout {

@@ -27,10 +27,9 @@ class Stages {
     report_.stages.push_back({name, points, std::chrono::duration<double, std::milli>(now - last_).count()});
     report_.total_ms = std::chrono::duration<double, std::milli>(now - t0_).count();
     last_ = now;
-    if (observer_) observer_->on_progress(name, fraction);
-    return !(cancel_ && cancel_->cancelled());
+    return progress(name, fraction);
   }
-  // Within a long stage; false when the import was cancelled.
+  // Within a long stage too; false when the import was cancelled.
   bool progress(const std::string& name, double fraction) {
     if (observer_) observer_->on_progress(name, fraction);
     return !(cancel_ && cancel_->cancelled());

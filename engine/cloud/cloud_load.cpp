@@ -84,9 +84,8 @@ CloudReader::CloudReader(const std::string& path, const CloudReadLimits& limits)
   for (const auto& f : blob_->fields) {
     fields_.push_back(f.name);
     const bool single = f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1;
-    if (f.name == "x" && single) offset[0] = static_cast<int>(f.offset);
-    if (f.name == "y" && single) offset[1] = static_cast<int>(f.offset);
-    if (f.name == "z" && single) offset[2] = static_cast<int>(f.offset);
+    const int axis = axis_of(f.name);
+    if (axis >= 0 && single) offset[axis] = static_cast<int>(f.offset);
   }
   if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0) bad_cloud_file(path, "the cloud has no float x, y, z fields");
   for (int k = 0; k < 3; ++k) offset_[k] = static_cast<std::size_t>(offset[k]);

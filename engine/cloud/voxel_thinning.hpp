@@ -4,9 +4,10 @@
 // Points are keyed by their voxel, 21 bits an axis around the scan's centre, sorted and
 // averaged: memory follows the points, never the extent (1 km x 1 km x 200 m at 0.1 m is
 // 2e11 voxels, almost all empty). The points come in chunks, each thinned and merged into
-// the voxels so far, so a scan of 100 M points is never held at once. Then the isolated voxels go (a radius outlier removal
-// with the radius one voxel), and the stray returns far from the dense scan: coarse cells
-// joined across small gaps, and the parts holding a tiny share of the points dropped.
+// the voxels so far, so a scan of 100 M points is never held at once. Then the isolated
+// voxels go (a radius outlier removal with the radius one voxel), and the stray returns far
+// from the dense scan: coarse cells joined across small gaps, and the parts holding a tiny
+// share of the points dropped.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
