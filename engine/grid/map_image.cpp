@@ -238,6 +238,15 @@ bool is_png(const std::string& b) {
   bad_image(std::string("is truncated or corrupt (libpng: ") + c.error + ")");
 }
 
+// A file's first 4 KB, where a PNG's signature and size or a PGM's header lie (comments may
+// make a PGM's long), the file left at its start.
+std::string file_head(std::FILE* f) {
+  std::string head(4096, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::rewind(f);
+  return head;
+}
+
 void read_png_file(png_structp png, png_bytep data, png_size_t length) {
   if (std::fread(data, 1, length, static_cast<std::FILE*>(png_get_io_ptr(png))) != length) png_error(png, "the file ends early");
 }
@@ -252,6 +261,7 @@ struct MapImageRows::Impl {
   PngContext c;
   png_structp reader = nullptr;
   png_infop info = nullptr;
+  bool interlaced = false;  // refused: it needs the whole image
   int rows_read = 0;
   ~Impl() {
     if (reader) png_destroy_read_struct(&reader, &info, nullptr);
@@ -267,11 +277,8 @@ struct MapImageRows::Impl {
     }
     if (setjmp(png_jmpbuf(reader))) return false;
     png_set_read_fn(reader, file, read_png_file);
-    if (read_png_header(reader, info, c, shape) != 1) {
-      std::snprintf(c.error, sizeof c.error, "interlaced");
-      return false;
-    }
-    return true;
+    interlaced = read_png_header(reader, info, c, shape) != 1;
+    return !interlaced;
   }
   bool png_row(std::uint8_t* out) {
     if (setjmp(png_jmpbuf(reader))) return false;
@@ -284,14 +291,11 @@ MapImageRows::MapImageRows(const std::string& path) : impl_(std::make_unique<Imp
   Impl& m = *impl_;
   m.file = std::fopen(path.c_str(), "rb");
   if (m.file == nullptr) throw EngineError(ErrorCode::NotFound, "cannot open '" + path + "'");
-  // The header: a PNG's signature, or a PGM's numbers (comments may make it long).
-  std::string head(4096, '\0');
-  head.resize(std::fread(head.data(), 1, head.size(), m.file));
-  std::rewind(m.file);
+  const std::string head = file_head(m.file);
   if (is_png(head)) {
     m.png = true;
     if (!m.start_png()) {
-      if (std::strcmp(m.c.error, "interlaced") == 0) bad_image("is an interlaced PNG, which cannot be read a row at a time: save it without interlacing");
+      if (m.interlaced) bad_image("is an interlaced PNG, which cannot be read a row at a time: save it without interlacing");
       bad_png(m.c);
     }
     return;
@@ -350,8 +354,7 @@ bool sniff_image_size(const std::string& bytes, std::int64_t& width, std::int64_
 bool sniff_image_file_size(const std::string& path, std::int64_t& width, std::int64_t& height) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return false;
-  std::string head(4096, '\0');
-  head.resize(std::fread(head.data(), 1, head.size(), f));
+  const std::string head = file_head(f);
   std::fclose(f);
   return sniff_image_size(head, width, height);
 }

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "engine/core/engine_error.hpp"
+#include "engine/core/file_io.hpp"
+#include "tests/support/scoped_dir.hpp"
 
 namespace drift {
 namespace {
@@ -165,6 +167,34 @@ TEST(MapImage, RefusesWhatOpenCvCannotReadAndSixteenBits) {
   EXPECT_EQ(decode_error("P2\n2 1\n100\n1 101\n"), ErrorCode::InvalidFormat);
   EXPECT_EQ(decode_error("P2\n2 1\n0\n0 0\n"), ErrorCode::InvalidFormat);
   EXPECT_EQ(decode_error("GIF89a"), ErrorCode::InvalidFormat);
+}
+
+// Read a row at a time (a large upload), libpng's files give OpenCV's pixels too, palette
+// ones as RGB; an interlaced one, which needs the whole image, is refused saying so.
+TEST(MapImage, RowsOfLibpngsFilesAreOpenCvsAndAnInterlacedOneIsRefused) {
+  const test::ScopedDir dir("image_rows");
+  const cv::Mat odd = noise(23, 29, CV_8UC1, 7);
+  for (const bool palette : {false, true}) {
+    const std::string png = written_by_libpng(odd, false, palette), f = dir.file("rows.png");
+    write_file_atomically(f, png);
+    MapImageRows rows(f);
+    MapImage img;
+    img.width = rows.width();
+    img.height = rows.height();
+    img.channels = rows.channels();
+    img.pixels.resize(static_cast<std::size_t>(img.width) * img.height * img.channels);
+    for (int y = 0; y < img.height; ++y) rows.read_row(img.pixels.data() + static_cast<std::size_t>(y) * img.width * img.channels);
+    EXPECT_TRUE(same(as_mat(img), decoded_by_opencv(png))) << "palette " << palette;
+  }
+  const std::string f = dir.file("interlaced.png");
+  write_file_atomically(f, written_by_libpng(odd, true, false));
+  try {
+    MapImageRows rows(f);
+    ADD_FAILURE() << "an interlaced PNG was read by rows";
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+    EXPECT_NE(std::string(e.what()).find("interlaced PNG"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
