@@ -69,11 +69,18 @@ std::int64_t OccupancyGrid::count(CellState s) const {
   return std::count(cells_.begin(), cells_.end(), s);
 }
 
-OccupancyGrid::StateCounts OccupancyGrid::counts() const {
+void OccupancyGrid::StateCounts::add(std::span<const CellState> cells) {
   std::int64_t n[256] = {};  // every byte value, so no cell can index past it
-  for (const CellState c : cells_) ++n[static_cast<std::uint8_t>(c)];
-  auto of = [&](CellState s) { return n[static_cast<std::uint8_t>(s)]; };
-  return {of(CellState::Free), of(CellState::Occupied), of(CellState::Unknown)};
+  for (const CellState c : cells) ++n[static_cast<std::uint8_t>(c)];
+  free += n[static_cast<std::uint8_t>(CellState::Free)];
+  occupied += n[static_cast<std::uint8_t>(CellState::Occupied)];
+  unknown += n[static_cast<std::uint8_t>(CellState::Unknown)];
+}
+
+OccupancyGrid::StateCounts OccupancyGrid::counts() const {
+  StateCounts c;
+  c.add(cells_);
+  return c;
 }
 
 bool line_of_sight(const OccupancyGrid& g, Point2 a, Point2 b) {

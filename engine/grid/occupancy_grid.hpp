@@ -4,6 +4,7 @@
 // this class holds the one world <-> cell conversion of the engine.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,8 @@ class OccupancyGrid {
   // The cells in each state, in one pass.
   struct StateCounts {
     std::int64_t free = 0, occupied = 0, unknown = 0;
+    void add(std::span<const CellState> cells);  // counts these cells too
+    bool operator==(const StateCounts&) const = default;
   };
   StateCounts counts() const;
 

@@ -300,8 +300,7 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
       }
     }
   }
-  const OccupancyGrid::StateCounts n = grid.counts();
-  if (n.free != index.counts.free || n.occupied != index.counts.occupied || n.unknown != index.counts.unknown) {
+  if (grid.counts() != index.counts) {
     throw EngineError(ErrorCode::InvalidFormat, "tiled map '" + dir + "': its tiles hold other cell counts than the index's");
   }
   return grid;
@@ -349,11 +348,7 @@ class TileWriter {
     require_argument(next_y_ >= 0, "a tiled map has no rows below its last");
     const auto w = static_cast<std::size_t>(index_.width);
     std::copy(row, row + w, band_.begin() + static_cast<std::ptrdiff_t>(rows_in_band_ * w));
-    for (std::size_t x = 0; x < w; ++x) {
-      auto& n = row[x] == CellState::Free ? index_.counts.free
-                : (row[x] == CellState::Occupied ? index_.counts.occupied : index_.counts.unknown);
-      ++n;
-    }
+    index_.counts.add({row, w});
     --next_y_;
     if (++rows_in_band_ == band_rows_) {
       write_band();
