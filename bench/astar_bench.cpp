@@ -63,7 +63,7 @@ void Bgl(benchmark::State& state, const std::string& map) {
 // The longest plan across mine_b with the width term: time, expansions and state size.
 void FullLengthWidthPlan(benchmark::State& state) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml"), {});
-  AStar astar(map.traversable(), map.penalty());
+  AStar astar(map.traversable(), &map.penalty());
   // The first and last free cells of the traversable grid along x: the map's two far ends.
   Cell s{-1, -1}, g{-1, -1};
   const OccupancyGrid& t = map.traversable();

@@ -126,7 +126,7 @@ void WholeRun(benchmark::State& state) {
 // yielding miners and 5 vehicles walking between far-apart points of mine_b.
 void AgentStep(benchmark::State& state) {
   const PlanningMap& map = map_named("mine_b");
-  const AgentRouter router(map.grid(), map.clearance(), map.penalty());
+  const AgentRouter router(map.grid(), map.clearance(), &map.penalty());
   const OccupancyGrid& g = map.grid();
   std::mt19937_64 rng(5);
   auto free_point = [&](double clearance) {

@@ -86,7 +86,7 @@ const Routing& routing(const OccupancyGrid& (*grid)()) {
   r.map = std::make_unique<PlanningMap>(grid(), PlanningMapParams{});
   r.graph = std::make_unique<RoadwayGraph>(extract_roadway_graph(r.map->grid(), r.map->clearance()));
   r.corridor = std::make_unique<CorridorRouting>(*r.map, *r.graph);
-  const std::vector<Cell> region = largest_free_region(r.map->traversable(), r.map->headings());
+  const std::vector<Cell> region = largest_free_region(r.map->traversable(), &r.map->headings());
   r.start = *std::min_element(region.begin(), region.end(), [](Cell a, Cell b) { return a.x + a.y < b.x + b.y; });
   r.goal = *std::max_element(region.begin(), region.end(), [](Cell a, Cell b) { return a.x + a.y < b.x + b.y; });
   return cache.emplace(grid, std::move(r)).first->second;
@@ -94,7 +94,7 @@ const Routing& routing(const OccupancyGrid& (*grid)()) {
 
 void Hierarchical(benchmark::State& state, const OccupancyGrid& (*grid)()) {
   const Routing& r = routing(grid);
-  AStar astar(r.map->traversable(), r.map->penalty(), r.map->headings());
+  AStar astar(r.map->traversable(), &r.map->penalty(), &r.map->headings());
   CorridorRoute route = r.corridor->search.search(astar, r.start, r.goal, improved_search_params());  // warm: pages touched once
   for (auto _ : state) route = r.corridor->search.search(astar, r.start, r.goal, improved_search_params());
   state.counters["length_m"] = route.search.length_m;
@@ -105,7 +105,7 @@ void Hierarchical(benchmark::State& state, const OccupancyGrid& (*grid)()) {
 
 void Flat(benchmark::State& state, const OccupancyGrid& (*grid)()) {
   const Routing& r = routing(grid);
-  AStar astar(r.map->traversable(), r.map->penalty(), r.map->headings());
+  AStar astar(r.map->traversable(), &r.map->penalty(), &r.map->headings());
   SearchResult result = astar.search(r.start, r.goal, improved_search_params());  // warm, as above
   for (auto _ : state) result = astar.search(r.start, r.goal, improved_search_params());
   state.counters["length_m"] = result.length_m;

@@ -34,7 +34,7 @@ const LongRoute& long_route() {
 
 void Search(benchmark::State& state) {
   const LongRoute& r = long_route();
-  AStar astar(r.map->traversable(), r.map->penalty(), r.map->headings());
+  AStar astar(r.map->traversable(), &r.map->penalty(), &r.map->headings());
   for (auto _ : state) benchmark::DoNotOptimize(astar.search(r.start, r.goal, improved_search_params()));
   state.counters["points"] = static_cast<double>(r.raw.size());
 }

@@ -43,6 +43,7 @@ add_library(drift_engine STATIC
   core/convex_polygon.cpp
   grid/occupancy_grid.cpp
   grid/distance_field.cpp
+  grid/squared_distance.cpp
   grid/roadway_width.cpp
   grid/point_clearance.cpp
   grid/roadway_layout.cpp

@@ -41,7 +41,7 @@ ExperimentMap load_experiment_map(const std::string& path) {
 
 void choose_showcase(ExperimentMap& m) {
   const OccupancyGrid& g = m.map->traversable();
-  const std::vector<Cell> region = largest_free_region(g, m.map->headings());
+  const std::vector<Cell> region = largest_free_region(g, &m.map->headings());
   double best_low = std::numeric_limits<double>::infinity(), best_high = best_low;
   for (const Cell c : region) {
     const double low = double(c.x) * c.x + double(c.y) * c.y;

@@ -32,6 +32,7 @@ endfunction()
 add_executable(drift_engine_tests
   engine/core/convex_polygon_test.cpp
   engine/core/file_io_test.cpp
+  engine/core/tiled_field_test.cpp
   engine/grid/occupancy_grid_test.cpp
   engine/grid/distance_field_test.cpp
   engine/grid/roadway_width_test.cpp
@@ -76,7 +77,7 @@ add_executable(drift_engine_tests
   engine/cloud/real_scan_test.cpp
   engine/cloud/cloud_stream_test.cpp
 )
-target_link_libraries(drift_engine_tests PRIVATE drift_test_support drift_test_main nlohmann_json::nlohmann_json)
+target_link_libraries(drift_engine_tests PRIVATE drift_test_support drift_test_main nlohmann_json::nlohmann_json opencv_imgproc)
 target_include_directories(drift_engine_tests SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 drift_suite_tests(drift_engine_tests engine 1500)  # ctest's default: a suite under TSan takes minutes
 add_dependencies(drift_test_programs drift_engine_tests)

@@ -37,7 +37,7 @@ double needed_clearance(double half_width, double resolution) {
 
 }  // namespace
 
-AgentRouter::AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, std::span<const std::uint16_t> penalty)
+AgentRouter::AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, const TiledField<std::uint16_t>* penalty)
     : world_(&world), clearance_(&clearance), penalty_(penalty) {}
 
 std::vector<Point2> AgentRouter::leg(Point2 from, Point2 to, double half_width, bool& found) const {
@@ -53,18 +53,17 @@ std::vector<Point2> AgentRouter::leg(Point2 from, Point2 to, double half_width, 
     const int y0 = std::max(0, std::min(a.y, b.y) - m), y1 = std::min(g.height() - 1, std::max(a.y, b.y) + m);
     OccupancyGrid window(x1 - x0 + 1, y1 - y0 + 1, res, {g.origin().x + x0 * res, g.origin().y + y0 * res},
                          CellState::Occupied, g.cell_count());
-    PenaltySteps pen(static_cast<std::size_t>(window.cell_count()), 0);
+    PenaltySteps pen(window.width(), window.height(), 0);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        const std::size_t k = static_cast<std::size_t>(g.index({x, y}));
         const Cell w{x - x0, y - y0};
-        if (g.cells()[k] == CellState::Free && clearance_->values()[k] >= need) window.set(w, CellState::Free);
-        if (!penalty_.empty()) pen[static_cast<std::size_t>(window.index(w))] = penalty_[k];
+        if (g.at({x, y}) == CellState::Free && clearance_->at({x, y}) >= need) window.set(w, CellState::Free);
+        if (penalty_) pen.set(w, penalty_->at({x, y}));
       }
     }
-    AStar astar(window, penalty_.empty() ? std::span<const std::uint16_t>{} : std::span<const std::uint16_t>(pen));
+    AStar astar(window, penalty_ ? &pen : nullptr);
     SearchParams p = improved_search_params();
-    if (penalty_.empty()) p.width_term = WidthTerm::Off, p.lambda = 0.0;
+    if (!penalty_) p.width_term = WidthTerm::Off, p.lambda = 0.0;
     const SearchResult r = astar.search({a.x - x0, a.y - y0}, {b.x - x0, b.y - y0}, p);
     if (r.status == SearchStatus::StartBlocked || r.status == SearchStatus::GoalBlocked) return {};
     if (r.status != SearchStatus::Found) {

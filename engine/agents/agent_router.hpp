@@ -16,10 +16,10 @@ namespace drift {
 class AgentRouter {
  public:
   // The world (with static obstacles burnt in), its DistanceField and the width penalty of
-  // its cells (width_penalty.hpp); all must outlive the router.
-  AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, std::span<const std::uint16_t> penalty);
-  AgentRouter(const OccupancyGrid&&, const DistanceField&, std::span<const float>) = delete;
-  AgentRouter(const OccupancyGrid&, const DistanceField&&, std::span<const float>) = delete;
+  // its cells (width_penalty.hpp), or null for none; all must outlive the router.
+  AgentRouter(const OccupancyGrid& world, const DistanceField& clearance, const TiledField<std::uint16_t>* penalty);
+  AgentRouter(const OccupancyGrid&&, const DistanceField&, const TiledField<std::uint16_t>*) = delete;
+  AgentRouter(const OccupancyGrid&, const DistanceField&&, const TiledField<std::uint16_t>*) = delete;
 
   // The path [m] from the agent's first route point through every other, or throws
   // EngineError(InvalidArgument) naming the agent (index) and the point it cannot reach.
@@ -34,7 +34,7 @@ class AgentRouter {
   std::vector<Point2> smoothed(std::vector<Point2> path, const AgentSpec& agent) const;
   const OccupancyGrid* world_;
   const DistanceField* clearance_;
-  std::span<const std::uint16_t> penalty_;
+  const TiledField<std::uint16_t>* penalty_;
 };
 
 }  // namespace drift

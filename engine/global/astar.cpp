@@ -69,12 +69,12 @@ const char* to_string(SearchStatus s) {
   return "no_path";
 }
 
-AStar::AStar(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty, std::span<const std::uint8_t> headings)
+AStar::AStar(const OccupancyGrid& grid, const TiledField<std::uint16_t>* penalty, const TiledField<std::uint8_t>* headings)
     : grid_(&grid), penalty_(penalty), headings_(headings), padded_width_(grid.width() + 2) {
-  if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != grid.cell_count()) {
+  if (penalty && !penalty->matches(grid.width(), grid.height())) {
     throw EngineError(ErrorCode::InvalidArgument, "width penalty size does not match the grid");
   }
-  if (!headings.empty() && static_cast<std::int64_t>(headings.size()) != grid.cell_count()) {
+  if (headings && !headings->matches(grid.width(), grid.height())) {
     throw EngineError(ErrorCode::InvalidArgument, "heading masks do not match the grid");
   }
   const std::size_t n = static_cast<std::size_t>(padded_width_) * (grid.height() + 2);
@@ -82,7 +82,6 @@ AStar::AStar(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty, 
     throw EngineError(ErrorCode::TooLarge, "A* indexes cells with 32 bits: the grid is too large");
   }
   nodes_ = LazyZeroArray<Node>(n);
-  has_penalty_ = !penalty.empty();
 }
 
 // A node's passability and penalty, from the grid, the heading masks and the penalty field,
@@ -94,9 +93,8 @@ inline AStar::Node& AStar::node(std::size_t p) {
     const int x = static_cast<int>(p % static_cast<std::size_t>(padded_width_)) - 1;
     const int y = static_cast<int>(p / static_cast<std::size_t>(padded_width_)) - 1;
     if (grid_->contains({x, y})) {
-      const auto i = static_cast<std::size_t>(grid_->index({x, y}));
-      n.passable = grid_->at({x, y}) == CellState::Free ? (headings_.empty() ? std::uint8_t{0xFF} : headings_[i]) : 0;
-      if (has_penalty_) n.penalty = penalty_[i];
+      n.passable = grid_->at({x, y}) == CellState::Free ? (headings_ ? headings_->at({x, y}) : std::uint8_t{0xFF}) : 0;
+      if (penalty_) n.penalty = penalty_->at({x, y});
     }
   }
   return n;
@@ -123,7 +121,7 @@ SearchResult AStar::search_within(const SearchRegion& region, Cell start, Cell g
 SearchResult AStar::dispatch(Cell start, Cell goal, const SearchParams& params, SearchObserver* observer,
                              const CancelToken* cancel, const SearchRegion* region, const LandmarkHeuristic* landmarks) {
   params.validate();
-  if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !has_penalty_) {
+  if (params.width_term != WidthTerm::Off && params.lambda > 0.0 && !penalty_) {
     throw EngineError(ErrorCode::InvalidArgument, "the width term needs a penalty field");
   }
   if (landmarks && !landmarks->built_for(*grid_)) {

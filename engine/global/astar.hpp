@@ -14,6 +14,7 @@
 #include "engine/core/cancel_token.hpp"
 #include "engine/core/geometry.hpp"
 #include "engine/core/lazy_zero_array.hpp"
+#include "engine/core/tiled_field.hpp"
 #include "engine/global/open_list.hpp"
 #include "engine/global/search_observer.hpp"
 #include "engine/global/search_params.hpp"
@@ -68,17 +69,17 @@ struct SearchRegion {
 
 class AStar {
  public:
-  // penalty: the width penalty P(n) for every cell of grid (row-major) in steps of
-  // kPenaltyStep (width_penalty.hpp), or empty when no width term will be used. Throws
-  // EngineError if its size does not match the grid.
+  // penalty: the width penalty P(n) for every cell of grid in steps of kPenaltyStep
+  // (width_penalty.hpp), or null when no width term will be used. Throws EngineError if its
+  // size does not match the grid.
   // headings: for every cell the heading mask of heading_masks.hpp (bit d: the footprint may
-  // stand there facing step d); a step into a cell needs its heading's bit. Empty: every
+  // stand there facing step d); a step into a cell needs its heading's bit. Null: every
   // free cell at every heading.
   // The grid, penalty and headings are read as searches reach their cells: they must
   // outlive the AStar (a PlanningMap's do, as its RoutePlanner holds it).
-  explicit AStar(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty = {},
-                 std::span<const std::uint8_t> headings = {});
-  AStar(const OccupancyGrid&&, std::span<const float> = {}, std::span<const std::uint8_t> = {}) = delete;
+  explicit AStar(const OccupancyGrid& grid, const TiledField<std::uint16_t>* penalty = nullptr,
+                 const TiledField<std::uint8_t>* headings = nullptr);
+  AStar(const OccupancyGrid&&, const TiledField<std::uint16_t>* = nullptr, const TiledField<std::uint8_t>* = nullptr) = delete;
 
   // landmarks: bounds built on this AStar's grid (throws EngineError otherwise), taken with
   // the heuristic (the larger of the two) when they hold for params; null for none.
@@ -119,10 +120,9 @@ class AStar {
   Node& node(std::size_t p);  // nodes_[p], its passability and penalty read on first use
 
   const OccupancyGrid* grid_;
-  std::span<const std::uint16_t> penalty_;
-  std::span<const std::uint8_t> headings_;
+  const TiledField<std::uint16_t>* penalty_;
+  const TiledField<std::uint8_t>* headings_;
   int padded_width_;
-  bool has_penalty_ = false;
   LazyZeroArray<Node> nodes_;  // padded by one blocked ring
   std::uint32_t generation_ = 0;
   OpenList open_;

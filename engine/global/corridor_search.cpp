@@ -36,7 +36,7 @@ const RoadwayIndex::Owner* RoadwayIndex::find(std::int64_t cell) const {
 }
 
 CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                               std::span<const std::uint16_t> penalty, const LandmarkHeuristic* landmarks)
+                               const TiledField<std::uint16_t>* penalty, const LandmarkHeuristic* landmarks)
     : grid_(free_space),
       clearance_(clearance),
       graph_(graph),
@@ -54,14 +54,14 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
     std::uint8_t* blocks = block_free_.data() + static_cast<std::size_t>(y >> kBlockShift) * static_cast<std::size_t>(blocks_x_);
     for (int x = 0; x < free_space.width(); ++x) blocks[x >> kBlockShift] |= row[x] == CellState::Free;
   }
-  if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != free_space.cell_count()) {
+  if (penalty && !penalty->matches(free_space.width(), free_space.height())) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the width penalty is not the grid's size");
   }
-  if (penalty.empty()) return;
+  if (!penalty) return;
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
     const auto& cells = graph.edges[e].cells;
     double sum = 0;
-    for (const Cell c : cells) sum += penalty_of(penalty[static_cast<std::size_t>(free_space.index(c))]);
+    for (const Cell c : cells) sum += penalty_of(penalty->at(c));
     // The mean along the centre line, over its length.
     if (!cells.empty()) penalty_along_[e] = sum / static_cast<double>(cells.size()) * graph.edges[e].length_m;
   }

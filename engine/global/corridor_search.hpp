@@ -67,18 +67,18 @@ class CorridorSearch {
   // free_space: the map as loaded (the corridor is its free cells); astar: over the cells the
   // robot's centre may take (PlanningMap::traversable), reused between searches.
   // penalty: the width penalty of every cell (PlanningMap::penalty), for the graph's costs
-  // to carry the width term as the search's do; empty for none.
+  // to carry the width term as the search's do; null for none.
   // landmarks: bounds on the searches' costs, built on the AStar's grid (PlanningMap::
   // traversable), taken by the refinement and the full search where they hold; null for
   // none. It must outlive the search.
   CorridorSearch(const OccupancyGrid& free_space, const DistanceField& clearance, const RoadwayGraph& graph,
-                 std::span<const std::uint16_t> penalty = {}, const LandmarkHeuristic* landmarks = nullptr);
+                 const TiledField<std::uint16_t>* penalty = nullptr, const LandmarkHeuristic* landmarks = nullptr);
   // It keeps references: no temporaries.
-  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, std::span<const std::uint16_t> = {},
+  CorridorSearch(const OccupancyGrid&&, const DistanceField&, const RoadwayGraph&, const TiledField<std::uint16_t>* = nullptr,
                  const LandmarkHeuristic* = nullptr) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, std::span<const std::uint16_t> = {},
+  CorridorSearch(const OccupancyGrid&, const DistanceField&&, const RoadwayGraph&, const TiledField<std::uint16_t>* = nullptr,
                  const LandmarkHeuristic* = nullptr) = delete;
-  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, std::span<const std::uint16_t> = {},
+  CorridorSearch(const OccupancyGrid&, const DistanceField&, const RoadwayGraph&&, const TiledField<std::uint16_t>* = nullptr,
                  const LandmarkHeuristic* = nullptr) = delete;
   static constexpr double kAlternative = 1.25;
   CorridorRoute search(AStar& astar, Cell start, Cell goal, const SearchParams& params, const CorridorParams& corridor = {},
@@ -119,8 +119,8 @@ class CorridorSearch {
 // the landmarks beside it).
 struct CorridorRouting {
   CorridorRouting(const PlanningMap& map, const RoadwayGraph& graph, const LandmarkParams& landmark_params = {})
-      : landmarks(map.traversable(), map.penalty(), landmark_params),
-        search(map.grid(), map.clearance(), graph, map.penalty(), &landmarks) {}
+      : landmarks(map.traversable(), &map.penalty(), landmark_params),
+        search(map.grid(), map.clearance(), graph, &map.penalty(), &landmarks) {}
   CorridorRouting(const CorridorRouting&) = delete;
   CorridorRouting& operator=(const CorridorRouting&) = delete;
   LandmarkHeuristic landmarks;

@@ -51,10 +51,10 @@ std::int64_t spread(const OccupancyGrid& grid, std::int64_t seed, std::vector<st
 
 }  // namespace
 
-LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, std::span<const std::uint16_t> penalty, const LandmarkParams& params)
-    : grid_(&grid), lambda_(penalty.empty() ? 0.0 : params.lambda), width_(grid.width()) {
+LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, const TiledField<std::uint16_t>* penalty, const LandmarkParams& params)
+    : grid_(&grid), lambda_(penalty ? params.lambda : 0.0), width_(grid.width()) {
   params.validate();
-  if (!penalty.empty() && static_cast<std::int64_t>(penalty.size()) != grid.cell_count()) {
+  if (penalty && !penalty->matches(grid.width(), grid.height())) {
     throw EngineError(ErrorCode::InvalidArgument, "landmarks: the width penalty does not match the grid");
   }
   if (grid.cell_count() >= (std::int64_t{1} << 32)) throw EngineError(ErrorCode::TooLarge, "landmarks index cells with 32 bits");
@@ -93,7 +93,10 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, std::span<const 
   const double step[8] = {res, res, res, res, res * std::numbers::sqrt2, res * std::numbers::sqrt2,
                           res * std::numbers::sqrt2, res * std::numbers::sqrt2};
   double max_penalty = 0.0;
-  for (const std::uint16_t v : penalty) max_penalty = std::max(max_penalty, double{penalty_of(v)});
+  if (penalty) {
+    max_penalty = penalty_of(penalty->fill());
+    penalty->for_each_stored_cell([&](Cell, std::uint16_t v) { max_penalty = std::max(max_penalty, double{penalty_of(v)}); });
+  }
   const double bucket_m = res * (1.0 - 1e-9);  // a hair under the cheapest step, for rounding
   const auto ring = static_cast<std::size_t>(std::ceil(width_step_cost(step[4], static_cast<float>(max_penalty),
                                                                        static_cast<float>(max_penalty), lambda_) / bucket_m)) + 2;
@@ -112,14 +115,14 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, std::span<const 
         const double d = dist[static_cast<std::size_t>(rank(i))];
         if (static_cast<std::size_t>(d / bucket_m) != b) continue;
         const int x = static_cast<int>(i % static_cast<std::uint32_t>(w)), y = static_cast<int>(i / static_cast<std::uint32_t>(w));
-        const float pi = penalty.empty() ? 0.0f : penalty_of(penalty[i]);
+        const float pi = penalty ? penalty_of(penalty->at({x, y})) : 0.0f;
         for (int s = 0; s < 8; ++s) {
           const int nx = x + kGridDx[s], ny = y + kGridDy[s];
           if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
           const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
           const std::int64_t rj = rank(j);
           if (rj < 0) continue;
-          const double c = d + width_step_cost(step[s], pi, penalty.empty() ? 0.0f : penalty_of(penalty[static_cast<std::size_t>(j)]), lambda_);
+          const double c = d + width_step_cost(step[s], pi, penalty ? penalty_of(penalty->at({nx, ny})) : 0.0f, lambda_);
           if (c < dist[static_cast<std::size_t>(rj)]) {
             dist[static_cast<std::size_t>(rj)] = c;
             buckets[static_cast<std::size_t>(c / bucket_m) % ring].push_back(static_cast<std::uint32_t>(j));

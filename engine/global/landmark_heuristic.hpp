@@ -33,10 +33,10 @@ class LandmarkHeuristic {
  public:
   static constexpr int kMaxLandmarks = 8;
   // traversable: the cells the robot's centre may take (PlanningMap::traversable); penalty:
-  // its width penalty (PlanningMap::penalty), or empty for none (then lambda is taken as 0).
+  // its width penalty (PlanningMap::penalty), or null for none (then lambda is taken as 0).
   // It keeps a pointer to traversable, to tell the grid it serves.
-  LandmarkHeuristic(const OccupancyGrid& traversable, std::span<const std::uint16_t> penalty, const LandmarkParams& params = {});
-  LandmarkHeuristic(const OccupancyGrid&&, std::span<const float>, const LandmarkParams& = {}) = delete;
+  LandmarkHeuristic(const OccupancyGrid& traversable, const TiledField<std::uint16_t>* penalty, const LandmarkParams& params = {});
+  LandmarkHeuristic(const OccupancyGrid&&, const TiledField<std::uint16_t>*, const LandmarkParams& = {}) = delete;
 
   // Whether it was built on this grid (the same object), and whether its bounds hold for a
   // search with these parameters there.

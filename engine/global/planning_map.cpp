@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "engine/core/engine_error.hpp"
-#include "engine/robot/heading_masks.hpp"
 
 namespace drift {
 
@@ -54,9 +53,7 @@ PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
   if (blocked.empty()) return;
   // The clearance falls only near the new cells, and no farther from them than the largest
   // clearance on the map: beyond that every cell is nearer an old obstacle.
-  const auto& before = base.clearance_.values();
-  const float largest = *std::max_element(before.begin(), before.end());
-  OccupancyGrid::CellBox box = clearance_.add_blocked_cells(blocked, largest + grid_.resolution());
+  OccupancyGrid::CellBox box = clearance_.add_blocked_cells(blocked, base.clearance_.largest() + grid_.resolution());
   // The masks and the turning room are computed again where the clearance may have fallen
   // and within a mask's reach of a blocked cell.
   const int reach = heading_mask_reach(params_.footprint, params_.margin, grid_.resolution());
@@ -70,10 +67,9 @@ PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
   update_traversable(box);
   // The penalty where W and o changed (along the chords through the blocked cells) and in
   // the box.
-  std::vector<std::size_t> cells;
-  for (const Cell c : width_.block(grid_, blocked)) cells.push_back(static_cast<std::size_t>(grid_.index(c)));
+  std::vector<Cell> cells = width_.block(grid_, blocked);
   for (int y = box.y0; y <= box.y1; ++y) {
-    for (int x = box.x0; x <= box.x1; ++x) cells.push_back(static_cast<std::size_t>(grid_.index({x, y})));
+    for (int x = box.x0; x <= box.x1; ++x) cells.push_back({x, y});
   }
   update_penalty(penalty_, width_, clearance_, params_.footprint, params_.margin, params_.penalty, cells);
 }
@@ -90,10 +86,7 @@ void PlanningMap::build_fields() {
 
 void PlanningMap::update_traversable(OccupancyGrid::CellBox box) {
   for (int y = box.y0; y <= box.y1; ++y) {
-    for (int x = box.x0; x <= box.x1; ++x) {
-      const auto k = static_cast<std::size_t>(grid_.index({x, y}));
-      traversable_.set({x, y}, headings_[k] != 0 ? CellState::Free : CellState::Occupied);
-    }
+    for (int x = box.x0; x <= box.x1; ++x) traversable_.set({x, y}, headings_.at({x, y}) != 0 ? CellState::Free : CellState::Occupied);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "engine/grid/occupancy_grid.hpp"
 #include "engine/grid/roadway_width.hpp"
 #include "engine/robot/footprint_checker.hpp"
+#include "engine/robot/heading_masks.hpp"
 #include "engine/robot/robot_params.hpp"
 
 namespace drift {
@@ -41,8 +42,8 @@ class PlanningMap {
   const OccupancyGrid& traversable() const { return traversable_; } // fits at some grid heading
   const DistanceField& clearance() const { return clearance_; }
   const RoadwayWidth& roadway_width() const { return width_; }
-  std::span<const std::uint16_t> penalty() const { return penalty_; }  // in steps (width_penalty.hpp)
-  std::span<const std::uint8_t> headings() const { return headings_; }  // heading_masks.hpp
+  const PenaltySteps& penalty() const { return penalty_; }  // in steps (width_penalty.hpp)
+  const HeadingMasks& headings() const { return headings_; }
   const FootprintChecker& checker() const { return checker_; }         // on grid()
   const PlanningMapParams& params() const { return params_; }
 
@@ -54,7 +55,7 @@ class PlanningMap {
   PlanningMapParams params_;
   DistanceField clearance_;
   RoadwayWidth width_;
-  std::vector<std::uint8_t> headings_;
+  HeadingMasks headings_;
   OccupancyGrid traversable_;
   PenaltySteps penalty_;
   FootprintChecker checker_;

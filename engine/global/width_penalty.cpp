@@ -48,8 +48,11 @@ TurningRoom turning_room(const DistanceField& clearance, const Footprint& footpr
 
 PenaltySteps width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& params) {
   params.validate();
-  PenaltySteps p(width.chords().size());
-  for (std::size_t k = 0; k < p.size(); ++k) p[k] = width_term(width.width_at(k), width.centre_offset_at(k), params);
+  // Non-free cells (W = 0) get P_max, the fill: only the tiles of free cells are stored.
+  PenaltySteps p(width.width(), width.height(), rounded(params.max_penalty));
+  width.chords().for_each_stored_cell([&](Cell c, std::uint32_t) {
+    p.set(c, width_term(width.width_at(c), width.centre_offset_at(c), params));
+  });
   return p;
 }
 
@@ -57,18 +60,17 @@ void add_turning_room_penalty(PenaltySteps& penalty, const DistanceField& cleara
                               double margin, const WidthPenaltyParams& params) {
   const TurningRoom room = turning_room(clearance, footprint, margin);
   if (!room.applies()) return;
-  const auto& c = clearance.values();
-  for (std::size_t k = 0; k < penalty.size(); ++k) penalty[k] = room.add(penalty[k], c[k], params);
+  // Off the free cells the clearance is 0 and the penalty already P_max.
+  clearance.values().for_each_stored_cell([&](Cell c, float v) { penalty.set(c, room.add(penalty.at(c), v, params)); });
 }
 
 void update_penalty(PenaltySteps& penalty, const RoadwayWidth& width, const DistanceField& clearance,
                     const Footprint& footprint, double margin, const WidthPenaltyParams& params,
-                    std::span<const std::size_t> cells) {
+                    std::span<const Cell> cells) {
   const TurningRoom room = turning_room(clearance, footprint, margin);
-  const auto& c = clearance.values();
-  for (const std::size_t k : cells) {
-    penalty[k] = width_term(width.width_at(k), width.centre_offset_at(k), params);
-    if (room.applies()) penalty[k] = room.add(penalty[k], c[k], params);
+  for (const Cell c : cells) {
+    const std::uint16_t p = width_term(width.width_at(c), width.centre_offset_at(c), params);
+    penalty.set(c, room.applies() ? room.add(p, clearance.at(c), params) : p);
   }
 }
 

@@ -8,11 +8,14 @@
 // the centre); the second is 0 where the roadway is at least W_ref wide and grows as it
 // narrows (the path should prefer spacious roadways). Non-free cells get P_max.
 // Values are rounded to steps of kPenaltyStep and kept as that many steps, 16 bits a cell
-// (a float a cell was 0.8 GB at 200 M cells); penalty_of reads one back exactly.
+// (a float a cell was 0.8 GB at 200 M cells); penalty_of reads one back exactly. They are
+// kept in tiles (tiled_field.hpp) whose fill is P_max: tiles without free cells are not
+// stored.
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "engine/core/tiled_field.hpp"
 #include "engine/grid/distance_field.hpp"
 #include "engine/grid/roadway_width.hpp"
 #include "engine/robot/footprint.hpp"
@@ -21,7 +24,7 @@ namespace drift {
 
 inline constexpr float kPenaltyStep = 1.0f / 8192.0f;
 inline constexpr float kPenaltyLimit = 65535.0f * kPenaltyStep;  // about 8
-using PenaltySteps = std::vector<std::uint16_t>;  // P(n) of each cell, in steps of kPenaltyStep
+using PenaltySteps = TiledField<std::uint16_t>;  // P(n) of each cell, in steps of kPenaltyStep
 inline float penalty_of(std::uint16_t steps) { return static_cast<float>(steps) * kPenaltyStep; }
 
 struct WidthPenaltyParams {
@@ -40,11 +43,11 @@ PenaltySteps width_penalty(const RoadwayWidth& width, const WidthPenaltyParams& 
 void add_turning_room_penalty(PenaltySteps& penalty, const DistanceField& clearance, const Footprint& footprint,
                               double margin, const WidthPenaltyParams& params);
 
-// Both terms again for the cells listed (indices), as width_penalty and then
+// Both terms again for the cells listed, as width_penalty and then
 // add_turning_room_penalty give them: for a change of W, o or the clearance there.
 void update_penalty(PenaltySteps& penalty, const RoadwayWidth& width, const DistanceField& clearance,
                     const Footprint& footprint, double margin, const WidthPenaltyParams& params,
-                    std::span<const std::size_t> cells);
+                    std::span<const Cell> cells);
 
 // The cost of a step of step_m [m] from a to b with the width penalty in g (WidthTerm::InCost):
 // symmetric in a and b, and never below the step's length.

@@ -2,30 +2,79 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
+#include <span>
+#include <vector>
+
+#include "engine/grid/squared_distance.hpp"
 
 namespace drift {
 
-DistanceField::DistanceField(const OccupancyGrid& grid)
-    : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()) {
-  // One ring of obstacle around the map: the robot can never leave it.
-  cv::Mat free_mask(height_ + 2, width_ + 2, CV_8U, cv::Scalar(0));
-  for (int y = 0; y < height_; ++y) {
-    auto* row = free_mask.ptr<std::uint8_t>(y + 1);
-    for (int x = 0; x < width_; ++x) {
-      row[x + 1] = grid.at({x, y}) == CellState::Free ? 255 : 0;
+namespace {
+
+// The clearance [cells] of a squared distance [cells^2]: as sqrtf of the exact square below
+// 2^24 (as OpenCV's exact transform gives it there), else in doubles.
+float root(std::int64_t d2) {
+  return d2 < (std::int64_t{1} << 24) ? std::sqrt(static_cast<float>(d2)) : static_cast<float>(std::sqrt(static_cast<double>(d2)));
+}
+
+}  // namespace
+
+DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
+    : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()), values_(width_, height_, 0.0f) {
+  const int w = width_, h = height_;
+  const int rows = std::max(1, std::min(strip_rows, h));
+  const int strips = (h + rows - 1) / rows;
+  const CellState* cells = grid.cells().data();
+  auto blocked = [&](int x, int y) { return cells[static_cast<std::size_t>(y) * w + x] != CellState::Free; };
+  // Along the columns: the nearest non-free row above and below each cell, the map's edge
+  // counting as non-free. From the bottom up first, keeping for each strip only the first
+  // non-free row past its end (h: the edge); then strip by strip from the top.
+  std::vector<int> below(static_cast<std::size_t>(strips) * w);
+  std::vector<int> next(static_cast<std::size_t>(w), h);
+  for (int y = h - 1; y >= 0; --y) {
+    if (y == h - 1 || (y + 1) % rows == 0) std::copy(next.begin(), next.end(), below.begin() + static_cast<std::ptrdiff_t>(y / rows) * w);
+    for (int x = 0; x < w; ++x) {
+      if (blocked(x, y)) next[static_cast<std::size_t>(x)] = y;
     }
   }
-  cv::Mat dist;
-  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  values_.resize(static_cast<std::size_t>(width_) * height_);
+  std::vector<int> above(static_cast<std::size_t>(w), -1);
+  std::vector<std::int64_t> column(static_cast<std::size_t>(rows) * w);  // squared, for the strip's rows
+  // Along the rows, with the edge's columns either side.
+  std::vector<std::int64_t> f(static_cast<std::size_t>(w) + 2, 0), d2(static_cast<std::size_t>(w) + 2);
+  SquaredDistance1D rows_transform;
   const auto res = static_cast<float>(resolution_);
-  for (int y = 0; y < height_; ++y) {
-    const float* row = dist.ptr<float>(y + 1);
-    for (int x = 0; x < width_; ++x) {
-      values_[static_cast<std::size_t>(y) * width_ + x] = row[x + 1] * res;
+  for (int s = 0; s < strips; ++s) {
+    const int y0 = s * rows, y1 = std::min(h, y0 + rows);
+    for (int y = y0; y < y1; ++y) {
+      std::int64_t* out = column.data() + static_cast<std::size_t>(y - y0) * w;
+      for (int x = 0; x < w; ++x) {
+        if (blocked(x, y)) above[static_cast<std::size_t>(x)] = y;
+        out[x] = y - above[static_cast<std::size_t>(x)];
+      }
+    }
+    std::copy(below.begin() + static_cast<std::ptrdiff_t>(s) * w, below.begin() + static_cast<std::ptrdiff_t>(s + 1) * w, next.begin());
+    for (int y = y1 - 1; y >= y0; --y) {
+      std::int64_t* out = column.data() + static_cast<std::size_t>(y - y0) * w;
+      for (int x = 0; x < w; ++x) {
+        if (blocked(x, y)) next[static_cast<std::size_t>(x)] = y;
+        const std::int64_t d = std::min<std::int64_t>(out[x], next[static_cast<std::size_t>(x)] - y);
+        out[x] = d * d;
+      }
+    }
+    for (int y = y0; y < y1; ++y) {
+      std::copy_n(column.data() + static_cast<std::size_t>(y - y0) * w, w, f.begin() + 1);
+      rows_transform.transform(f, d2);
+      for (int x = 0; x < w; ++x) {
+        if (d2[static_cast<std::size_t>(x) + 1] > 0) values_.set({x, y}, root(d2[static_cast<std::size_t>(x) + 1]) * res);
+      }
     }
   }
+}
+
+float DistanceField::largest() const {
+  float m = 0.0f;
+  values_.for_each_stored_cell([&](Cell, float v) { m = std::max(m, v); });
+  return m;
 }
 
 OccupancyGrid::CellBox DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double reach) {
@@ -37,18 +86,40 @@ OccupancyGrid::CellBox DistanceField::add_blocked_cells(const std::vector<Cell>&
   const int r = static_cast<int>(std::ceil(reach / resolution_)) + 1;
   x0 = std::max(0, x0 - r), y0 = std::max(0, y0 - r);
   x1 = std::min(width_ - 1, x1 + r), y1 = std::min(height_ - 1, y1 + r);
-  // The distance transform of the window with only the new cells as obstacles.
-  cv::Mat mask(y1 - y0 + 1, x1 - x0 + 1, CV_8U, cv::Scalar(255));
+  // The distance transform of the window with only the new cells as obstacles (none
+  // beyond the window: the old field holds those).
+  const int ww = x1 - x0 + 1, wh = y1 - y0 + 1;
+  constexpr std::int64_t far = SquaredDistance1D::kFar;
+  std::vector<std::int64_t> column(static_cast<std::size_t>(ww) * wh, far);  // cells to the nearest, along the column
   for (const Cell c : cells) {
-    if (c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1) mask.at<std::uint8_t>(c.y - y0, c.x - x0) = 0;
+    if (c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1) column[static_cast<std::size_t>(c.y - y0) * ww + (c.x - x0)] = 0;
   }
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  for (int x = 0; x < ww; ++x) {
+    std::int64_t run = far;
+    for (int y = 0; y < wh; ++y) {
+      std::int64_t& v = column[static_cast<std::size_t>(y) * ww + x];
+      run = v == 0 ? 0 : (run == far ? far : run + 1);
+      v = run;
+    }
+    run = far;
+    for (int y = wh - 1; y >= 0; --y) {
+      std::int64_t& v = column[static_cast<std::size_t>(y) * ww + x];
+      run = v == 0 ? 0 : (run == far ? far : run + 1);
+      v = std::min(v, run);
+    }
+  }
+  for (std::int64_t& v : column) v = v == far ? far : v * v;
+  std::vector<std::int64_t> d2(static_cast<std::size_t>(ww));
+  SquaredDistance1D rows_transform;
   const auto res = static_cast<float>(resolution_);
   for (int y = y0; y <= y1; ++y) {
-    const float* row = dist.ptr<float>(y - y0);
-    float* out = &values_[static_cast<std::size_t>(y) * width_];
-    for (int x = x0; x <= x1; ++x) out[x] = std::min(out[x], row[x - x0] * res);
+    rows_transform.transform(std::span<const std::int64_t>(column).subspan(static_cast<std::size_t>(y - y0) * ww, static_cast<std::size_t>(ww)), d2);
+    for (int x = x0; x <= x1; ++x) {
+      const float was = values_.at({x, y});
+      if (was <= 0.0f || d2[static_cast<std::size_t>(x - x0)] == far) continue;
+      const float now = root(d2[static_cast<std::size_t>(x - x0)]) * res;
+      if (now < was) values_.set({x, y}, now);
+    }
   }
   return {x0, y0, x1, y1};
 }

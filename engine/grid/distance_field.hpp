@@ -2,8 +2,10 @@
 // DistanceField: for every cell, the clearance [m], the Euclidean distance from the cell's
 // centre to the centre of the nearest non-free cell. Cells beyond the map edge count as
 // non-free, so a free cell on the border has a clearance of one cell. Non-free cells are 0.
+// Kept in tiles (tiled_field.hpp): tiles without free cells are not stored.
 #include <vector>
 
+#include "engine/core/tiled_field.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 
 namespace drift {
@@ -11,14 +13,17 @@ namespace drift {
 class DistanceField {
  public:
   DistanceField() = default;
-  // Computed with OpenCV's exact Euclidean distance transform.
-  explicit DistanceField(const OccupancyGrid& grid);
+  // Computed exactly, in integers (squared_distance.hpp), strip_rows rows at a time, so
+  // that no dense array of the whole map is held beside the tiles.
+  static constexpr int kStripRows = 512;
+  explicit DistanceField(const OccupancyGrid& grid, int strip_rows = kStripRows);
 
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution() const { return resolution_; }
-  float at(Cell c) const { return values_[static_cast<std::size_t>(c.y) * width_ + c.x]; }
-  const std::vector<float>& values() const { return values_; }
+  float at(Cell c) const { return values_.at(c); }
+  const TiledField<float>& values() const { return values_; }
+  float largest() const;  // the largest clearance on the map [m] (0 for none)
 
   // Updates the field for cells that became non-free (an obstacle added to the grid):
   // distances only fall, so each cell within reach [m] of them takes the smaller of its old
@@ -36,7 +41,7 @@ class DistanceField {
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 1.0;
-  std::vector<float> values_;
+  TiledField<float> values_;  // [m], 0 off the free cells
 };
 
 }  // namespace drift

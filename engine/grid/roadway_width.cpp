@@ -38,22 +38,22 @@ struct Chord {
 
 // The chord through a run of `length` free cells, offered to its cell `i`: kept if shorter
 // than what the cell has (the one rule for W and o, for the whole grid and for an update).
-void offer(std::size_t k, int length, int i, int dx, int dy, double res, std::vector<std::uint32_t>& chords) {
+void offer(Cell c, int length, int i, int dx, int dy, double res, TiledField<std::uint32_t>& chords) {
   const bool diagonal = dx != 0 && dy != 0;
   const std::uint32_t mine = Chord::pack(length, i, diagonal);
-  const std::uint32_t had = chords[k];
-  if (Chord::length(had) == 0 || Chord::width(mine, res) < Chord::width(had, res)) chords[k] = mine;
+  const std::uint32_t had = chords.at(c);
+  if (Chord::length(had) == 0 || Chord::width(mine, res) < Chord::width(had, res)) chords.set(c, mine);
 }
 
 // Walks every line of the grid in direction (dx, dy) and, for each free run, offers each of
 // its cells the run's chord length and the cell's offset from the run's midpoint.
-void scan_direction(const OccupancyGrid& grid, int dx, int dy, std::vector<std::uint32_t>& chords) {
+void scan_direction(const OccupancyGrid& grid, int dx, int dy, TiledField<std::uint32_t>& chords) {
   const int w = grid.width();
   const int h = grid.height();
   const double res = grid.resolution();
   auto offer_run = [&](Cell first, int length) {
     for (int i = 0; i < length; ++i) {
-      offer(static_cast<std::size_t>(first.y + i * dy) * w + (first.x + i * dx), length, i, dx, dy, res, chords);
+      offer({first.x + i * dx, first.y + i * dy}, length, i, dx, dy, res, chords);
     }
   };
   // A line starts at every cell whose predecessor (x - dx, y - dy) lies outside the grid.
@@ -88,13 +88,12 @@ std::pair<Cell, int> run_through(const OccupancyGrid& grid, Cell c, int dx, int 
 }  // namespace
 
 RoadwayWidth::RoadwayWidth(const OccupancyGrid& grid)
-    : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()) {
-  chords_.assign(static_cast<std::size_t>(grid.cell_count()), 0u);
+    : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()), chords_(width_, height_, 0u) {
   for (const auto& [dx, dy] : kDirections) scan_direction(grid, dx, dy, chords_);
 }
 
-float RoadwayWidth::width_at(std::size_t k) const { return Chord::width(chords_[k], resolution_); }
-float RoadwayWidth::centre_offset_at(std::size_t k) const { return Chord::offset(chords_[k], resolution_); }
+float RoadwayWidth::width_at(Cell c) const { return Chord::width(chords_.at(c), resolution_); }
+float RoadwayWidth::centre_offset_at(Cell c) const { return Chord::offset(chords_.at(c), resolution_); }
 
 std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const Cell> blocked) {
   // The cells whose chord in some direction ran through a blocked cell: the free runs beside
@@ -109,6 +108,7 @@ std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const
   };
   std::vector<Changed> changed;
   std::unordered_map<std::size_t, std::size_t> position;  // cell index -> changed
+  auto idx = [&](Cell c) { return static_cast<std::size_t>(grid.index(c)); };
   auto list = [&](Cell c) -> Changed& {
     const auto [it, added] = position.try_emplace(idx(c), changed.size());
     if (added) changed.push_back({c, {}});
@@ -130,8 +130,7 @@ std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const
   }
   // Each of them again from scratch, its four chords in the constructor's order.
   for (Changed& ch : changed) {
-    const std::size_t k = idx(ch.c);
-    chords_[k] = 0u;
+    chords_.set(ch.c, 0u);
     if (grid.at(ch.c) == CellState::Free) {
       for (int d = 0; d < 4; ++d) {
         const auto [dx, dy] = kDirections[d];
@@ -140,7 +139,7 @@ std::vector<Cell> RoadwayWidth::block(const OccupancyGrid& grid, std::span<const
           const auto [first, length] = run_through(grid, ch.c, dx, dy);
           run = {length, dx != 0 ? ch.c.x - first.x : ch.c.y - first.y};
         }
-        offer(k, run.length, run.i, dx, dy, grid.resolution(), chords_);
+        offer(ch.c, run.length, run.i, dx, dy, grid.resolution(), chords_);
       }
     }
   }

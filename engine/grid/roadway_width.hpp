@@ -9,11 +9,13 @@
 // width (within 8% at any heading) and the distance to the centre line.
 // Non-free cells have W = 0 and o = 0. Each cell keeps its chord in 4 bytes (its length in
 // cells, the cell's place on it, whether it is a diagonal), from which W and o are read
-// exactly as they were computed: two floats a cell were 1.6 GB at 200 M cells.
+// exactly as they were computed: two floats a cell were 1.6 GB at 200 M cells. The chords
+// are kept in tiles (tiled_field.hpp): tiles without free cells are not stored.
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "engine/core/tiled_field.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 
 namespace drift {
@@ -31,18 +33,15 @@ class RoadwayWidth {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  float width_at(Cell c) const { return width_at(idx(c)); }                  // W(n) [m]
-  float centre_offset_at(Cell c) const { return centre_offset_at(idx(c)); }  // o(n) [m]
-  float width_at(std::size_t k) const;                                       // by row-major index
-  float centre_offset_at(std::size_t k) const;
-  std::span<const std::uint32_t> chords() const { return chords_; }  // as kept, row-major
+  float width_at(Cell c) const;          // W(n) [m]
+  float centre_offset_at(Cell c) const;  // o(n) [m]
+  const TiledField<std::uint32_t>& chords() const { return chords_; }  // as kept
 
  private:
-  std::size_t idx(Cell c) const { return static_cast<std::size_t>(c.y) * width_ + c.x; }
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.0;
-  std::vector<std::uint32_t> chords_;  // roadway_width.cpp: Chord
+  TiledField<std::uint32_t> chords_;  // roadway_width.cpp: Chord; 0 off the free cells
 };
 
 }  // namespace drift

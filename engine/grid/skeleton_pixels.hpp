@@ -26,7 +26,7 @@ class Skeleton {
   std::size_t size() const { return on_.size(); }
   Cell cell(SkeletonIndex i) const { return {static_cast<int>(i % w_), static_cast<int>(i / w_)}; }
   SkeletonIndex index(Cell c) const { return static_cast<SkeletonIndex>(c.y) * w_ + c.x; }
-  double clearance(SkeletonIndex i) const { return clearance_[static_cast<std::size_t>(i)]; }
+  double clearance(SkeletonIndex i) const { return clearance_.at(cell(i)); }
   double resolution() const { return res_; }
 
   // The skeleton's neighbours of i, in circular order; -1 where there is none.
@@ -62,7 +62,7 @@ class Skeleton {
   int w_, h_;
   double res_;
   std::vector<std::uint8_t> on_;
-  const std::vector<float>& clearance_;
+  const TiledField<float>& clearance_;
 };
 
 // The next pixel of a walk from `cur`: orthogonal neighbours before diagonal ones, none that

@@ -62,7 +62,7 @@ void ObstacleWorld::populate(const Scenario& scenario, int max_count) {
   statics_version_ = statics_.empty() ? 0 : 1;
 }
 
-AgentRouter ObstacleWorld::router() const { return AgentRouter(grid_, clearance_, map_->penalty()); }
+AgentRouter ObstacleWorld::router() const { return AgentRouter(grid_, clearance_, &map_->penalty()); }
 
 void ObstacleWorld::check_new_id(int id) const {
   require_room(statics_.size() + movers_.size() + 1, max_count_);

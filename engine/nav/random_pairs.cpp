@@ -10,7 +10,7 @@
 
 namespace drift {
 
-std::vector<Cell> largest_free_region(const OccupancyGrid& grid, std::span<const std::uint8_t> headings) {
+std::vector<Cell> largest_free_region(const OccupancyGrid& grid, const TiledField<std::uint8_t>* headings) {
   // Label 8-connected regions of free cells, stepping as A* does: diagonals need both sides
   // free, and with heading masks a step needs its heading's bit in the cell it enters.
   const int w = grid.width(), h = grid.height();
@@ -32,7 +32,7 @@ std::vector<Cell> largest_free_region(const OccupancyGrid& grid, std::span<const
           const int dx = kGridDx[d], dy = kGridDy[d];
           const Cell n{c.x + dx, c.y + dy};
           if (!grid.is_free(n) || region[grid.index(n)] >= 0) continue;
-          if (!headings.empty() && !((headings[grid.index(n)] >> d) & 1u)) continue;
+          if (headings && !((headings->at(n) >> d) & 1u)) continue;
           if (dx != 0 && dy != 0 && (!grid.is_free({c.x + dx, c.y}) || !grid.is_free({c.x, c.y + dy}))) continue;
           region[grid.index(n)] = id;
           q.push(n);
@@ -50,11 +50,11 @@ std::vector<Cell> largest_free_region(const OccupancyGrid& grid, std::span<const
 
 std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int count, std::uint64_t seed,
                                                 double min_distance_m, double max_distance_m,
-                                                std::span<const std::uint8_t> headings) {
+                                                const TiledField<std::uint8_t>* headings) {
   std::vector<Cell> pool = largest_free_region(grid, headings);
   // Ends where the robot may stand at any heading, so a route may leave or arrive any way.
-  if (!headings.empty()) {
-    std::erase_if(pool, [&](Cell c) { return headings[static_cast<std::size_t>(grid.index(c))] != 0xFF; });
+  if (headings) {
+    std::erase_if(pool, [&](Cell c) { return headings->at(c) != 0xFF; });
     if (pool.empty()) throw EngineError(ErrorCode::InvalidArgument, "the map has no cell where the robot can turn");
   }
   std::mt19937_64 rng(seed);
@@ -72,7 +72,7 @@ std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& grid, int c
 
 std::vector<std::pair<Cell, Cell>> random_pairs(const PlanningMap& map, int count, std::uint64_t seed,
                                                 double min_distance_m, double max_distance_m) {
-  return random_pairs(map.traversable(), count, seed, min_distance_m, max_distance_m, map.headings());
+  return random_pairs(map.traversable(), count, seed, min_distance_m, max_distance_m, &map.headings());
 }
 
 }  // namespace drift

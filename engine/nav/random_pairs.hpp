@@ -18,12 +18,12 @@ namespace drift {
 
 // The cells of the largest 8-connected region of free cells (a diagonal step needs both
 // orthogonal neighbours free, and with heading masks a step its bit, as in the search).
-std::vector<Cell> largest_free_region(const OccupancyGrid& grid, std::span<const std::uint8_t> headings = {});
+std::vector<Cell> largest_free_region(const OccupancyGrid& grid, const TiledField<std::uint8_t>* headings = nullptr);
 
 std::vector<std::pair<Cell, Cell>> random_pairs(const OccupancyGrid& traversable, int count,
                                                 std::uint64_t seed, double min_distance_m = 10.0,
                                                 double max_distance_m = 1e9,
-                                                std::span<const std::uint8_t> headings = {});
+                                                const TiledField<std::uint8_t>* headings = nullptr);
 std::vector<std::pair<Cell, Cell>> random_pairs(const PlanningMap& map, int count, std::uint64_t seed,
                                                 double min_distance_m = 10.0, double max_distance_m = 1e9);
 

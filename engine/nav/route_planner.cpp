@@ -24,7 +24,7 @@ RouteOptions search_only(const SearchParams& search) {
 
 RoutePlanner::RoutePlanner(const PlanningMap& map)
     : map_(&map),
-      astar_(map.traversable(), map.penalty(), map.headings()),
+      astar_(map.traversable(), &map.penalty(), &map.headings()),
       smoother_(map.checker(), map.clearance(), map.params().margin) {}
 
 Route RoutePlanner::plan(Cell start, Cell goal, const RouteOptions& options, RouteObservers observers,

@@ -158,7 +158,7 @@ AgentSpec vehicle_at_junction(const PlanningMap& map, std::span<const Point2> ro
   a.speed = 2.0;
   a.behaviour = behaviour;
   a.side = AgentSide::Right;
-  const AgentRouter router(map.grid(), map.clearance(), map.penalty());
+  const AgentRouter router(map.grid(), map.clearance(), &map.penalty());
   const double len = route_length(route);
   // A narrow roadway takes a narrower vehicle (a utility car), down to 1 m wide.
   while (a.width > 1.0 && !router.fits(a, point_along(route, arc))) {
@@ -223,7 +223,7 @@ Scenario random_agent_scenario(const PlanningMap& map, std::span<const Point2> r
   OccupancyGrid world = map.grid();
   DistanceField clearance = map.clearance();
   clearance.add_blocked_cells(burn_into(world, s.statics.front()), 10.0);
-  const AgentRouter router(world, clearance, map.penalty());
+  const AgentRouter router(world, clearance, &map.penalty());
   auto routes = [&](const AgentSpec& a) {
     try {
       router.route(a, 0);

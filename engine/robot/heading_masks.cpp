@@ -46,44 +46,60 @@ int heading_mask_reach(const Footprint& footprint, double margin, double resolut
   return static_cast<int>(std::ceil((footprint.circumscribed_radius() + margin) / resolution)) + 1;
 }
 
-std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const DistanceField& clearance,
-                                        const Footprint& footprint, double margin) {
-  std::vector<std::uint8_t> masks(static_cast<std::size_t>(grid.cell_count()), 0);
-  update_heading_masks(masks, grid, clearance, footprint, margin, {0, 0, grid.width() - 1, grid.height() - 1});
+namespace {
+
+// The mask of each cell, by the stamps of each heading; for free cells (clearance d > 0).
+class MaskRule {
+ public:
+  MaskRule(const OccupancyGrid& grid, const Footprint& footprint, double margin)
+      : grid_(grid), circle_(footprint.is_circle()), margin_(margin), inner_(footprint.inscribed_radius()),
+        outer_(footprint.circumscribed_radius()), half_diagonal_(std::numbers::sqrt2 * 0.5 * grid.resolution()) {
+    for (int d = 0; d < (circle_ ? 1 : 8); ++d) stamps_.push_back(stamp(footprint, kGridHeading[d], margin, grid.resolution()));
+  }
+  std::uint8_t mask(Cell c, double d) const {
+    // The distance alone decides most cells (as FootprintChecker::gap's bounds do).
+    if (d - half_diagonal_ - outer_ > margin_ + 2.0 * kClearanceTolerance) return kAllHeadings;
+    if (d - inner_ <= margin_ + kClearanceTolerance) return 0;
+    std::uint8_t mask = 0;
+    for (std::size_t h = 0; h < stamps_.size(); ++h) {
+      // Cells nearer than the nearest obstacle centre are free: start the stamp beyond them.
+      const auto& s = stamps_[h];
+      auto it = std::lower_bound(s.begin(), s.end(), d - 1e-6,
+                                 [](const StampCell& sc, double v) { return sc.centre_distance < v; });
+      bool ok = true;
+      for (; it != s.end() && ok; ++it) ok = grid_.is_free({c.x + it->dx, c.y + it->dy});
+      if (ok) mask |= static_cast<std::uint8_t>(1u << h);
+    }
+    return circle_ ? (mask ? kAllHeadings : 0) : mask;
+  }
+
+ private:
+  const OccupancyGrid& grid_;
+  bool circle_;
+  double margin_, inner_, outer_, half_diagonal_;
+  std::vector<std::vector<StampCell>> stamps_;
+};
+
+}  // namespace
+
+HeadingMasks heading_masks(const OccupancyGrid& grid, const DistanceField& clearance, const Footprint& footprint,
+                           double margin) {
+  HeadingMasks masks(grid.width(), grid.height(), 0);
+  const MaskRule rule(grid, footprint, margin);
+  // Only the free cells, which have a clearance (the tiles it stores), get a mask.
+  clearance.values().for_each_stored_cell([&](Cell c, float d) {
+    if (d > 0.0f) masks.set(c, rule.mask(c, d));
+  });
   return masks;
 }
 
-void update_heading_masks(std::vector<std::uint8_t>& masks, const OccupancyGrid& grid, const DistanceField& clearance,
+void update_heading_masks(HeadingMasks& masks, const OccupancyGrid& grid, const DistanceField& clearance,
                           const Footprint& footprint, double margin, OccupancyGrid::CellBox box) {
-  const double res = grid.resolution();
-  const int headings = footprint.is_circle() ? 1 : 8;
-  std::vector<std::vector<StampCell>> stamps;
-  for (int d = 0; d < headings; ++d) stamps.push_back(stamp(footprint, kGridHeading[d], margin, res));
-  const double inner = footprint.inscribed_radius(), outer = footprint.circumscribed_radius();
-  const double half_diagonal = std::numbers::sqrt2 * 0.5 * res;
+  const MaskRule rule(grid, footprint, margin);
   for (int y = box.y0; y <= box.y1; ++y) {
     for (int x = box.x0; x <= box.x1; ++x) {
-      const std::size_t k = static_cast<std::size_t>(grid.index({x, y}));
-      masks[k] = 0;
-      if (grid.cells()[k] != CellState::Free) continue;
-      const double d = clearance.values()[k];
-      // The distance alone decides most cells (as FootprintChecker::gap's bounds do).
-      if (d - half_diagonal - outer > margin + 2.0 * kClearanceTolerance) {
-        masks[k] = kAllHeadings;
-        continue;
-      }
-      if (d - inner <= margin + kClearanceTolerance) continue;
-      std::uint8_t mask = 0;
-      for (int h = 0; h < headings; ++h) {
-        // Cells nearer than the nearest obstacle centre are free: start the stamp beyond them.
-        const auto& s = stamps[h];
-        auto it = std::lower_bound(s.begin(), s.end(), d - 1e-6,
-                                   [](const StampCell& c, double v) { return c.centre_distance < v; });
-        bool ok = true;
-        for (; it != s.end() && ok; ++it) ok = grid.is_free({x + it->dx, y + it->dy});
-        if (ok) mask |= static_cast<std::uint8_t>(1u << h);
-      }
-      masks[k] = footprint.is_circle() ? (mask ? kAllHeadings : 0) : mask;
+      const float d = clearance.at({x, y});  // 0 off the free cells
+      masks.set({x, y}, d > 0.0f ? rule.mask({x, y}, d) : std::uint8_t{0});
     }
   }
 }

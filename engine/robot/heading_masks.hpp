@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/core/tiled_field.hpp"
 #include "engine/grid/distance_field.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 #include "engine/robot/footprint.hpp"
@@ -16,14 +17,16 @@
 namespace drift {
 
 inline constexpr std::uint8_t kAllHeadings = 0xFF;
+// One byte a cell, in tiles; 0 (the fill) for cells the robot cannot stand on at any grid
+// heading.
+using HeadingMasks = TiledField<std::uint8_t>;
 
-// Row-major, one byte a cell; 0 for cells the robot cannot stand on at any grid heading.
-std::vector<std::uint8_t> heading_masks(const OccupancyGrid& grid, const DistanceField& clearance,
-                                        const Footprint& footprint, double margin);
+HeadingMasks heading_masks(const OccupancyGrid& grid, const DistanceField& clearance, const Footprint& footprint,
+                           double margin);
 
 // The same for the cells of one box on the grid only, written into masks (a map's worth):
 // what a change of the grid and clearance inside the box needs.
-void update_heading_masks(std::vector<std::uint8_t>& masks, const OccupancyGrid& grid, const DistanceField& clearance,
+void update_heading_masks(HeadingMasks& masks, const OccupancyGrid& grid, const DistanceField& clearance,
                           const Footprint& footprint, double margin, OccupancyGrid::CellBox box);
 
 // How far [cells] a change of the grid reaches into the masks: a cell's mask reads the

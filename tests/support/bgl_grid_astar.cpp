@@ -59,8 +59,8 @@ struct BglGridAStar::Impl {
   std::vector<boost::default_color_type> color;
 };
 
-BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const std::uint16_t> penalty,
-                           double lambda, std::span<const std::uint8_t> headings)
+BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, const TiledField<std::uint16_t>* penalty,
+                           double lambda, const TiledField<std::uint8_t>* headings)
     : impl_(std::make_unique<Impl>()) {
   impl_->width = grid.width();
   impl_->res = grid.resolution();
@@ -78,12 +78,12 @@ BglGridAStar::BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::spa
           // With heading masks, the footprint must fit in n facing the step.
           int dir = 0;
           while (kGridDx[dir] != dx || kGridDy[dir] != dy) ++dir;
-          if (!headings.empty() && !((headings[grid.index(n)] >> dir) & 1u)) continue;
+          if (headings && !((headings->at(n) >> dir) & 1u)) continue;
           const double step = grid.resolution() * (diagonal ? std::sqrt(2.0) : 1.0);
           const auto a = static_cast<std::uint32_t>(grid.index({x, y}));
           const auto b = static_cast<std::uint32_t>(grid.index(n));
           edges.emplace_back(a, b);
-          weights.push_back(penalty.empty() ? step : width_step_cost(step, penalty_of(penalty[a]), penalty_of(penalty[b]), lambda));
+          weights.push_back(penalty ? width_step_cost(step, penalty_of(penalty->at({x, y})), penalty_of(penalty->at(n)), lambda) : step);
         }
       }
     }

@@ -8,17 +8,18 @@
 #include <span>
 
 #include "engine/core/geometry.hpp"
+#include "engine/core/tiled_field.hpp"
 #include "engine/grid/occupancy_grid.hpp"
 
 namespace drift::test {
 
 class BglGridAStar {
  public:
-  // penalty may be empty (classic costs); otherwise steps cost width_step_cost(..., lambda).
-  // headings (heading_masks.hpp) may be empty; otherwise a step into a cell needs the bit of
+  // penalty may be null (classic costs); otherwise steps cost width_step_cost(..., lambda).
+  // headings (heading_masks.hpp) may be null; otherwise a step into a cell needs the bit of
   // its direction.
-  BglGridAStar(const OccupancyGrid& grid, bool corner_rule, std::span<const std::uint16_t> penalty = {},
-               double lambda = 0.0, std::span<const std::uint8_t> headings = {});
+  BglGridAStar(const OccupancyGrid& grid, bool corner_rule, const TiledField<std::uint16_t>* penalty = nullptr,
+               double lambda = 0.0, const TiledField<std::uint8_t>* headings = nullptr);
   ~BglGridAStar();
   // The optimal path cost from start to goal [m], or infinity when there is none.
   double search(Cell start, Cell goal);

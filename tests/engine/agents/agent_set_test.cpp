@@ -16,7 +16,7 @@ const PlanningMap& demo() {
   return map;
 }
 
-AgentRouter router() { return AgentRouter(demo().grid(), demo().clearance(), demo().penalty()); }
+AgentRouter router() { return AgentRouter(demo().grid(), demo().clearance(), &demo().penalty()); }
 
 std::string error_of(const AgentSpec& a) {
   try {

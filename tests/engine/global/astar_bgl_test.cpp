@@ -20,11 +20,11 @@ TEST_P(AgainstBgl, SamePathCostOnRandomPairs) {
   const auto pairs = random_pairs(map, test::samples(100), 42);  // 100 in release
   ASSERT_EQ(pairs.size(), static_cast<std::size_t>(test::samples(100)));
 
-  AStar ours(map.traversable(), map.penalty());
+  AStar ours(map.traversable(), &map.penalty());
   test::BglGridAStar bgl_classic(map.traversable(), true);
-  test::BglGridAStar bgl_width(map.traversable(), true, map.penalty(), kDefaultWidthLambda);
-  AStar oriented(map.traversable(), map.penalty(), map.headings());
-  test::BglGridAStar bgl_oriented(map.traversable(), true, map.penalty(), kDefaultWidthLambda, map.headings());
+  test::BglGridAStar bgl_width(map.traversable(), true, &map.penalty(), kDefaultWidthLambda);
+  AStar oriented(map.traversable(), &map.penalty(), &map.headings());
+  test::BglGridAStar bgl_oriented(map.traversable(), true, &map.penalty(), kDefaultWidthLambda, &map.headings());
   SearchParams classic;  // octile, corner rule, no width term
   SearchParams width = improved_search_params();
   for (const auto& [s, g] : pairs) {

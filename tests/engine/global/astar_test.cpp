@@ -245,9 +245,9 @@ TEST(AStar, InvalidParametersAreRejected) {
 TEST(AStar, PenaltyInCostSteersAwayFromPenalisedCells) {
   // An open 3-row corridor: with the middle row cheap, the path keeps to it.
   const OccupancyGrid g(10, 3, 1.0);
-  PenaltySteps penalty(30, static_cast<std::uint16_t>(1.0f / kPenaltyStep));  // 1 everywhere
-  for (int x = 0; x < 10; ++x) penalty[static_cast<std::size_t>(10 + x)] = 0;
-  AStar a(g, penalty);
+  PenaltySteps penalty(10, 3, static_cast<std::uint16_t>(1.0f / kPenaltyStep));  // 1 everywhere
+  for (int x = 0; x < 10; ++x) penalty.set({x, 1}, 0);
+  AStar a(g, &penalty);
   SearchParams p;
   p.width_term = WidthTerm::InCost;
   p.lambda = 2.0;

@@ -30,7 +30,7 @@ void compare(const PlanningMap& map, int pairs, std::uint64_t seed, Agreement& o
   const RoadwayGraph graph = extract_roadway_graph(map.grid(), map.clearance());
   const CorridorRouting routing(map, graph);  // with its landmarks, as drift serve and drift plan route
   const CorridorSearch& corridor = routing.search;
-  AStar astar(map.traversable(), map.penalty(), map.headings());
+  AStar astar(map.traversable(), &map.penalty(), &map.headings());
   const SearchParams params = improved_search_params();
   for (const auto& [start, goal] : random_pairs(map, pairs, seed, 20.0)) {
     const SearchResult full = astar.search(start, goal, params);
@@ -100,7 +100,7 @@ TEST(CorridorSearch, AStartOffTheGraphOrABlockedCorridorFallsBack) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml"), PlanningMapParams{});
   const RoadwayGraph graph = extract_roadway_graph(map.grid(), map.clearance());
   const CorridorSearch corridor(map.grid(), map.clearance(), graph);
-  AStar astar(map.traversable(), map.penalty(), map.headings());
+  AStar astar(map.traversable(), &map.penalty(), &map.headings());
   const Cell start = *map.grid().cell_at({4, 11.5}), goal = *map.grid().cell_at({76, 31.5});
   const CorridorRoute ok = corridor.search(astar, start, goal, improved_search_params());
   ASSERT_EQ(ok.search.status, SearchStatus::Found);
@@ -138,7 +138,7 @@ TEST(CorridorSearch, ARoadwayBlockedSinceTheGraphWasMadeIsGoneRound) {
   Cell middle;
   {
     const PlanningMap before(demo, PlanningMapParams{});
-    AStar astar(before.traversable(), before.penalty(), before.headings());
+    AStar astar(before.traversable(), &before.penalty(), &before.headings());
     const SearchResult r = astar.search(*demo.cell_at(from), *demo.cell_at(to), improved_search_params());
     ASSERT_EQ(r.status, SearchStatus::Found);
     middle = r.path[r.path.size() / 2];
@@ -151,8 +151,8 @@ TEST(CorridorSearch, ARoadwayBlockedSinceTheGraphWasMadeIsGoneRound) {
     }
   }
   const PlanningMap map(blocked, PlanningMapParams{});
-  const CorridorSearch corridor(map.grid(), map.clearance(), graph, map.penalty());
-  AStar astar(map.traversable(), map.penalty(), map.headings());
+  const CorridorSearch corridor(map.grid(), map.clearance(), graph, &map.penalty());
+  AStar astar(map.traversable(), &map.penalty(), &map.headings());
   const SearchResult full = astar.search(*demo.cell_at(from), *demo.cell_at(to), improved_search_params());
   ASSERT_EQ(full.status, SearchStatus::Found);
   const CorridorRoute h = corridor.search(astar, *demo.cell_at(from), *demo.cell_at(to), improved_search_params());

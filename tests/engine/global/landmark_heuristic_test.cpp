@@ -30,9 +30,9 @@ struct Tally {
 };
 
 void check(const PlanningMap& map, int pairs, std::uint64_t seed, Tally& t, const std::string& what) {
-  const LandmarkHeuristic landmarks(map.traversable(), map.penalty());
+  const LandmarkHeuristic landmarks(map.traversable(), &map.penalty());
   ASSERT_EQ(landmarks.landmarks().size(), 4u);
-  AStar astar(map.traversable(), map.penalty(), map.headings());
+  AStar astar(map.traversable(), &map.penalty(), &map.headings());
   const SearchParams params = improved_search_params();
   const double res = map.grid().resolution();
   for (const auto& [start, goal] : random_pairs(map, pairs, seed, 20.0)) {
@@ -85,9 +85,9 @@ TEST(LandmarkHeuristic, ItsCostsAreTheShortestPathsBoostsSearchFinds) {
   // cost on the graph the landmarks were built on (8-connected, no corner rule, the width
   // term in g), and at most the improved A*'s own graph's (with the corner rule).
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml"), PlanningMapParams{});
-  const LandmarkHeuristic landmarks(map.traversable(), map.penalty());
-  test::BglGridAStar relaxed(map.traversable(), false, map.penalty(), kDefaultWidthLambda);
-  test::BglGridAStar cornered(map.traversable(), true, map.penalty(), kDefaultWidthLambda);
+  const LandmarkHeuristic landmarks(map.traversable(), &map.penalty());
+  test::BglGridAStar relaxed(map.traversable(), false, &map.penalty(), kDefaultWidthLambda);
+  test::BglGridAStar cornered(map.traversable(), true, &map.penalty(), kDefaultWidthLambda);
   int checked = 0;
   for (const Cell l : landmarks.landmarks()) {
     const LandmarkHeuristic::Goal g = landmarks.goal(l);
@@ -107,8 +107,8 @@ TEST(LandmarkHeuristic, ItsCostsAreTheShortestPathsBoostsSearchFinds) {
 
 TEST(LandmarkHeuristic, IsNotTakenWhereItsBoundsWouldNotHold) {
   const PlanningMap map(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml"), PlanningMapParams{});
-  const LandmarkHeuristic landmarks(map.traversable(), map.penalty());
-  AStar astar(map.traversable(), map.penalty(), map.headings());
+  const LandmarkHeuristic landmarks(map.traversable(), &map.penalty());
+  AStar astar(map.traversable(), &map.penalty(), &map.headings());
   const auto pair = random_pairs(map, 1, 5, 60.0).front();
   // Costs below the landmarks' (no width term, a smaller lambda) or the paper's h: the
   // search is the one without them, cell for cell.
@@ -137,14 +137,14 @@ TEST(LandmarkHeuristic, IsNotTakenWhereItsBoundsWouldNotHold) {
   EXPECT_FALSE(plain.serves(in_h));
   // Landmarks of another grid are refused, not misread.
   const PlanningMap other(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/mine_b.yaml"), PlanningMapParams{});
-  AStar elsewhere(other.traversable(), other.penalty(), other.headings());
+  AStar elsewhere(other.traversable(), &other.penalty(), &other.headings());
   EXPECT_THROW(elsewhere.search(pair.first, pair.second, improved_search_params(), nullptr, nullptr, &landmarks), EngineError);
   LandmarkParams bad;
   bad.landmarks = 9;
-  EXPECT_THROW(LandmarkHeuristic(map.traversable(), map.penalty(), bad), EngineError);
+  EXPECT_THROW(LandmarkHeuristic(map.traversable(), &map.penalty(), bad), EngineError);
   bad.landmarks = 4;
   bad.lambda = -1;
-  EXPECT_THROW(LandmarkHeuristic(map.traversable(), map.penalty(), bad), EngineError);
+  EXPECT_THROW(LandmarkHeuristic(map.traversable(), &map.penalty(), bad), EngineError);
 }
 
 TEST(LandmarkHeuristic, CellsOutsideTheLargestPartHaveNoBound) {

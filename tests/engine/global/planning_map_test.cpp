@@ -2,6 +2,8 @@
 // field by field and bit for bit, the map built from scratch on the same grid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -29,16 +31,15 @@ std::size_t first_difference(const std::vector<T>& a, const std::vector<T>& b) {
 void expect_same_fields(const PlanningMap& incremental, const PlanningMap& scratch, const std::string& what) {
   const auto& a = incremental, &b = scratch;
   EXPECT_TRUE(same_bits(a.grid().cells(), b.grid().cells())) << what;
-  EXPECT_TRUE(same_bits(a.clearance().values(), b.clearance().values()))
-      << what << ": clearance first differs at " << first_difference(a.clearance().values(), b.clearance().values());
+  const std::vector<float> ca = a.clearance().values().dense(), cb = b.clearance().values().dense();
+  EXPECT_TRUE(same_bits(ca, cb)) << what << ": clearance first differs at " << first_difference(ca, cb);
   // W and o, as the chords they are read from.
-  const std::vector<std::uint32_t> wa(a.roadway_width().chords().begin(), a.roadway_width().chords().end()),
-      wb(b.roadway_width().chords().begin(), b.roadway_width().chords().end());
+  const std::vector<std::uint32_t> wa = a.roadway_width().chords().dense(), wb = b.roadway_width().chords().dense();
   EXPECT_TRUE(same_bits(wa, wb)) << what << ": W and o first differ at " << first_difference(wa, wb);
-  const std::vector<std::uint8_t> ha(a.headings().begin(), a.headings().end()), hb(b.headings().begin(), b.headings().end());
+  const std::vector<std::uint8_t> ha = a.headings().dense(), hb = b.headings().dense();
   EXPECT_TRUE(same_bits(ha, hb)) << what << ": heading masks first differ at " << first_difference(ha, hb);
   EXPECT_TRUE(same_bits(a.traversable().cells(), b.traversable().cells())) << what;
-  const std::vector<std::uint16_t> pa(a.penalty().begin(), a.penalty().end()), pb(b.penalty().begin(), b.penalty().end());
+  const std::vector<std::uint16_t> pa = a.penalty().dense(), pb = b.penalty().dense();
   EXPECT_TRUE(same_bits(pa, pb)) << what << ": penalty first differs at " << first_difference(pa, pb);
 }
 
@@ -80,6 +81,34 @@ TEST_P(PlanningMapUpdate, EqualsTheMapBuiltFromScratch) {
     const PlanningMap incremental(base, std::move(grid));
     expect_same_fields(incremental, scratch, std::string(GetParam()) + " round " + std::to_string(round));
   }
+  // The updates shared the base's tiles and copied those they changed: the base is as built.
+  expect_same_fields(base, PlanningMap(base.grid(), base.params()), std::string(GetParam()) + " base after the updates");
+}
+
+TEST(PlanningMapTiles, EachFieldStoresOnlyTheTilesHoldingFreeCells) {
+  const PlanningMap map(read_ros_map(test::bundled_map_file("mine_b.yaml")), {});
+  const OccupancyGrid& g = map.grid();
+  constexpr int side = TiledField<float>::kSide;
+  std::size_t holding_free = 0, tiles = 0;
+  for (int ty = 0; ty < g.height(); ty += side) {
+    for (int tx = 0; tx < g.width(); tx += side) {
+      bool any = false;
+      for (int y = ty; y < std::min(g.height(), ty + side); ++y) {
+        for (int x = tx; x < std::min(g.width(), tx + side); ++x) any = any || g.at({x, y}) == CellState::Free;
+      }
+      holding_free += any;
+      ++tiles;
+    }
+  }
+  ASSERT_LT(holding_free, tiles);
+  EXPECT_EQ(map.clearance().values().stored_tiles(), holding_free);
+  EXPECT_EQ(map.roadway_width().chords().stored_tiles(), holding_free);
+  // A tile whose free cells all have P_max, the fill (a narrow spot), or no heading needs none.
+  EXPECT_LE(map.penalty().stored_tiles(), holding_free);
+  EXPECT_GT(map.penalty().stored_tiles(), holding_free * 9 / 10);
+  EXPECT_LE(map.headings().stored_tiles(), holding_free);
+  EXPECT_GT(map.headings().stored_tiles(), 0u);
+  std::printf("mine_b: %zu of %zu tiles hold free cells\n", holding_free, tiles);
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledMaps, PlanningMapUpdate, ::testing::Values("demo", "mine_a"));

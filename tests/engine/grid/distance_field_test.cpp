@@ -2,7 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "engine/grid/map_file.hpp"
 
 #include "tests/support/ascii_map.hpp"
 
@@ -44,7 +54,8 @@ TEST(DistanceField, UnknownCellsAreNotFree) {
 TEST(DistanceField, AllObstacleMapIsZero) {
   const OccupancyGrid g(4, 3, 1.0, {}, CellState::Occupied);
   const DistanceField d(g);
-  for (float v : d.values()) EXPECT_EQ(v, 0.0f);
+  for (float v : d.values().dense()) EXPECT_EQ(v, 0.0f);
+  EXPECT_EQ(d.values().stored_tiles(), 0u);
 }
 
 TEST(DistanceField, PointClearanceIsConservative) {
@@ -63,6 +74,90 @@ TEST(DistanceField, PointClearanceIsConservative) {
   EXPECT_LE(c, exact);
   EXPECT_GT(c, 0.0f);
   EXPECT_EQ(d.point_clearance(m.grid, {-1.0, 0.0}), 0.0f);
+}
+
+
+// OpenCV's exact transform of the whole map with a ring of obstacle round it, [m]: the field
+// as it was computed before it was computed in strips.
+std::vector<float> opencv_field(const OccupancyGrid& g) {
+  cv::Mat free_mask(g.height() + 2, g.width() + 2, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) free_mask.at<std::uint8_t>(y + 1, x + 1) = g.at({x, y}) == CellState::Free ? 255 : 0;
+  }
+  cv::Mat dist;
+  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  std::vector<float> out;
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) out.push_back(dist.at<float>(y + 1, x + 1) * static_cast<float>(g.resolution()));
+  }
+  return out;
+}
+
+std::size_t cells_differing(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) n += std::memcmp(&a[k], &b[k], sizeof(float)) != 0;
+  return n;
+}
+
+// On the bundled mines (at most 2000 cells wide) the field equals OpenCV's, bit for bit, in
+// strips of any height.
+TEST(DistanceField, EqualsOpenCVsExactTransformOnTheBundledMapsInStripsOfAnyHeight) {
+  for (const char* name : {"demo", "mine_a", "mine_b"}) {
+    const OccupancyGrid g = read_map_file(std::string(DRIFT_MAPS_DIR) + "/" + name + ".yaml");
+    const std::vector<float> peer = opencv_field(g);
+    for (const int rows : {1, 7, 512, g.height()}) {
+      EXPECT_EQ(cells_differing(DistanceField(g, rows).values().dense(), peer), 0u) << name << ", strips of " << rows << " rows";
+    }
+  }
+}
+
+// Past 4096 columns OpenCV's transform, which works in floats, goes wrong (non-free cells
+// with a clearance, free ones with the wrong one); the field stays exact: every cell against
+// the nearest obstacle found by search.
+TEST(DistanceField, IsExactOnRowsPastOpenCVsLimitOf4096Cells) {
+  const int w = 6000, h = 24;
+  OccupancyGrid g(w, h, 0.1);
+  std::mt19937 rng(11);
+  for (int i = 0; i < 4000; ++i) g.set({static_cast<int>(rng() % w), static_cast<int>(rng() % h)}, CellState::Occupied);
+  for (int x = 2000; x < 5000; ++x) {
+    for (int y = 0; y < h; ++y) g.set({x, y}, (x + y) % 2 ? CellState::Free : CellState::Unknown);
+  }
+  const std::vector<float> field = DistanceField(g, 5).values().dense();
+  std::size_t wrong = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      std::int64_t best = 0;
+      if (g.at({x, y}) == CellState::Free) {
+        const std::int64_t edge = std::min({x + 1, w - x, y + 1, h - y});
+        best = edge * edge;
+        for (int dx = 0; static_cast<std::int64_t>(dx) * dx < best; ++dx) {
+          for (const int cx : {x - dx, x + dx}) {
+            if (cx < 0 || cx >= w) continue;
+            for (int cy = 0; cy < h; ++cy) {
+              if (g.at({cx, cy}) != CellState::Free) best = std::min<std::int64_t>(best, std::int64_t{dx} * dx + std::int64_t{cy - y} * (cy - y));
+            }
+          }
+        }
+      }
+      const float expected = std::sqrt(static_cast<float>(best)) * 0.1f;
+      wrong += std::memcmp(&field[static_cast<std::size_t>(y) * w + x], &expected, sizeof(float)) != 0;
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(cells_differing(opencv_field(g), field), 100u) << "OpenCV's transform was exact here: the test no longer shows why ours is used";
+}
+
+TEST(DistanceField, StoresOnlyTheTilesOfFreeCells) {
+  // A 10 x 10 room in one tile of rock: one tile stored of 64.
+  OccupancyGrid g(8 * TiledField<float>::kSide, 8 * TiledField<float>::kSide, 0.1, {}, CellState::Occupied);
+  for (int y = 40; y < 50; ++y) {
+    for (int x = 100; x < 110; ++x) g.set({x, y}, CellState::Free);
+  }
+  const DistanceField d(g);
+  EXPECT_EQ(d.values().stored_tiles(), 1u);
+  EXPECT_FLOAT_EQ(d.at({100, 40}), 0.1f);
+  EXPECT_FLOAT_EQ(d.largest(), 0.5f);
 }
 
 }  // namespace

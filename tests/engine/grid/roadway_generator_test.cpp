@@ -71,7 +71,7 @@ TEST(RoadwayGenerator, WidthsLookLikeMineRoadways) {
   // Median cross-section width over free cells: about 4 m, between 3 and 6 m.
   std::vector<float> widths;
   for (std::size_t k = 0; k < g.cells().size(); ++k) {
-    if (g.cells()[k] == CellState::Free) widths.push_back(w.width_at(k));
+    if (g.cells()[k] == CellState::Free) widths.push_back(w.width_at(g.cell_of_index(static_cast<std::int64_t>(k))));
   }
   std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
   const float median = widths[widths.size() / 2];

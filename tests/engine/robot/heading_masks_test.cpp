@@ -19,7 +19,7 @@ TEST(HeadingMasks, APointRobotKeepsEveryFreeCell) {
   const auto masks = heading_masks(m.grid, DistanceField(m.grid), Footprint::circle(0.0), 0.0);
   for (int y = 0; y < 3; ++y) {
     for (int x = 0; x < 5; ++x) {
-      EXPECT_EQ(masks[m.grid.index({x, y})], m.grid.is_free({x, y}) ? kAllHeadings : 0);
+      EXPECT_EQ(masks.at({x, y}), m.grid.is_free({x, y}) ? kAllHeadings : 0);
     }
   }
 }
@@ -29,11 +29,11 @@ TEST(HeadingMasks, ADiscKeepsTheCellsWhereItFits) {
                                         "#########"});
   const auto masks = heading_masks(m.grid, DistanceField(m.grid), Footprint::circle(1.2), 0.0);
   // Only the rows 1.5 and 2.5 m from a wall have room for 1.2 m.
-  EXPECT_EQ(masks[m.grid.index({4, 1})], 0);
-  EXPECT_EQ(masks[m.grid.index({4, 2})], kAllHeadings);
-  EXPECT_EQ(masks[m.grid.index({4, 3})], kAllHeadings);
-  EXPECT_EQ(masks[m.grid.index({4, 4})], kAllHeadings);
-  EXPECT_EQ(masks[m.grid.index({4, 5})], 0);
+  EXPECT_EQ(masks.at({4, 1}), 0);
+  EXPECT_EQ(masks.at({4, 2}), kAllHeadings);
+  EXPECT_EQ(masks.at({4, 3}), kAllHeadings);
+  EXPECT_EQ(masks.at({4, 4}), kAllHeadings);
+  EXPECT_EQ(masks.at({4, 5}), 0);
 }
 
 TEST(HeadingMasks, ARectangleInANarrowCorridorMayOnlyFaceAlongIt) {
@@ -44,9 +44,9 @@ TEST(HeadingMasks, ARectangleInANarrowCorridorMayOnlyFaceAlongIt) {
   const DistanceField df(m.grid);
   const auto masks = heading_masks(m.grid, df, Footprint::rectangle(1.0, 0.6), 0.05);
   const std::uint8_t along = (1u << 0) | (1u << 1);
-  EXPECT_EQ(masks[m.grid.index({20, 6})], along);  // the corridor's middle rows
-  EXPECT_EQ(masks[m.grid.index({20, 7})], along);
-  EXPECT_EQ(masks[m.grid.index({20, 3})], 0);      // too near a wall for any heading
+  EXPECT_EQ(masks.at({20, 6}), along);  // the corridor's middle rows
+  EXPECT_EQ(masks.at({20, 7}), along);
+  EXPECT_EQ(masks.at({20, 3}), 0);      // too near a wall for any heading
 }
 
 class HeadingMasksOnBundledMap : public ::testing::TestWithParam<std::string> {};
@@ -59,7 +59,7 @@ TEST_P(HeadingMasksOnBundledMap, AreTheClearanceRuleAtCellCentres) {
   for (int i = 0; i < 20000; ++i) {
     const Cell c{static_cast<int>(rng() % g.width()), static_cast<int>(rng() % g.height())};
     if (!g.is_free(c)) continue;
-    const std::uint8_t mask = map.headings()[g.index(c)];
+    const std::uint8_t mask = map.headings().at(c);
     partial += mask != 0 && mask != kAllHeadings;
     const Point2 at = g.centre_of(c);
     for (int d = 0; d < 8; ++d) {
