@@ -147,15 +147,16 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, const TiledField
       }
     }
   }
-  std::vector<float> nearest(static_cast<std::size_t>(cells_), std::numeric_limits<float>::infinity());
   for (int l = 0; l < count_; ++l) {
     landmarks_.push_back(grid.cell_of_index(next));
     costs_from(next);
     std::size_t far = 0;
+    float farthest = -1.0f;  // the cost from the nearest landmark so far, at `far`
     for (std::size_t r = 0; r < dist.size(); ++r) {
-      cost_[r * count_ + static_cast<std::size_t>(l)] = static_cast<float>(dist[r]);
-      nearest[r] = std::min(nearest[r], static_cast<float>(dist[r]));
-      if (nearest[r] > nearest[far]) far = r;
+      float* costs = &cost_[r * count_];
+      costs[l] = static_cast<float>(dist[r]);
+      const float nearest = *std::min_element(costs, costs + l + 1);
+      if (nearest > farthest) far = r, farthest = nearest;
     }
     if (l + 1 == count_) break;
     // The grid cell of part rank `far`: the word holding it, then the bit.
