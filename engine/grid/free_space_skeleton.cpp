@@ -23,13 +23,13 @@ std::vector<std::uint8_t> free_space_skeleton(const OccupancyGrid& grid) {
   // Only a pattern pixel with a background neighbour can be removed; the set of those grows
   // only around removed pixels.
   std::vector<std::ptrdiff_t> border;
-  std::vector<std::uint8_t> in_border(on.size(), 0);
+  std::vector<bool> in_border(on.size(), false);  // a bit a cell: 200 M cells are a whole level
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(on.size()); ++i) {
     if (!on[i] || !inner(i)) continue;
     for (const std::ptrdiff_t d : around) {
       if (!on[i + d]) {
         border.push_back(i);
-        in_border[i] = 1;
+        in_border[i] = true;
         break;
       }
     }
@@ -56,14 +56,14 @@ std::vector<std::uint8_t> free_space_skeleton(const OccupancyGrid& grid) {
     std::size_t kept = 0;
     for (const std::ptrdiff_t i : border) {
       if (on[i]) border[kept++] = i;
-      else in_border[i] = 0;
+      else in_border[i] = false;
     }
     border.resize(kept);
     for (const std::ptrdiff_t i : removed) {
       for (const std::ptrdiff_t d : around) {
         const std::ptrdiff_t n = i + d;
         if (on[n] && !in_border[n] && inner(n)) {
-          in_border[n] = 1;
+          in_border[n] = true;
           border.push_back(n);
         }
       }

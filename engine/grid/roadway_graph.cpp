@@ -60,22 +60,22 @@ struct Nodes {
 // Ends are dead ends; touching junction pixels are one junction, at its widest pixel.
 Nodes find_nodes(const Skeleton& s) {
   Nodes n;
-  std::vector<std::uint8_t> junction(s.size(), 0);
+  std::vector<bool> junction(s.size(), false);  // a bit a cell, as the rest below
   for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
     if (!s.on(i)) continue;
     const int runs = s.crossings(i);
-    if (s.branches(i)) junction[static_cast<std::size_t>(i)] = 1;
+    if (s.branches(i)) junction[static_cast<std::size_t>(i)] = true;
     else if (runs == 1) n.add(i, RoadwayNodeKind::DeadEnd);
   }
   // The corner pixels of a staircase right beside a junction belong to it: else a walk from
   // the junction could take the corner and cut the roadway running past it.
-  std::vector<std::uint8_t> member = junction;
+  std::vector<bool> member = junction;
   for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
     if (!s.on(i) || junction[static_cast<std::size_t>(i)]) continue;
     const auto around = s.around(i);
     const auto count = std::count_if(around.begin(), around.end(), [](Index q) { return q >= 0; });
     const bool beside = std::any_of(around.begin(), around.end(), [&](Index q) { return q >= 0 && junction[static_cast<std::size_t>(q)]; });
-    if (count >= 3 && beside) member[static_cast<std::size_t>(i)] = 1;
+    if (count >= 3 && beside) member[static_cast<std::size_t>(i)] = true;
   }
   junction = std::move(member);
   for (Index i = 0; i < static_cast<Index>(s.size()); ++i) {
@@ -101,7 +101,7 @@ Nodes find_nodes(const Skeleton& s) {
 // Every skeleton path between two nodes (or from a node back to itself) is an edge.
 std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
   std::vector<RawEdge> edges;
-  std::vector<std::uint8_t> visited(s.size(), 0);
+  std::vector<bool> visited(s.size(), false);
   std::set<std::pair<int, int>> direct;
   for (int id = 0; id < static_cast<int>(nodes.pixel.size()); ++id) {
     // Every pixel of this node: a junction's cluster is found again around its pixel.
@@ -126,7 +126,7 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
         }
         if (visited[static_cast<std::size_t>(q)]) continue;
         RawEdge e{id, -1, {q}, s.step_m(m, q)};
-        visited[static_cast<std::size_t>(q)] = 1;
+        visited[static_cast<std::size_t>(q)] = true;
         for (Index cur = q;;) {
           // A node next to us ends the edge (our own node only once we have left it).
           Index end = -1;
@@ -147,7 +147,7 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
             // else that runs out without a node ends there.
             if (e.pixels.size() <= 2) {
               e.to = -1;
-              for (const Index i : e.pixels) visited[static_cast<std::size_t>(i)] = 0;  // free for the roadway past it
+              for (const Index i : e.pixels) visited[static_cast<std::size_t>(i)] = false;  // free for the roadway past it
             } else {
               e.pixels.pop_back();
               if (std::getenv("GDBG")) std::fprintf(stderr, "ran out at %d,%d after %zu from node %d at %d,%d\n", s.cell(cur).x, s.cell(cur).y, e.pixels.size(), id, s.cell(m).x, s.cell(m).y);
@@ -156,7 +156,7 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
             break;
           }
           e.length_m += s.step_m(cur, next);
-          visited[static_cast<std::size_t>(next)] = 1;
+          visited[static_cast<std::size_t>(next)] = true;
           e.pixels.push_back(next);
           cur = next;
         }
