@@ -67,11 +67,12 @@ MapTiles::Level MapTiles::cut(const std::vector<std::uint8_t>& image, int width,
         uniform = std::all_of(row, row + tw, [&](std::uint8_t v) { return v == tile.value; });
       }
       if (uniform) continue;
-      tile.pixels.resize(static_cast<std::size_t>(tw) * th);
+      std::vector<std::uint8_t> pixels(static_cast<std::size_t>(tw) * th);
       for (int y = 0; y < th; ++y) {
         const std::uint8_t* row = image.data() + static_cast<std::size_t>(y0 + y) * width + x0;
-        std::copy(row, row + tw, tile.pixels.begin() + static_cast<std::ptrdiff_t>(y) * tw);
+        std::copy(row, row + tw, pixels.begin() + static_cast<std::ptrdiff_t>(y) * tw);
       }
+      tile.png = png_bytes(pixels.data(), tw, th);
     }
   }
   return level;
@@ -116,7 +117,7 @@ std::string MapTiles::tile_png(int z, int x, int y) const {
   const Level& level = levels_[static_cast<std::size_t>(z)];
   const Tile& tile = level.tiles[static_cast<std::size_t>(y) * level.columns + x];
   const int tw = std::min(kTileSize, level.width - x * kTileSize), th = std::min(kTileSize, level.height - y * kTileSize);
-  if (!tile.pixels.empty()) return png_bytes(tile.pixels.data(), tw, th);
+  if (!tile.png.empty()) return tile.png;
   const std::vector<std::uint8_t> uniform(static_cast<std::size_t>(tw) * th, tile.value);
   return png_bytes(uniform.data(), tw, th);
 }
@@ -124,7 +125,7 @@ std::string MapTiles::tile_png(int z, int x, int y) const {
 std::size_t MapTiles::stored_bytes() const {
   std::size_t bytes = 0;
   for (const Level& level : levels_) {
-    for (const Tile& tile : level.tiles) bytes += tile.pixels.size();
+    for (const Tile& tile : level.tiles) bytes += tile.png.size();
   }
   return bytes;
 }

@@ -6,7 +6,9 @@
 // roadway never vanishes when zoomed out. Pixels take map_saver's values (254 free,
 // 0 occupied, 205 unknown) and rows run from the top, as the map image's do; tile (x, y)
 // counts from the top-left, as web map tiles do. A tile of one value (all rock, all
-// unknown) is kept as that value, so memory grows with the roadways, not the extent.
+// unknown) is kept as that value, so memory grows with the roadways, not the extent; any
+// other is kept as the PNG it is served as (a 2 km level's finest tiles were 191 MB of
+// pixels at 0.1 m).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,13 +37,13 @@ class MapTiles {
   // A 64-bit FNV-1a hash of the map's size and cells: the same for the same image, so a
   // view's cached tiles stay valid exactly as long as it is.
   std::uint64_t fingerprint() const { return fingerprint_; }
-  // The bytes held for the pixels (tiles of one value cost none).
+  // The bytes held for the tiles' PNGs (tiles of one value cost none).
   std::size_t stored_bytes() const;
 
  private:
   struct Tile {
-    std::uint8_t value = 0;             // the tile's value when pixels is empty
-    std::vector<std::uint8_t> pixels;   // row-major, the tile's own width
+    std::uint8_t value = 0;  // the tile's value when png is empty
+    std::string png;         // the tile's image, when it is not of one value
   };
   struct Level {
     int width = 0, height = 0;  // [pixels]

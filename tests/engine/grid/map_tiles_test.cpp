@@ -100,14 +100,18 @@ TEST(MapTiles, TilesOfOneValueCostNothingAndAMissingTileIsNotFound) {
   grid.set({1000, 500}, CellState::Free);
   const MapTiles tiles(grid);
   ASSERT_EQ(tiles.levels(), 4);
-  // One tile a level holds pixels: the one with the free cell.
-  std::size_t expected = 0;
+  // One tile a level is held, as its PNG: the one with the free cell (its pixel from the
+  // top-left of the image).
+  std::size_t expected = 0, pixels = 0;
   for (int z = 0; z < tiles.levels(); ++z) {
-    const int block = 1 << (tiles.levels() - 1 - z);
+    const int shift = tiles.levels() - 1 - z;
+    const int block = 1 << shift;
     const int w = (2048 + block - 1) / block, h = (1024 + block - 1) / block;
-    expected += static_cast<std::size_t>(std::min(256, w)) * std::min(256, h);
+    expected += tiles.tile_png(z, (1000 >> shift) / 256, ((1023 - 500) >> shift) / 256).size();
+    pixels += static_cast<std::size_t>(std::min(256, w)) * std::min(256, h);
   }
   EXPECT_EQ(tiles.stored_bytes(), expected);
+  EXPECT_LT(tiles.stored_bytes(), pixels / 20);
   // An all-rock tile still decodes to a full tile of rock.
   const cv::Mat rock = decode(tiles.tile_png(3, 0, 0));
   ASSERT_EQ(rock.size(), cv::Size(256, 256));
