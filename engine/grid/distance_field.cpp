@@ -9,16 +9,6 @@
 
 namespace drift {
 
-namespace {
-
-// The clearance [cells] of a squared distance [cells^2]: as sqrtf of the exact square below
-// 2^24 (as OpenCV's exact transform gives it there), else in doubles.
-float root(std::int64_t d2) {
-  return d2 < (std::int64_t{1} << 24) ? std::sqrt(static_cast<float>(d2)) : static_cast<float>(std::sqrt(static_cast<double>(d2)));
-}
-
-}  // namespace
-
 DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
     : width_(grid.width()), height_(grid.height()), resolution_(grid.resolution()), values_(width_, height_, 0.0f) {
   const int w = width_, h = height_;
@@ -65,7 +55,7 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
       std::copy_n(column.data() + static_cast<std::size_t>(y - y0) * w, w, f.begin() + 1);
       rows_transform.transform(f, d2);
       for (int x = 0; x < w; ++x) {
-        if (d2[static_cast<std::size_t>(x) + 1] > 0) values_.set({x, y}, root(d2[static_cast<std::size_t>(x) + 1]) * res);
+        if (d2[static_cast<std::size_t>(x) + 1] > 0) values_.set({x, y}, root_of(d2[static_cast<std::size_t>(x) + 1]) * res);
       }
     }
   }
@@ -89,35 +79,18 @@ OccupancyGrid::CellBox DistanceField::add_blocked_cells(const std::vector<Cell>&
   // The distance transform of the window with only the new cells as obstacles (none
   // beyond the window: the old field holds those).
   const int ww = x1 - x0 + 1, wh = y1 - y0 + 1;
-  constexpr std::int64_t far = SquaredDistance1D::kFar;
-  std::vector<std::int64_t> column(static_cast<std::size_t>(ww) * wh, far);  // cells to the nearest, along the column
+  std::vector<std::uint8_t> marks(static_cast<std::size_t>(ww) * wh, 0);
   for (const Cell c : cells) {
-    if (c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1) column[static_cast<std::size_t>(c.y - y0) * ww + (c.x - x0)] = 0;
+    if (c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1) marks[static_cast<std::size_t>(c.y - y0) * ww + (c.x - x0)] = 1;
   }
-  for (int x = 0; x < ww; ++x) {
-    std::int64_t run = far;
-    for (int y = 0; y < wh; ++y) {
-      std::int64_t& v = column[static_cast<std::size_t>(y) * ww + x];
-      run = v == 0 ? 0 : (run == far ? far : run + 1);
-      v = run;
-    }
-    run = far;
-    for (int y = wh - 1; y >= 0; --y) {
-      std::int64_t& v = column[static_cast<std::size_t>(y) * ww + x];
-      run = v == 0 ? 0 : (run == far ? far : run + 1);
-      v = std::min(v, run);
-    }
-  }
-  for (std::int64_t& v : column) v = v == far ? far : v * v;
-  std::vector<std::int64_t> d2(static_cast<std::size_t>(ww));
-  SquaredDistance1D rows_transform;
+  const std::vector<std::int64_t> d2 = squared_distances_to_marked(marks, ww, wh);
   const auto res = static_cast<float>(resolution_);
   for (int y = y0; y <= y1; ++y) {
-    rows_transform.transform(std::span<const std::int64_t>(column).subspan(static_cast<std::size_t>(y - y0) * ww, static_cast<std::size_t>(ww)), d2);
     for (int x = x0; x <= x1; ++x) {
       const float was = values_.at({x, y});
-      if (was <= 0.0f || d2[static_cast<std::size_t>(x - x0)] == far) continue;
-      const float now = root(d2[static_cast<std::size_t>(x - x0)]) * res;
+      const std::int64_t here = d2[static_cast<std::size_t>(y - y0) * ww + (x - x0)];
+      if (was <= 0.0f || here == SquaredDistance1D::kFar) continue;
+      const float now = root_of(here) * res;
       if (now < was) values_.set({x, y}, now);
     }
   }

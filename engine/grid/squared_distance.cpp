@@ -1,5 +1,8 @@
 #include "engine/grid/squared_distance.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace drift {
 
 void SquaredDistance1D::transform(std::span<const std::int64_t> f, std::span<std::int64_t> out) {
@@ -35,6 +38,40 @@ void SquaredDistance1D::transform(std::span<const std::int64_t> f, std::span<std
     const std::int64_t d = q - apex_[j];
     out[q] = d * d + f[apex_[j]];
   }
+}
+
+std::vector<std::int64_t> squared_distances_to_marked(std::span<const std::uint8_t> marks, int width, int height) {
+  constexpr std::int64_t far = SquaredDistance1D::kFar;
+  const auto w = static_cast<std::size_t>(width);
+  // Along each column: the cells to the nearest mark above or below, squared.
+  std::vector<std::int64_t> d(w * static_cast<std::size_t>(height), far);
+  for (std::size_t x = 0; x < w; ++x) {
+    std::int64_t run = far;
+    for (int y = 0; y < height; ++y) {
+      run = marks[y * w + x] ? 0 : (run == far ? far : run + 1);
+      d[y * w + x] = run;
+    }
+    run = far;
+    for (int y = height - 1; y >= 0; --y) {
+      run = marks[y * w + x] ? 0 : (run == far ? far : run + 1);
+      std::int64_t& v = d[y * w + x];
+      v = std::min(v, run);
+      if (v != far) v *= v;
+    }
+  }
+  // Along each row.
+  SquaredDistance1D rows;
+  std::vector<std::int64_t> row(w);
+  for (int y = 0; y < height; ++y) {
+    const std::span<std::int64_t> here(d.data() + static_cast<std::size_t>(y) * w, w);
+    std::copy(here.begin(), here.end(), row.begin());
+    rows.transform(row, here);
+  }
+  return d;
+}
+
+float root_of(std::int64_t d2) {
+  return d2 < (std::int64_t{1} << 24) ? std::sqrt(static_cast<float>(d2)) : static_cast<float>(std::sqrt(static_cast<double>(d2)));
 }
 
 }  // namespace drift

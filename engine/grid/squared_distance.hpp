@@ -6,6 +6,7 @@
 // envelope's breakpoints are kept as fractions, so nothing is rounded at any size: OpenCV's
 // DIST_MASK_PRECISE works in floats and is wrong on rows of more than 4096 cells (their
 // squares pass 2^24), as a 2 km level at 0.1 m has (DistanceField's tests show it).
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -24,5 +25,14 @@ class SquaredDistance1D {
   std::vector<int> apex_;                // the parabolas of the envelope, left to right
   std::vector<std::int64_t> num_, den_;  // where each begins: num_ / den_ (den_ > 0)
 };
+
+// The exact squared distance [cells^2] from each cell of a width x height grid (row-major)
+// to the nearest cell whose mark is nonzero; SquaredDistance1D::kFar where none is marked.
+// Nothing lies beyond the grid's edge.
+std::vector<std::int64_t> squared_distances_to_marked(std::span<const std::uint8_t> marks, int width, int height);
+
+// The distance [cells] of an exact squared distance: sqrtf of it below 2^24 (where that is
+// what OpenCV's transform gave), in doubles above.
+float root_of(std::int64_t d2);
 
 }  // namespace drift

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "engine/grid/squared_distance.hpp"
 
 namespace drift {
 
@@ -12,14 +15,14 @@ void LocalPathField::build(std::span<const Point2> path, Point2 centre, double h
   size_ = std::max(2, static_cast<int>(std::ceil(2.0 * half_size / cell)));
   origin_ = {centre.x - 0.5 * size_ * cell, centre.y - 0.5 * size_ * cell};
   inv_cell_ = 1.0 / cell;
-  // Path cells are 0, the rest 255: the transform gives each cell's distance to the path.
-  cv::Mat mask(size_, size_, CV_8U, cv::Scalar(255));
+  // Path cells are marked: the transform gives each cell's distance to the path.
+  std::vector<std::uint8_t> marks(static_cast<std::size_t>(size_) * size_, 0);
   bool any = false;
   auto mark = [&](Point2 p) {
     const int x = static_cast<int>(std::floor((p.x - origin_.x) * inv_cell_));
     const int y = static_cast<int>(std::floor((p.y - origin_.y) * inv_cell_));
     if (x >= 0 && y >= 0 && x < size_ && y < size_) {
-      mask.at<std::uint8_t>(y, x) = 0;
+      marks[static_cast<std::size_t>(y) * size_ + x] = 1;
       any = true;
     }
   };
@@ -35,12 +38,8 @@ void LocalPathField::build(std::span<const Point2> path, Point2 centre, double h
   }
   values_.assign(static_cast<std::size_t>(size_) * size_, static_cast<float>(far));
   if (!any) return;
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  for (int y = 0; y < size_; ++y) {
-    const float* row = dist.ptr<float>(y);
-    for (int x = 0; x < size_; ++x) values_[static_cast<std::size_t>(y) * size_ + x] = static_cast<float>(row[x] * cell);
-  }
+  const std::vector<std::int64_t> d2 = squared_distances_to_marked(marks, size_, size_);
+  for (std::size_t k = 0; k < d2.size(); ++k) values_[k] = static_cast<float>(root_of(d2[k]) * cell);
 }
 
 }  // namespace drift

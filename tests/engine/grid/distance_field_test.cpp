@@ -11,8 +11,10 @@
 
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <utility>
 
 #include "engine/grid/map_file.hpp"
+#include "engine/grid/squared_distance.hpp"
 
 #include "tests/support/ascii_map.hpp"
 
@@ -146,6 +148,39 @@ TEST(DistanceField, IsExactOnRowsPastOpenCVsLimitOf4096Cells) {
   }
   EXPECT_EQ(wrong, 0u);
   EXPECT_GT(cells_differing(opencv_field(g), field), 100u) << "OpenCV's transform was exact here: the test no longer shows why ours is used";
+}
+
+// The transform to marked cells (a replan's window, the DWA's path field) against OpenCV's on
+// a 300 x 200 image, and against a search on one 5000 cells wide, where OpenCV's is not exact.
+TEST(DistanceField, TheTransformToMarkedCellsIsOpenCVsBelow4096CellsAndExactPastThem) {
+  std::mt19937 rng(5);
+  for (const auto& [w, h] : {std::pair{300, 200}, std::pair{5000, 6}}) {
+    std::vector<std::uint8_t> marks(static_cast<std::size_t>(w) * h, 0);
+    cv::Mat mask(h, w, CV_8U, cv::Scalar(255));
+    std::vector<Cell> marked;
+    for (int i = 0; i < 40; ++i) {
+      const Cell c{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+      marks[static_cast<std::size_t>(c.y) * w + c.x] = 1;
+      mask.at<std::uint8_t>(c.y, c.x) = 0;
+      marked.push_back(c);
+    }
+    const std::vector<std::int64_t> d2 = squared_distances_to_marked(marks, w, h);
+    cv::Mat dist;
+    cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    std::size_t wrong = 0, unlike_opencv = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        std::int64_t best = SquaredDistance1D::kFar;
+        for (const Cell c : marked) best = std::min<std::int64_t>(best, std::int64_t{c.x - x} * (c.x - x) + std::int64_t{c.y - y} * (c.y - y));
+        wrong += d2[static_cast<std::size_t>(y) * w + x] != best;
+        const float ours = root_of(best), theirs = dist.at<float>(y, x);
+        unlike_opencv += std::memcmp(&ours, &theirs, sizeof(float)) != 0;
+      }
+    }
+    EXPECT_EQ(wrong, 0u) << w << " x " << h;
+    if (w <= 4096) EXPECT_EQ(unlike_opencv, 0u) << w << " x " << h;
+    else EXPECT_GT(unlike_opencv, 0u) << "OpenCV's transform was exact " << w << " cells wide";
+  }
 }
 
 TEST(DistanceField, StoresOnlyTheTilesOfFreeCells) {
