@@ -134,6 +134,9 @@ std::vector<double> AdaptiveSmoother::collisions(const std::vector<Point2>& poin
     const Point2 a = points[j > 0 ? j - 1 : j], b = points[j + 1 < n ? j + 1 : j];
     heading[j] = std::atan2(b.y - a.y, b.x - a.x);
   }
+  // The raw route's narrowest gap: where the margin and the sweep stay below it, which raw
+  // point is nearest does not matter, and it is not looked for.
+  const double narrowest = raw_gap.empty() ? 0.0 : *std::min_element(raw_gap.begin(), raw_gap.end());
   std::vector<double> hits;
   // The ends are the raw route's, which the planner accepted; between them the body is
   // checked at every output point and halfway to the next. Every point of the body moves at
@@ -146,17 +149,20 @@ std::vector<double> AdaptiveSmoother::collisions(const std::vector<Point2>& poin
                              : 0.25 * (spacing + r * turn);
     // Never asked to be clearer than the raw route is where it runs nearest (a start or goal
     // in a tight spot), nor clearer than the margin and the sweep.
-    std::size_t near = 0;
-    nearest.distance(at, near);
-    const double wanted = std::max(0.0, std::min(margin_ + extra, raw_gap[near] - 2.0 * kClearanceTolerance));
+    double wanted = margin_ + extra;
+    if (wanted > narrowest - 2.0 * kClearanceTolerance) {
+      std::size_t near = 0;
+      nearest.distance(at, near);
+      wanted = std::max(0.0, std::min(wanted, raw_gap[near] - 2.0 * kClearanceTolerance));
+    }
     if (!checker_->fits({at.x, at.y, h}, wanted)) hits.push_back(u);
   };
   for (std::size_t j = 0; j + 1 < n; ++j) {
-    const double turn = std::abs(std::remainder(heading[j + 1] - heading[j], 2.0 * std::numbers::pi));
+    const double change = std::remainder(heading[j + 1] - heading[j], 2.0 * std::numbers::pi);
+    const double turn = std::abs(change);
     if (j > 0) check(points[j], heading[j], turn, params[j]);
     const Point2 mid{0.5 * (points[j].x + points[j + 1].x), 0.5 * (points[j].y + points[j + 1].y)};
-    check(mid, heading[j] + 0.5 * std::remainder(heading[j + 1] - heading[j], 2.0 * std::numbers::pi), turn,
-          0.5 * (params[j] + params[j + 1]));
+    check(mid, heading[j] + 0.5 * change, turn, 0.5 * (params[j] + params[j + 1]));
   }
   return hits;
 }
@@ -233,13 +239,10 @@ SmoothedPath AdaptiveSmoother::smooth(std::span<const Point2> raw_in, const Smoo
     if (fit.rho > 0.0) rho_hint = fit.rho;
     ++report.fits;
     Candidate c = sample(fit.curve, length, spacing);
+    // Each point's distance from the raw route: within d_max of it, and the deviation.
+    std::vector<double> apart(c.points.size());
     bool within = true;
-    for (const Point2& p : c.points) {
-      if (!std::isfinite(nearest.distance(p))) {
-        within = false;
-        break;
-      }
-    }
+    for (std::size_t j = 0; j < c.points.size() && within; ++j) within = std::isfinite(apart[j] = nearest.distance(c.points[j]));
     // Parameters where the oriented footprint breaks the clearance rule.
     const std::vector<double> hits =
         within ? collisions(c.points, c.params, spacing, nearest, raw_gap) : std::vector<double>{};
@@ -263,8 +266,7 @@ SmoothedPath AdaptiveSmoother::smooth(std::span<const Point2> raw_in, const Smoo
       s *= 0.7;
       continue;
     }
-    double deviation = 0.0;
-    for (const Point2& p : c.points) deviation = std::max(deviation, nearest.distance(p));
+    const double deviation = apart.empty() ? 0.0 : *std::max_element(apart.begin(), apart.end());
     report.branch = branch;
     report.degree = degree;
     report.s = s;
