@@ -5,29 +5,44 @@
 
 namespace drift {
 
-bool BandedLdlt::factorize(const Band& band) {
-  const Eigen::Index n = band.rows();
-  const Eigen::Index w = band.cols() - 1;
-  l_ = band;
+bool BandedLdlt::factorize(const Band& a, const Band& b, double rho) {
+  l_ = a + rho * b;  // the one pass over the bands
+  switch (l_.cols() - 1) {  // the spline's degrees give w = 2..5: each row's loops unrolled
+    case 2: return factorize_rows<2>(2);
+    case 3: return factorize_rows<3>(3);
+    case 4: return factorize_rows<4>(4);
+    case 5: return factorize_rows<5>(5);
+    default: return factorize_rows<0>(l_.cols() - 1);
+  }
+}
+
+template <int W>
+bool BandedLdlt::factorize_rows(Eigen::Index w_given) {
+  const Eigen::Index n = l_.rows();
+  const Eigen::Index w = W > 0 ? W : w_given;
+  const Eigen::Index stride = w + 1;
+  double* l = l_.data();  // row-major: l[i * stride + d] is L(i, i - d), d = 0 its D(i)
   inv_d_.resize(n);
   double scale = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) scale = std::max(scale, std::abs(band(i, 0)));
+  for (Eigen::Index i = 0; i < n; ++i) scale = std::max(scale, std::abs(l[i * stride]));
   for (Eigen::Index i = 0; i < n; ++i) {
+    double* li = l + i * stride;
+    const Eigen::Index top = std::min(w, i);
     // L(i, j) for j = i - w .. i - 1, then D(i).
-    for (Eigen::Index d = std::min(w, i); d >= 1; --d) {
+    for (Eigen::Index d = top; d >= 1; --d) {
       const Eigen::Index j = i - d;
-      double v = l_(i, d);
-      for (Eigen::Index e = d + 1; e <= std::min(w, i); ++e) {
+      const double* lj = l + j * stride;
+      double v = li[d];
+      for (Eigen::Index e = d + 1; e <= top; ++e) {
         // sum over k < j of L(i, k) D(k) L(j, k), with k = i - e and j - k = e - d
-        const Eigen::Index k = i - e;
-        v -= l_(i, e) * l_(k, 0) * l_(j, e - d);
+        v -= li[e] * l[(i - e) * stride] * lj[e - d];
       }
-      l_(i, d) = v * inv_d_[j];
+      li[d] = v * inv_d_[j];
     }
-    double diag = l_(i, 0);
-    for (Eigen::Index d = 1; d <= std::min(w, i); ++d) diag -= l_(i, d) * l_(i, d) * l_(i - d, 0);
+    double diag = li[0];
+    for (Eigen::Index d = 1; d <= top; ++d) diag -= li[d] * li[d] * l[(i - d) * stride];
     if (!(diag > 1e-14 * scale)) return false;
-    l_(i, 0) = diag;
+    li[0] = diag;
     inv_d_[i] = 1.0 / diag;
   }
   return true;

@@ -11,13 +11,16 @@ namespace drift {
 class BandedLdlt {
  public:
   using Band = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  // band(i, d) holds A(i, i - d) for d = 0..w (entries with i - d < 0 are ignored).
-  // Returns false when A is not positive definite to working precision.
-  bool factorize(const Band& band);
+  // Factorises A = a + rho b, two bands of one size (the smoothing spline's data and
+  // penalty terms): band(i, d) holds A(i, i - d) for d = 0..w (entries with i - d < 0 are
+  // ignored). Returns false when A is not positive definite to working precision.
+  bool factorize(const Band& a, const Band& b, double rho);
   // Solves in place for both columns of rhs (n x 2).
   void solve(Eigen::MatrixX2d& rhs) const;
 
  private:
+  template <int W>
+  bool factorize_rows(Eigen::Index w);  // W: w when compiled, 0: w as given
   Band l_;                 // unit lower factor in the same band layout; l_(i, 0) holds D(i)
   Eigen::VectorXd inv_d_;  // 1 / D(i): the factorisation's divisions were its bottleneck
 };

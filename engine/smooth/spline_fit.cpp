@@ -151,7 +151,7 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
   Eigen::MatrixX2d c_free(free_count, 2);
   auto solve_at = [&](double rho) {
     ++fit.iterations;
-    if (!solver.factorize(a_data + rho * a_pen)) bad("the linear system is singular");
+    if (!solver.factorize(a_data, a_pen, rho)) bad("the linear system is singular");
     c_free = rhs_data + rho * rhs_pen;
     solver.solve(c_free);
     if (!c_free.allFinite()) bad("the linear system is singular");
