@@ -149,8 +149,10 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
 
   BandedLdlt solver;
   Eigen::MatrixX2d c_free(free_count, 2);
+  double solved = -1.0;  // the rho the control points are of
   auto solve_at = [&](double rho) {
     ++fit.iterations;
+    solved = rho;
     if (!solver.factorize(a_data, a_pen, rho)) bad("the linear system is singular");
     c_free = rhs_data + rho * rhs_pen;
     solver.solve(c_free);
@@ -165,9 +167,11 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
     r = solve_at(0.0);
   } else {
     // Bracket s between a rho whose residual is below s and one above it, stepping by 10
-    // from the hint; give the smoothest fit when even the largest rho stays below s.
+    // from the hint; give the smoothest fit when even the largest rho stays below s. With no
+    // hint, from 1e5: the middle of the rho found over the test suite's 653 fits (1e4 to 1e7
+    // for most; 7.7 solves a fit from 1e3, against 1.27e5 on the 0.1 m level's 35 k points).
     double lo = 0.0, hi = 0.0, r_lo = 0.0, r_hi = 0.0;
-    double at = rho_hint > 0.0 && std::isfinite(rho_hint) ? rho_hint : 1e3;
+    double at = rho_hint > 0.0 && std::isfinite(rho_hint) ? rho_hint : 1e5;
     double r_at = solve_at(at);
     if (r_at < s) {
       lo = at;
@@ -208,7 +212,7 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
       r = r_hi;
       if (std::abs(r_lo - s) < std::abs(r_hi - s)) {
         rho = lo;
-        r = solve_at(lo);
+        r = r_lo;  // solved again below only if no other rho is tried
       }
       while (std::abs(r - s) > kRelTolerance * s && fit.iterations < kMaxSolves) {
         double x = x_hi - f_hi * (x_hi - x_lo) / (f_hi - f_lo);
@@ -230,6 +234,9 @@ SplineFit fit_smoothing_spline(std::span<const Point2> points, int degree, doubl
       }
     }
   }
+  // The control points must be rho's: the last solve may have been of the bracket's other
+  // end.
+  if (solved != rho) r = solve_at(rho);
   fit.rho = rho;
   fit.residual = r;
   fit.curve = BSpline(k, std::move(knots), std::move(control));
