@@ -72,24 +72,12 @@ class TiledField {
     for (const auto& t : tiles_) n += t != nullptr;
     return n;
   }
-  std::size_t bytes() const { return stored_tiles() * kTileCells * sizeof(T) + tiles_.size() * sizeof(tiles_[0]); }
 
-  // Row-major, for encoders of small maps and for tests.
+  // Row-major: the field as a dense array, to compare fields cell for cell.
   std::vector<T> dense() const {
     std::vector<T> out(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), fill_);
     for_each_stored_cell([&](Cell c, T v) { out[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(c.x)] = v; });
     return out;
-  }
-
-  // Cell for cell (stored or not), by value.
-  bool operator==(const TiledField& o) const {
-    if (width_ != o.width_ || height_ != o.height_) return false;
-    for (int y = 0; y < height_; ++y) {
-      for (int x = 0; x < width_; ++x) {
-        if (!(at({x, y}) == o.at({x, y}))) return false;
-      }
-    }
-    return true;
   }
 
  private:

@@ -65,7 +65,7 @@ TEST(TiledField, ACopySharesTilesUntilEitherIsWritten) {
   a.set({1, 1}, 5);
   a.set({kSide + 1, 1}, 6);
   TiledField<std::uint8_t> b = a;
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.dense(), b.dense());
   b.set({2, 2}, 8);  // copies the first tile for b only
   EXPECT_EQ(a.at({2, 2}), 0);
   EXPECT_EQ(b.at({2, 2}), 8);
@@ -73,8 +73,9 @@ TEST(TiledField, ACopySharesTilesUntilEitherIsWritten) {
   a.set({kSide + 1, 1}, 9);  // and a's write leaves b's tile
   EXPECT_EQ(b.at({kSide + 1, 1}), 6);
   EXPECT_EQ(a.at({kSide + 1, 1}), 9);
-  EXPECT_FALSE(a == b);
-  EXPECT_FALSE(a == TiledField<std::uint8_t>(kSide, kSide, 0));  // another size
+  EXPECT_NE(a.dense(), b.dense());
+  EXPECT_TRUE(b.matches(2 * kSide, kSide));
+  EXPECT_FALSE(b.matches(kSide, kSide));  // another size, as A* and the landmarks refuse
 }
 
 }  // namespace
