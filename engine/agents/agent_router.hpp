@@ -4,7 +4,6 @@
 // roadway's centre, never rock or a static obstacle), searched in a window around the leg
 // that grows until the leg is found; then the path is shifted to the agent's side of the
 // roadway, as far as the room there allows.
-#include <span>
 #include <vector>
 
 #include "engine/agents/agent.hpp"

@@ -8,7 +8,6 @@
 // larger margin and the roadways next to it); only if that fails too does the full search
 // run. The route also names the roadways it uses.
 #include <cstdint>
-#include <span>
 #include <unordered_map>
 #include <vector>
 

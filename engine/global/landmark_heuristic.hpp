@@ -14,7 +14,6 @@
 // largest connected part; cells outside it get no bound (the straight-line one stands).
 // Immutable once built; one serves any number of searches at once.
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "engine/core/geometry.hpp"

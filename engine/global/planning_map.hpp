@@ -5,8 +5,6 @@
 // on at some heading, and the width penalty. Immutable after construction, so one map can
 // serve many searches at once; not copyable, as its checker refers to its own fields.
 #include <cstdint>
-#include <span>
-#include <vector>
 
 #include "engine/global/width_penalty.hpp"
 #include "engine/grid/distance_field.hpp"

@@ -13,7 +13,6 @@
 // stored.
 #include <cstdint>
 #include <span>
-#include <vector>
 
 #include "engine/core/tiled_field.hpp"
 #include "engine/grid/distance_field.hpp"

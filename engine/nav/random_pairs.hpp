@@ -6,7 +6,6 @@
 // footprint fits at every grid heading.
 // Throws EngineError(InvalidArgument) when the grid has no free cell.
 #include <cstdint>
-#include <span>
 #include <utility>
 #include <vector>
 

@@ -7,7 +7,6 @@
 // keeps more than `margin` [m] from every non-free square and the map edge. Computed with
 // one stamp of cell offsets per heading; cells whose distance alone decides are not stamped.
 #include <cstdint>
-#include <vector>
 
 #include "engine/core/tiled_field.hpp"
 #include "engine/grid/distance_field.hpp"

@@ -14,8 +14,8 @@ std::string grid_layer_bytes(const PlanningMap& map, GridLayer layer) {
   for (std::size_t i = 0; i < g.cells().size(); ++i) {
     const CellState s = g.cells()[i];
     if (layer == GridLayer::Width) {
-      const float w = s == CellState::Free ? width.width_at(g.cell_of_index(static_cast<std::int64_t>(i))) : 0.0f;
-      out[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(w / kWidthStep)) : 255);
+      const Cell c = g.cell_of_index(static_cast<std::int64_t>(i));
+      out[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(width.width_at(c) / kWidthStep)) : 255);
     } else {
       out[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
     }

@@ -5,7 +5,6 @@
 // step costs.
 #include <cstdint>
 #include <memory>
-#include <span>
 
 #include "engine/core/geometry.hpp"
 #include "engine/core/tiled_field.hpp"
