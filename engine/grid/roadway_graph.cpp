@@ -7,8 +7,6 @@
 #include <set>
 #include <unordered_map>
 #include <utility>
-#include <cstdio>
-#include <cstdlib>
 
 #include "engine/core/engine_error.hpp"
 #include "engine/core/polyline.hpp"
@@ -150,7 +148,6 @@ std::vector<RawEdge> trace_edges(const Skeleton& s, Nodes& nodes) {
               for (const Index i : e.pixels) visited[static_cast<std::size_t>(i)] = false;  // free for the roadway past it
             } else {
               e.pixels.pop_back();
-              if (std::getenv("GDBG")) std::fprintf(stderr, "ran out at %d,%d after %zu from node %d at %d,%d\n", s.cell(cur).x, s.cell(cur).y, e.pixels.size(), id, s.cell(m).x, s.cell(m).y);
               e.to = nodes.add(cur, RoadwayNodeKind::DeadEnd);
             }
             break;
