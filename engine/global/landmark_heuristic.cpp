@@ -93,10 +93,7 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, const TiledField
   const double step[8] = {res, res, res, res, res * std::numbers::sqrt2, res * std::numbers::sqrt2,
                           res * std::numbers::sqrt2, res * std::numbers::sqrt2};
   double max_penalty = 0.0;
-  if (penalty) {
-    max_penalty = penalty_of(penalty->fill());
-    penalty->for_each_stored_cell([&](Cell, std::uint16_t v) { max_penalty = std::max(max_penalty, double{penalty_of(v)}); });
-  }
+  if (penalty) max_penalty = penalty_of(penalty->largest());
   const double bucket_m = res * (1.0 - 1e-9);  // a hair under the cheapest step, for rounding
   const auto ring = static_cast<std::size_t>(std::ceil(width_step_cost(step[4], static_cast<float>(max_penalty),
                                                                        static_cast<float>(max_penalty), lambda_) / bucket_m)) + 2;

@@ -61,11 +61,7 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
   }
 }
 
-float DistanceField::largest() const {
-  float m = 0.0f;
-  values_.for_each_stored_cell([&](Cell, float v) { m = std::max(m, v); });
-  return m;
-}
+float DistanceField::largest() const { return std::max(0.0f, values_.largest()); }
 
 OccupancyGrid::CellBox DistanceField::add_blocked_cells(const std::vector<Cell>& cells, double reach) {
   if (cells.empty()) return {0, 0, -1, -1};
