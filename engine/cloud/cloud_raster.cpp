@@ -141,6 +141,7 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
       else if (free_mask.at<std::uint8_t>(y, x)) grid.set({x, y}, CellState::Free);
     }
   }
+  grid.compact();
   const OccupancyGrid::StateCounts n = grid.counts();
   report.free_cells = n.free;
   report.occupied_cells = n.occupied;

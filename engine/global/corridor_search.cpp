@@ -49,10 +49,11 @@ CorridorSearch::CorridorSearch(const OccupancyGrid& free_space, const DistanceFi
   if (clearance.width() != free_space.width() || clearance.height() != free_space.height()) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the distance field is not the grid's size");
   }
+  std::vector<CellState> row(static_cast<std::size_t>(free_space.width()));
   for (int y = 0; y < free_space.height(); ++y) {
-    const CellState* row = free_space.cells().data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(free_space.width());
+    free_space.copy_row(y, 0, free_space.width(), row.data());
     std::uint8_t* blocks = block_free_.data() + static_cast<std::size_t>(y >> kBlockShift) * static_cast<std::size_t>(blocks_x_);
-    for (int x = 0; x < free_space.width(); ++x) blocks[x >> kBlockShift] |= row[x] == CellState::Free;
+    for (int x = 0; x < free_space.width(); ++x) blocks[x >> kBlockShift] |= row[static_cast<std::size_t>(x)] == CellState::Free;
   }
   if (penalty && !penalty->matches(free_space.width(), free_space.height())) {
     throw EngineError(ErrorCode::InvalidArgument, "corridor search: the width penalty is not the grid's size");

@@ -27,7 +27,8 @@ void set_bit(std::vector<std::uint64_t>& bits, std::int64_t i) {
   bits[static_cast<std::size_t>(i >> 6)] |= std::uint64_t{1} << (i & 63);
 }
 
-// The 8-connected part of the free cells holding `seed`, marked in `mark`; its size.
+// The 8-connected part of the free cells holding `seed`, marked in `mark`, in which every
+// cell that is not free is marked already; its size.
 std::int64_t spread(const OccupancyGrid& grid, std::int64_t seed, std::vector<std::uint64_t>& mark,
                     std::vector<std::uint32_t>& queue) {
   const int w = grid.width(), h = grid.height();
@@ -41,7 +42,7 @@ std::int64_t spread(const OccupancyGrid& grid, std::int64_t seed, std::vector<st
       const int nx = x + kGridDx[d], ny = y + kGridDy[d];
       if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
       const std::int64_t j = static_cast<std::int64_t>(ny) * w + nx;
-      if (bit(mark, j) || grid.cells()[static_cast<std::size_t>(j)] != CellState::Free) continue;
+      if (bit(mark, j)) continue;
       set_bit(mark, j);
       queue.push_back(static_cast<std::uint32_t>(j));
     }
@@ -63,9 +64,21 @@ LandmarkHeuristic::LandmarkHeuristic(const OccupancyGrid& grid, const TiledField
   // The largest part: a spread from each free cell not reached yet, the cells of the largest
   // so far kept.
   std::vector<std::uint64_t> seen(words, 0);
+  std::vector<CellState> row(static_cast<std::size_t>(grid.width()));
+  for (int y = 0; y < grid.height(); ++y) {
+    grid.copy_row(y, 0, grid.width(), row.data());
+    for (int x = 0; x < grid.width(); ++x) {
+      if (row[static_cast<std::size_t>(x)] != CellState::Free) set_bit(seen, grid.index({x, y}));
+    }
+  }
+  row = {};
   std::vector<std::uint32_t> queue, largest;
   for (std::int64_t i = 0; i < grid.cell_count(); ++i) {
-    if (grid.cells()[static_cast<std::size_t>(i)] != CellState::Free || bit(seen, i)) continue;
+    if ((i & 63) == 0 && seen[static_cast<std::size_t>(i >> 6)] == ~std::uint64_t{0}) {
+      i += 63;  // 64 cells of rock, or reached
+      continue;
+    }
+    if (bit(seen, i)) continue;
     if (spread(grid, i, seen, queue) > static_cast<std::int64_t>(largest.size())) largest.swap(queue);
   }
   seen = {};

@@ -40,11 +40,11 @@ PlanningMap::PlanningMap(const PlanningMap& base, OccupancyGrid grid)
                       grid_.resolution() == was.resolution() && grid_.origin().x == was.origin().x &&
                       grid_.origin().y == was.origin().y;
   std::vector<Cell> blocked;
-  for (std::int64_t k = 0; only_blocked && k < grid_.cell_count(); ++k) {
-    const CellState now = grid_.cells()[k], before = was.cells()[k];
-    if (now == before) continue;
-    only_blocked = before == CellState::Free;
-    blocked.push_back(grid_.cell_of_index(k));
+  if (only_blocked) {
+    grid_.cells().for_each_difference(was.cells(), [&](Cell c) {
+      only_blocked = only_blocked && was.at(c) == CellState::Free;
+      blocked.push_back(c);
+    });
   }
   if (!only_blocked) {
     build_fields();
@@ -78,8 +78,12 @@ void PlanningMap::build_fields() {
   clearance_ = DistanceField(grid_);
   width_ = RoadwayWidth(grid_);
   headings_ = heading_masks(grid_, clearance_, params_.footprint, params_.margin);
+  // Free where some heading fits: only the masks' stored tiles can hold one.
   traversable_ = grid_;
-  update_traversable({0, 0, grid_.width() - 1, grid_.height() - 1});
+  traversable_.fill({0, 0, grid_.width() - 1, grid_.height() - 1}, CellState::Occupied);
+  headings_.for_each_stored_cell([&](Cell c, std::uint8_t mask) {
+    if (mask != 0) traversable_.set(c, CellState::Free);
+  });
   penalty_ = width_penalty(width_, params_.penalty);
   add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
 }

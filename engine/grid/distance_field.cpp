@@ -14,8 +14,9 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
   const int w = width_, h = height_;
   const int rows = std::max(1, std::min(strip_rows, h));
   const int strips = (h + rows - 1) / rows;
-  const CellState* cells = grid.cells().data();
-  auto blocked = [&](int x, int y) { return cells[static_cast<std::size_t>(y) * w + x] != CellState::Free; };
+  std::vector<CellState> row(static_cast<std::size_t>(w));
+  auto read_row = [&](int y) { grid.copy_row(y, 0, w, row.data()); };
+  auto blocked = [&](int x) { return row[static_cast<std::size_t>(x)] != CellState::Free; };
   // Along the columns: the nearest non-free row above and below each cell, the map's edge
   // counting as non-free. From the bottom up first, keeping for each strip only the first
   // non-free row past its end (h: the edge); then strip by strip from the top.
@@ -23,8 +24,9 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
   std::vector<int> next(static_cast<std::size_t>(w), h);
   for (int y = h - 1; y >= 0; --y) {
     if (y == h - 1 || (y + 1) % rows == 0) std::copy(next.begin(), next.end(), below.begin() + static_cast<std::ptrdiff_t>(y / rows) * w);
+    read_row(y);
     for (int x = 0; x < w; ++x) {
-      if (blocked(x, y)) next[static_cast<std::size_t>(x)] = y;
+      if (blocked(x)) next[static_cast<std::size_t>(x)] = y;
     }
   }
   std::vector<int> above(static_cast<std::size_t>(w), -1);
@@ -37,16 +39,18 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int strip_rows)
     const int y0 = s * rows, y1 = std::min(h, y0 + rows);
     for (int y = y0; y < y1; ++y) {
       std::int64_t* out = column.data() + static_cast<std::size_t>(y - y0) * w;
+      read_row(y);
       for (int x = 0; x < w; ++x) {
-        if (blocked(x, y)) above[static_cast<std::size_t>(x)] = y;
+        if (blocked(x)) above[static_cast<std::size_t>(x)] = y;
         out[x] = y - above[static_cast<std::size_t>(x)];
       }
     }
     std::copy(below.begin() + static_cast<std::ptrdiff_t>(s) * w, below.begin() + static_cast<std::ptrdiff_t>(s + 1) * w, next.begin());
     for (int y = y1 - 1; y >= y0; --y) {
       std::int64_t* out = column.data() + static_cast<std::size_t>(y - y0) * w;
+      read_row(y);
       for (int x = 0; x < w; ++x) {
-        if (blocked(x, y)) next[static_cast<std::size_t>(x)] = y;
+        if (blocked(x)) next[static_cast<std::size_t>(x)] = y;
         const std::int64_t d = std::min<std::int64_t>(out[x], next[static_cast<std::size_t>(x)] - y);
         out[x] = d * d;
       }

@@ -7,9 +7,13 @@ namespace drift {
 
 std::vector<std::uint8_t> free_space_skeleton(const OccupancyGrid& grid) {
   const int w = grid.width(), h = grid.height();
-  const auto& cells = grid.cells();
-  std::vector<std::uint8_t> on(cells.size(), 0);
-  for (std::size_t i = 0; i < cells.size(); ++i) on[i] = cells[i] == CellState::Free;
+  std::vector<std::uint8_t> on(static_cast<std::size_t>(grid.cell_count()), 0);
+  std::vector<CellState> row(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    grid.copy_row(y, 0, w, row.data());
+    std::uint8_t* to = on.data() + grid.index({0, y});
+    for (int x = 0; x < w; ++x) to[x] = row[static_cast<std::size_t>(x)] == CellState::Free;
+  }
   if (w < 3 || h < 3) return on;
 
   const std::ptrdiff_t W = w;

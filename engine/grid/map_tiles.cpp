@@ -86,7 +86,11 @@ MapTiles::MapTiles(const OccupancyGrid& grid) {
     mix((static_cast<std::uint32_t>(width) >> shift) & 0xff);
     mix((static_cast<std::uint32_t>(height) >> shift) & 0xff);
   }
-  for (const CellState c : grid.cells()) mix(static_cast<std::uint64_t>(c));
+  std::vector<CellState> row(static_cast<std::size_t>(width));
+  for (int y = 0; y < height; ++y) {
+    grid.copy_row(y, 0, width, row.data());
+    for (const CellState c : row) mix(static_cast<std::uint64_t>(c));
+  }
   fingerprint_ = hash;
   std::vector<std::uint8_t> image = ros_map_pixels(grid);
   const int count = level_count(width, height);

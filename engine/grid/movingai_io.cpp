@@ -73,6 +73,7 @@ OccupancyGrid parse_movingai_map(const std::string& text, std::int64_t max_cells
       }
     }
   }
+  grid.compact();
   return grid;
 }
 

@@ -32,7 +32,19 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Point2 or
     throw EngineError(ErrorCode::InvalidArgument, "grid origin must be finite");
   }
   require_within_cell_limit(width, height, max_cells, "grid");
-  cells_.assign(static_cast<std::size_t>(cell_count()), fill);
+  cells_ = TiledField<CellState>(width, height, fill);
+}
+
+void OccupancyGrid::fill(const CellBox& box, CellState s) {
+  const CellBox b{std::max(box.x0, 0), std::max(box.y0, 0), std::min(box.x1, width_ - 1), std::min(box.y1, height_ - 1)};
+  if (b.x0 <= b.x1 && b.y0 <= b.y1) cells_.fill(b.x0, b.y0, b.x1, b.y1, s);
+}
+
+bool OccupancyGrid::same_cells(const OccupancyGrid& other) const {
+  if (width_ != other.width_ || height_ != other.height_) return false;
+  bool same = true;
+  cells_.for_each_difference(other.cells_, [&](Cell) { same = false; });
+  return same;
 }
 
 Cell OccupancyGrid::cell_towards(Point2 p) const {
@@ -66,7 +78,8 @@ Point2 OccupancyGrid::centre_of(Cell c) const {
 }
 
 std::int64_t OccupancyGrid::count(CellState s) const {
-  return std::count(cells_.begin(), cells_.end(), s);
+  const StateCounts n = counts();
+  return s == CellState::Free ? n.free : (s == CellState::Occupied ? n.occupied : n.unknown);
 }
 
 void OccupancyGrid::StateCounts::add(std::span<const CellState> cells) {
@@ -79,7 +92,21 @@ void OccupancyGrid::StateCounts::add(std::span<const CellState> cells) {
 
 OccupancyGrid::StateCounts OccupancyGrid::counts() const {
   StateCounts c;
-  c.add(cells_);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_;) {
+      const TiledField<CellState>::Run r = cells_.run_at({x, y});
+      if (r.cells) {
+        c.add({r.cells, static_cast<std::size_t>(r.n)});
+      } else if (r.value == CellState::Free) {
+        c.free += r.n;
+      } else if (r.value == CellState::Occupied) {
+        c.occupied += r.n;
+      } else if (r.value == CellState::Unknown) {
+        c.unknown += r.n;
+      }
+      x += r.n;
+    }
+  }
   return c;
 }
 

@@ -1,14 +1,18 @@
 #pragma once
 // OccupancyGrid: a 2D grid of free / occupied / unknown cells with a resolution [m/cell]
 // and the world position of its lower-left corner. Cell (0, 0) is the lower-left cell;
-// this class holds the one world <-> cell conversion of the engine.
+// this class holds the one world <-> cell conversion of the engine. The cells are kept in
+// tiles (TiledField): a tile all rock or all unknown ground takes no memory.
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "engine/core/geometry.hpp"
+#include "engine/core/tiled_field.hpp"
 
 namespace drift {
 
@@ -48,8 +52,11 @@ class OccupancyGrid {
     return {static_cast<int>(i % width_), static_cast<int>(i / width_)};
   }
 
-  CellState at(Cell c) const { return cells_[static_cast<std::size_t>(index(c))]; }
-  void set(Cell c, CellState s) { cells_[static_cast<std::size_t>(index(c))] = s; }
+  CellState at(Cell c) const { return cells_.at(c); }
+  void set(Cell c, CellState s) { cells_.set(c, s); }
+  // Tiles written cell by cell that came out all one state stop taking memory: for readers
+  // that set every cell.
+  void compact() { cells_.compact(); }
   bool is_free(Cell c) const { return contains(c) && at(c) == CellState::Free; }
 
   // World -> cell, the one conversion: the cell whose square holds p; none off the grid
@@ -66,10 +73,22 @@ class OccupancyGrid {
     int x0, y0, x1, y1;
   };
   CellBox cells_within(Point2 lo, Point2 hi) const;
+  // Every cell of the box (clipped to the grid) set to s; whole tiles of it then take no memory.
+  void fill(const CellBox& box, CellState s);
+  // Calls found(x, y) for each cell of the box (within the grid) that is not free, row by
+  // row, until it returns true; whether one did. Free tiles and runs of eight free cells are
+  // passed over whole: most of a box around the robot is free roadway.
+  template <class F>
+  bool find_not_free(const CellBox& box, F&& found) const;
   // Cell -> world: the centre of a cell.
   Point2 centre_of(Cell c) const;
 
-  const std::vector<CellState>& cells() const { return cells_; }
+  // The cells in their tiles: for scans along rows (TiledField::run_at, copy_row).
+  const TiledField<CellState>& cells() const { return cells_; }
+  // Row y's cells from x0 on, n of them, into out.
+  void copy_row(int y, int x0, int n, CellState* out) const { cells_.copy_row(y, x0, n, out); }
+  // The same size and the same state in every cell (not the same origin or resolution).
+  bool same_cells(const OccupancyGrid& other) const;
 
   std::int64_t count(CellState s) const;
   // The cells in each state, in one pass.
@@ -86,8 +105,42 @@ class OccupancyGrid {
   double resolution_ = 1.0;
   Point2 origin_{};
   double origin_yaw_ = 0.0;
-  std::vector<CellState> cells_;
+  TiledField<CellState> cells_;
 };
+
+template <class F>
+bool OccupancyGrid::find_not_free(const CellBox& box, F&& found) const {
+  static_assert(static_cast<int>(CellState::Free) == 0, "a run of free cells is a run of zero bytes");
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1;) {
+      const TiledField<CellState>::Run run = cells_.run_at({x, y});
+      const int end = std::min(box.x1 + 1, x + run.n);
+      if (!run.cells) {
+        if (run.value != CellState::Free) {
+          for (; x < end; ++x) {
+            if (found(x, y)) return true;
+          }
+        }
+        x = end;
+        continue;
+      }
+      // Eight cells at a time, each looked at only when one of them is not free.
+      const CellState* cell = run.cells;
+      for (; x + 8 <= end; x += 8, cell += 8) {
+        std::uint64_t eight;
+        std::memcpy(&eight, cell, sizeof eight);
+        if (eight == 0) continue;
+        for (int k = 0; k < 8; ++k) {
+          if (cell[k] != CellState::Free && found(x + k, y)) return true;
+        }
+      }
+      for (; x < end; ++cell, ++x) {
+        if (*cell != CellState::Free && found(x, y)) return true;
+      }
+    }
+  }
+  return false;
+}
 
 // True when nothing but free cells lies on the segment from a to b (sampled every half a
 // cell): a line of sight on the grid, for the robot seeing a mover or a scanner a wall.

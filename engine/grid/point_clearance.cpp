@@ -25,15 +25,15 @@ double clearance_at(const OccupancyGrid& grid, const DistanceField& clearance, P
   // most D + |p - centre| away).
   const double reach = std::min({best, enough, clearance.at(c) + off_centre});
   const int r = static_cast<int>(std::ceil(reach / res)) + 1;
-  for (int y = std::max(0, c.y - r); y <= std::min(grid.height() - 1, c.y + r); ++y) {
-    for (int x = std::max(0, c.x - r); x <= std::min(grid.width() - 1, c.x + r); ++x) {
-      if (grid.at({x, y}) == CellState::Free) continue;
-      const double x0 = o.x + x * res, y0 = o.y + y * res;
-      const double dx = std::max({x0 - p.x, 0.0, p.x - (x0 + res)});
-      const double dy = std::max({y0 - p.y, 0.0, p.y - (y0 + res)});
-      best = std::min(best, std::sqrt(dx * dx + dy * dy));
-    }
-  }
+  const OccupancyGrid::CellBox box{std::max(0, c.x - r), std::max(0, c.y - r), std::min(grid.width() - 1, c.x + r),
+                                   std::min(grid.height() - 1, c.y + r)};
+  grid.find_not_free(box, [&](int x, int y) {
+    const double x0 = o.x + x * res, y0 = o.y + y * res;
+    const double dx = std::max({x0 - p.x, 0.0, p.x - (x0 + res)});
+    const double dy = std::max({y0 - p.y, 0.0, p.y - (y0 + res)});
+    best = std::min(best, std::sqrt(dx * dx + dy * dy));
+    return false;
+  });
   return std::min(best, enough);
 }
 

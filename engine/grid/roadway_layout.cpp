@@ -62,6 +62,7 @@ OccupancyGrid rasterize_layout(const RoadwayLayout& layout, double resolution, s
       if (row[x] != 0) grid.set({x, y}, CellState::Free);
     }
   }
+  grid.compact();
   return grid;
 }
 

@@ -146,6 +146,7 @@ OccupancyGrid grid_from_ros_image(const std::uint8_t* pixels, int width, int hei
     const std::uint8_t* row = pixels + static_cast<std::size_t>(j) * width;
     for (int x = 0; x < width; ++x) grid.set({x, height - 1 - j}, rule.state(row[x]));
   }
+  grid.compact();
   return grid;
 }
 
@@ -207,8 +208,10 @@ OccupancyGrid ros_map_from_image_bytes(const std::string& bytes, const std::stri
 std::vector<std::uint8_t> ros_map_pixels(const OccupancyGrid& grid) {
   const int w = grid.width(), h = grid.height();
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(grid.cell_count()));
+  std::vector<CellState> row(static_cast<std::size_t>(w));
   for (int j = 0; j < h; ++j) {
-    for (int x = 0; x < w; ++x) pixels[static_cast<std::size_t>(j) * w + x] = map_saver_value(grid.at({x, h - 1 - j}));
+    grid.copy_row(h - 1 - j, 0, w, row.data());
+    for (int x = 0; x < w; ++x) pixels[static_cast<std::size_t>(j) * w + x] = map_saver_value(row[static_cast<std::size_t>(x)]);
   }
   return pixels;
 }

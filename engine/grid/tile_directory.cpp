@@ -272,10 +272,7 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
       const TileBox b = box_of(index, tx, ty);
       const std::string name = "tile " + std::to_string(tx) + " " + std::to_string(ty);
       if (t.kind != TileIndex::Kind::Image) {
-        const CellState s = state_of_kind(t.kind);
-        for (int y = b.y0; y < b.y0 + b.h; ++y) {
-          for (int x = b.x0; x < b.x0 + b.w; ++x) grid.set({x, y}, s);
-        }
+        grid.fill({b.x0, b.y0, b.x0 + b.w - 1, b.y0 + b.h - 1}, state_of_kind(t.kind));
         continue;
       }
       const std::string path = tile_file_path(dir, tx, ty);
@@ -300,6 +297,7 @@ OccupancyGrid read_tile_directory(const std::string& dir, std::int64_t max_cells
       }
     }
   }
+  grid.compact();
   if (grid.counts() != index.counts) {
     throw EngineError(ErrorCode::InvalidFormat, "tiled map '" + dir + "': its tiles hold other cell counts than the index's");
   }
@@ -423,7 +421,11 @@ class TileWriter {
 
 TileIndex write_tile_directory(const OccupancyGrid& grid, const std::string& dir, int tile_side) {
   TileWriter writer(dir, grid.width(), grid.height(), grid.resolution(), grid.origin(), grid.origin_yaw(), tile_side);
-  for (int y = grid.height() - 1; y >= 0; --y) writer.add_row(grid.cells().data() + grid.index({0, y}));
+  std::vector<CellState> row(static_cast<std::size_t>(grid.width()));
+  for (int y = grid.height() - 1; y >= 0; --y) {
+    grid.copy_row(y, 0, grid.width(), row.data());
+    writer.add_row(row.data());
+  }
   return writer.commit();
 }
 

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <numbers>
 
 #include "engine/grid/point_clearance.hpp"
@@ -104,34 +102,16 @@ bool FootprintChecker::polygon_fits(Pose2 pose, double margin, double c_t, doubl
     if (std::min(std::min(v.x - o.x, v.y - o.y), std::min(x_end - v.x, y_end - v.y)) <= margin) return false;
     bx0 = std::min(bx0, v.x), bx1 = std::max(bx1, v.x), by0 = std::min(by0, v.y), by1 = std::max(by1, v.y);
   }
-  const auto [cx0, cy0, cx1, cy1] = g.cells_within({bx0 - margin, by0 - margin}, {bx1 + margin, by1 + margin});
-  static_assert(static_cast<int>(CellState::Free) == 0, "a row of free cells is a run of zero bytes");
+  const OccupancyGrid::CellBox box = g.cells_within({bx0 - margin, by0 - margin}, {bx1 + margin, by1 + margin});
   const double half_diagonal = std::numbers::sqrt2 * 0.5 * res;
-  const CellState* cells = g.cells().data();
-  for (int y = cy0; y <= cy1; ++y) {
-    const CellState* row = cells + static_cast<std::size_t>(y) * g.width();
-    for (int x = cx0; x <= cx1;) {
-      // Eight free cells at a time: most of the box is free roadway.
-      if (x + 8 <= cx1 + 1) {
-        std::uint64_t eight;
-        std::memcpy(&eight, row + x, sizeof eight);
-        if (eight == 0) {
-          x += 8;
-          continue;
-        }
-      }
-      if (row[x] != CellState::Free) {
-        // The cell's centre in the body frame decides most cells: within the margin, the
-        // square is; farther than the margin and half its diagonal, it is not.
-        const double dx = o.x + (x + 0.5) * res - pose.x, dy = o.y + (y + 0.5) * res - pose.y;
-        const double d = footprint_.distance_to({c_t * dx + s_t * dy, -s_t * dx + c_t * dy});
-        if (d <= margin) return false;
-        if (d <= margin + half_diagonal && square_within(poly, o.x + x * res, o.y + y * res, res, margin)) return false;
-      }
-      ++x;
-    }
-  }
-  return true;
+  // The cell's centre in the body frame decides most cells: within the margin, the square
+  // is; farther than the margin and half its diagonal, it is not.
+  auto meets = [&](int x, int y) {
+    const double dx = o.x + (x + 0.5) * res - pose.x, dy = o.y + (y + 0.5) * res - pose.y;
+    const double d = footprint_.distance_to({c_t * dx + s_t * dy, -s_t * dx + c_t * dy});
+    return d <= margin || (d <= margin + half_diagonal && square_within(poly, o.x + x * res, o.y + y * res, res, margin));
+  };
+  return !g.find_not_free(box, meets);
 }
 
 double FootprintChecker::polygon_gap(Pose2 pose, double enough) const {
@@ -151,21 +131,18 @@ double FootprintChecker::polygon_gap(Pose2 pose, double enough) const {
   for (const Point2& v : poly.vertices()) {
     bx0 = std::min(bx0, v.x), bx1 = std::max(bx1, v.x), by0 = std::min(by0, v.y), by1 = std::max(by1, v.y);
   }
-  const auto [cx0, cy0, cx1, cy1] = g.cells_within({bx0 - best, by0 - best}, {bx1 + best, by1 + best});
+  const OccupancyGrid::CellBox box = g.cells_within({bx0 - best, by0 - best}, {bx1 + best, by1 + best});
   const double skip = outer_ + best + std::numbers::sqrt2 * 0.5 * res;
-  for (int y = cy0; y <= cy1; ++y) {
-    for (int x = cx0; x <= cx1; ++x) {
-      if (g.at({x, y}) == CellState::Free) continue;
-      const double x0 = o.x + x * res, y0 = o.y + y * res;
-      // A square whose centre lies beyond the circumscribed circle plus the best gap so far
-      // cannot come nearer.
-      const double dx = x0 + 0.5 * res - pose.x, dy = y0 + 0.5 * res - pose.y;
-      if (dx * dx + dy * dy > skip * skip) continue;
-      best = std::min(best, distance_to_square(poly, x0, y0, res));
-      if (best <= 0.0) return 0.0;
-    }
-  }
-  return best;
+  const bool touches = g.find_not_free(box, [&](int x, int y) {
+    const double x0 = o.x + x * res, y0 = o.y + y * res;
+    // A square whose centre lies beyond the circumscribed circle plus the best gap so far
+    // cannot come nearer.
+    const double dx = x0 + 0.5 * res - pose.x, dy = y0 + 0.5 * res - pose.y;
+    if (dx * dx + dy * dy > skip * skip) return false;
+    best = std::min(best, distance_to_square(poly, x0, y0, res));
+    return best <= 0.0;
+  });
+  return touches ? 0.0 : best;
 }
 
 bool FootprintChecker::fits_some_heading(Point2 p, double margin, int headings) const {

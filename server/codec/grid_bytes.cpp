@@ -4,20 +4,25 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 namespace drift::codec {
 
 std::string grid_layer_bytes(const PlanningMap& map, GridLayer layer) {
   const OccupancyGrid& g = map.grid();
-  std::string out(g.cells().size(), '\0');
+  std::string out(static_cast<std::size_t>(g.cell_count()), '\0');
   const RoadwayWidth& width = map.roadway_width();
-  for (std::size_t i = 0; i < g.cells().size(); ++i) {
-    const CellState s = g.cells()[i];
-    if (layer == GridLayer::Width) {
-      const Cell c = g.cell_of_index(static_cast<std::int64_t>(i));
-      out[i] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(width.width_at(c) / kWidthStep)) : 255);
-    } else {
-      out[i] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
+  std::vector<CellState> row(static_cast<std::size_t>(g.width()));
+  for (int y = 0; y < g.height(); ++y) {
+    g.copy_row(y, 0, g.width(), row.data());
+    char* to = out.data() + static_cast<std::size_t>(g.index({0, y}));
+    for (int x = 0; x < g.width(); ++x) {
+      const CellState s = row[static_cast<std::size_t>(x)];
+      if (layer == GridLayer::Width) {
+        to[x] = static_cast<char>(s == CellState::Free ? std::min(254L, std::lround(width.width_at({x, y}) / kWidthStep)) : 255);
+      } else {
+        to[x] = static_cast<char>(s == CellState::Free ? 0 : (s == CellState::Occupied ? 100 : 255));
+      }
     }
   }
   return out;

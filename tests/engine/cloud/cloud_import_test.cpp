@@ -134,7 +134,7 @@ TEST_F(CloudImport, EveryEncodingAndExtraFieldGivesTheSameGrid) {
     ASSERT_EQ(r.grid.width(), ref.width()) << v.name;
     ASSERT_EQ(r.grid.height(), ref.height()) << v.name;
     std::int64_t differ = 0;
-    for (std::size_t k = 0; k < ref.cells().size(); ++k) differ += ref.cells()[k] != r.grid.cells()[k];
+    ref.cells().for_each_difference(r.grid.cells(), [&](Cell) { ++differ; });
     EXPECT_EQ(differ, 0) << v.name;
   }
 }

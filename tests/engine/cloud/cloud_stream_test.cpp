@@ -137,7 +137,7 @@ TEST_F(CloudStream, AnImportReadInChunksIsTheImportReadWhole) {
   EXPECT_FALSE(b.report.streamed);
   ASSERT_EQ(a.grid.width(), b.grid.width());
   ASSERT_EQ(a.grid.height(), b.grid.height());
-  EXPECT_EQ(a.grid.cells(), b.grid.cells());
+  EXPECT_EQ(a.grid.cells().dense(), b.grid.cells().dense());
   ASSERT_EQ(a.report.stages.size(), b.report.stages.size());
   for (std::size_t i = 0; i < a.report.stages.size(); ++i) EXPECT_EQ(a.report.stages[i].points, b.report.stages[i].points) << a.report.stages[i].name;
   EXPECT_GT(a.report.free_cells, 10000);

@@ -30,7 +30,7 @@ std::size_t first_difference(const std::vector<T>& a, const std::vector<T>& b) {
 
 void expect_same_fields(const PlanningMap& incremental, const PlanningMap& scratch, const std::string& what) {
   const auto& a = incremental, &b = scratch;
-  EXPECT_TRUE(same_bits(a.grid().cells(), b.grid().cells())) << what;
+  EXPECT_TRUE(same_bits(a.grid().cells().dense(), b.grid().cells().dense())) << what;
   const std::vector<float> ca = a.clearance().values().dense(), cb = b.clearance().values().dense();
   EXPECT_TRUE(same_bits(ca, cb)) << what << ": clearance first differs at " << first_difference(ca, cb);
   // W and o, as the chords they are read from.
@@ -38,7 +38,7 @@ void expect_same_fields(const PlanningMap& incremental, const PlanningMap& scrat
   EXPECT_TRUE(same_bits(wa, wb)) << what << ": W and o first differ at " << first_difference(wa, wb);
   const std::vector<std::uint8_t> ha = a.headings().dense(), hb = b.headings().dense();
   EXPECT_TRUE(same_bits(ha, hb)) << what << ": heading masks first differ at " << first_difference(ha, hb);
-  EXPECT_TRUE(same_bits(a.traversable().cells(), b.traversable().cells())) << what;
+  EXPECT_TRUE(same_bits(a.traversable().cells().dense(), b.traversable().cells().dense())) << what;
   const std::vector<std::uint16_t> pa = a.penalty().dense(), pb = b.penalty().dense();
   EXPECT_TRUE(same_bits(pa, pb)) << what << ": penalty first differs at " << first_difference(pa, pb);
 }
@@ -89,18 +89,27 @@ TEST(PlanningMapTiles, EachFieldStoresOnlyTheTilesHoldingFreeCells) {
   const PlanningMap map(read_ros_map(test::bundled_map_file("mine_b.yaml")), {});
   const OccupancyGrid& g = map.grid();
   constexpr int side = TiledField<float>::kSide;
-  std::size_t holding_free = 0, tiles = 0;
+  std::size_t holding_free = 0, mixed = 0, tiles = 0;
   for (int ty = 0; ty < g.height(); ty += side) {
     for (int tx = 0; tx < g.width(); tx += side) {
-      bool any = false;
+      bool any = false, all = true;
       for (int y = ty; y < std::min(g.height(), ty + side); ++y) {
-        for (int x = tx; x < std::min(g.width(), tx + side); ++x) any = any || g.at({x, y}) == CellState::Free;
+        for (int x = tx; x < std::min(g.width(), tx + side); ++x) {
+          any = any || g.at({x, y}) == CellState::Free;
+          all = all && g.at({x, y}) == CellState::Free;
+        }
       }
       holding_free += any;
+      mixed += any && !all;
       ++tiles;
     }
   }
   ASSERT_LT(holding_free, tiles);
+  // The grid itself stores the tiles of roadway edge (all rock and all roadway are one value
+  // each); the traversable grid no more than the tiles holding free cells.
+  EXPECT_EQ(g.cells().stored_tiles(), mixed);
+  EXPECT_LE(map.traversable().cells().stored_tiles(), holding_free);
+  EXPECT_GT(map.traversable().cells().stored_tiles(), 0u);
   EXPECT_EQ(map.clearance().values().stored_tiles(), holding_free);
   EXPECT_EQ(map.roadway_width().chords().stored_tiles(), holding_free);
   // A tile whose free cells all have P_max, the fill (a narrow spot), or no heading needs none.
@@ -121,8 +130,9 @@ TEST(PlanningMapUpdateEdges, ACellFreedAgainIsBuiltFromScratchAndNothingChangedI
   expect_same_fields(same, base, "unchanged");
   // One occupied cell made free: not a blocking, so the fields are built again in full.
   OccupancyGrid grid = base.grid();
+  const std::vector<CellState> cells = grid.cells().dense();
   for (std::int64_t k = 0; k < grid.cell_count(); ++k) {
-    if (grid.cells()[k] == CellState::Occupied) {
+    if (cells[static_cast<std::size_t>(k)] == CellState::Occupied) {
       grid.set(grid.cell_of_index(k), CellState::Free);
       break;
     }

@@ -23,13 +23,13 @@ OccupancyGrid generate(std::uint64_t seed, double w = 80.0, double h = 50.0) {
 }
 
 TEST(RoadwayGenerator, SameSeedSameMapOtherSeedOtherMap) {
-  EXPECT_EQ(generate(7).cells(), generate(7).cells());
-  EXPECT_NE(generate(7).cells(), generate(8).cells());
+  EXPECT_EQ(generate(7).cells().dense(), generate(7).cells().dense());
+  EXPECT_NE(generate(7).cells().dense(), generate(8).cells().dense());
 }
 
 TEST(RoadwayGenerator, BundledMapsAreReproducedFromTheirSeeds) {
   // maps/README.md records how each bundled map was generated.
-  EXPECT_EQ(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml").cells(), generate(1, 80, 50).cells());
+  EXPECT_EQ(read_ros_map(std::string(DRIFT_MAPS_DIR) + "/demo.yaml").cells().dense(), generate(1, 80, 50).cells().dense());
 }
 
 TEST(RoadwayGenerator, ClosedAtTheBorderAndOneConnectedNetwork) {
@@ -46,7 +46,7 @@ TEST(RoadwayGenerator, ClosedAtTheBorderAndOneConnectedNetwork) {
   std::vector<char> seen(static_cast<std::size_t>(g.cell_count()), 0);
   std::queue<Cell> q;
   std::int64_t first = 0;
-  while (g.cells()[first] != CellState::Free) ++first;
+  while (g.at(g.cell_of_index(first)) != CellState::Free) ++first;
   q.push(g.cell_of_index(first));
   seen[first] = 1;
   std::int64_t reached = 0;
@@ -70,8 +70,8 @@ TEST(RoadwayGenerator, WidthsLookLikeMineRoadways) {
   const RoadwayWidth w(g);
   // Median cross-section width over free cells: about 4 m, between 3 and 6 m.
   std::vector<float> widths;
-  for (std::size_t k = 0; k < g.cells().size(); ++k) {
-    if (g.cells()[k] == CellState::Free) widths.push_back(w.width_at(g.cell_of_index(static_cast<std::int64_t>(k))));
+  for (std::int64_t k = 0; k < g.cell_count(); ++k) {
+    if (g.at(g.cell_of_index(k)) == CellState::Free) widths.push_back(w.width_at(g.cell_of_index(k)));
   }
   std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
   const float median = widths[widths.size() / 2];

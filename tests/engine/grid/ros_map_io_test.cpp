@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -62,7 +63,7 @@ TEST(RosMapIo, PgmAndPngOfTheTestMapAgree) {
   dir.write("pgm.yaml", "image: " + kRosMaps + "testmap.pgm\nresolution: 0.1\norigin: [2.0, 3.0, 1.0]\n");
   const OccupancyGrid a = read_ros_map(dir.file("pgm.yaml"));
   const OccupancyGrid b = read_ros_map(kRosMaps + "testmap.yaml");
-  EXPECT_EQ(a.cells(), b.cells());
+  EXPECT_EQ(a.cells().dense(), b.cells().dense());
 }
 
 TEST(RosMapIo, TurtlebotWorldLoads) {
@@ -93,7 +94,7 @@ TEST(RosMapIo, WriteThenReadIsExact) {
     EXPECT_EQ(r.resolution(), g.resolution());
     EXPECT_EQ(r.origin().x, g.origin().x);
     EXPECT_EQ(r.origin_yaw(), 0.25);
-    EXPECT_EQ(r.cells(), g.cells()) << ext;
+    EXPECT_EQ(r.cells().dense(), g.cells().dense()) << ext;
   }
   for (const auto& e : fs::directory_iterator(dir.file(""))) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << "temporary file left behind";
@@ -105,11 +106,13 @@ TEST(RosMapIo, NegateInvertsTheImage) {
   dir.write("n.yaml", "image: " + kRosMaps + "testmap.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 1\n");
   const OccupancyGrid n = read_ros_map(dir.file("n.yaml"));
   const OccupancyGrid p = read_ros_map(kRosMaps + "testmap.yaml");
-  for (std::size_t k = 0; k < n.cells().size(); ++k) {
-    if (p.cells()[k] == CellState::Free) {
-      EXPECT_EQ(n.cells()[k], CellState::Occupied);
-    } else if (p.cells()[k] == CellState::Occupied) {
-      EXPECT_EQ(n.cells()[k], CellState::Free);
+  const std::vector<CellState> nc = n.cells().dense(), pc = p.cells().dense();
+  ASSERT_EQ(nc.size(), pc.size());
+  for (std::size_t k = 0; k < nc.size(); ++k) {
+    if (pc[k] == CellState::Free) {
+      EXPECT_EQ(nc[k], CellState::Occupied);
+    } else if (pc[k] == CellState::Occupied) {
+      EXPECT_EQ(nc[k], CellState::Free);
     }
   }
 }
@@ -177,6 +180,28 @@ TEST(RosMapIo, BadImagesGiveClearErrors) {
   EXPECT_EQ(code_of("empty.yaml"), ErrorCode::InvalidFormat);
   EXPECT_EQ(code_of("overflow.yaml"), ErrorCode::TooLarge);
   EXPECT_EQ(code_of("nope.yaml"), ErrorCode::NotFound);
+}
+
+// A real map's rock and unknown ground take no memory: the tiles stored are exactly those
+// holding more than one state.
+TEST(RosMapIo, StoresOnlyTheTilesOfARealMapThatHoldMoreThanOneState) {
+  const OccupancyGrid g = read_ros_map(kRosMaps + "turtlebot3_world.yaml");  // testmap is one tile
+  const std::vector<CellState> cells = g.cells().dense();
+  constexpr int kSide = TiledField<CellState>::kSide;
+  std::size_t mixed = 0, tiles = 0;
+  for (int ty = 0; ty * kSide < g.height(); ++ty) {
+    for (int tx = 0; tx * kSide < g.width(); ++tx, ++tiles) {
+      const CellState first = cells[static_cast<std::size_t>(g.index({tx * kSide, ty * kSide}))];
+      bool one = true;
+      for (int y = ty * kSide; y < std::min(g.height(), (ty + 1) * kSide); ++y) {
+        for (int x = tx * kSide; x < std::min(g.width(), (tx + 1) * kSide); ++x) one = one && cells[static_cast<std::size_t>(g.index({x, y}))] == first;
+      }
+      mixed += !one;
+    }
+  }
+  EXPECT_EQ(g.cells().stored_tiles(), mixed);
+  EXPECT_LT(mixed, tiles);  // some tiles are all one state
+  EXPECT_GT(g.count(CellState::Unknown), 0);
 }
 
 }  // namespace

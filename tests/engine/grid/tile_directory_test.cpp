@@ -28,7 +28,7 @@ void expect_same_map(const OccupancyGrid& a, const OccupancyGrid& b) {
   EXPECT_EQ(a.origin().x, b.origin().x);
   EXPECT_EQ(a.origin().y, b.origin().y);
   EXPECT_EQ(a.origin_yaw(), b.origin_yaw());
-  EXPECT_TRUE(a.cells() == b.cells());
+  EXPECT_TRUE(a.cells().dense() == b.cells().dense());
 }
 
 std::size_t files_in(const fs::path& dir) {
