@@ -107,7 +107,7 @@ CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
   if (counts.size() != fields.size()) return bad("FIELDS and COUNT do not agree");
   CloudLayout layout;
   int found = 0;
-  std::int64_t point_step = 0;
+  std::int64_t point_step = 0, numbers_before = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) return bad("a SIZE must be 1, 2, 4 or 8");
     if (types[i] != "F" && types[i] != "I" && types[i] != "U") return bad("a TYPE must be F, I or U");
@@ -115,9 +115,11 @@ CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
     const int axis = axis_of(fields[i]);
     if (axis >= 0 && types[i] == "F" && sizes[i] == 4 && counts[i] == 1) {
       layout.xyz[axis] = static_cast<std::size_t>(point_step);
+      layout.xyz_number[axis] = static_cast<std::size_t>(numbers_before);
       found |= 1 << axis;
     }
     point_step += sizes[i] * counts[i];
+    numbers_before += counts[i];
   }
   if (width < 0 || height < 0) return bad("missing WIDTH or HEIGHT");
   if (points < 0) points = width * height;
@@ -144,6 +146,8 @@ CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
   layout.points = points;
   layout.fields = fields;
   layout.fixed_records = data == "binary" && found == 7;
+  layout.text_lines = data == "ascii" && found == 7;
+  layout.numbers = static_cast<std::size_t>(numbers_before);
   layout.data_offset = offset;
   layout.step = static_cast<std::size_t>(point_step);
   return layout;

@@ -17,12 +17,18 @@ int axis_of(const std::string& field);
 struct CloudLayout {
   std::int64_t points = 0;
   // Fixed records of `step` bytes from `data_offset` in the file, holding float x, y, z at
-  // `xyz`: binary PCD, or a little-endian PLY's vertices. Such a file can be read in chunks;
-  // any other (ascii, binary_compressed, big-endian) only whole, by PCL.
+  // `xyz`: binary PCD, or a little-endian PLY's vertices. Such a file can be read in chunks,
+  // and so can an ASCII PCD's lines; any other (binary_compressed, whose one block holds all
+  // the x first; an ASCII or big-endian PLY) only whole, by PCL.
   bool fixed_records = false;
   std::uint64_t data_offset = 0;
   std::size_t step = 0;
   std::size_t xyz[3] = {0, 0, 0};
+  // An ASCII PCD with float x, y, z: a line a point from `data_offset`, of `numbers` numbers,
+  // x, y and z the numbers at `xyz_number`.
+  bool text_lines = false;
+  std::size_t numbers = 0;
+  std::size_t xyz_number[3] = {0, 0, 0};
   std::vector<std::string> fields;  // of a point (a PLY's vertex properties)
 };
 

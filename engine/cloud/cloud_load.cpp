@@ -5,6 +5,8 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/cloud/cloud_file_checks.hpp"
@@ -58,12 +60,20 @@ CloudReader::CloudReader(const std::string& path, const CloudReadLimits& limits)
   const bool ply = is_ply(path);
   const std::int64_t most = std::max(limits.max_whole_points, limits.max_streamed_points);
   const CloudLayout layout = ply ? check_ply_header(path, most) : check_pcd_header(path, most);
-  if (layout.fixed_records && !limits.whole) {
+  if ((layout.fixed_records || layout.text_lines) && !limits.whole) {
     if (layout.points > limits.max_streamed_points) too_many(path, layout.points, limits.max_streamed_points, "read in chunks");
     count_ = layout.points;
     fields_ = layout.fields;
-    step_ = layout.step;
-    for (int k = 0; k < 3; ++k) offset_[k] = layout.xyz[k];
+    text_ = layout.text_lines;
+    if (text_) {
+      // Parsed into float x, y, z records.
+      step_ = 3 * sizeof(float);
+      for (int k = 0; k < 3; ++k) offset_[k] = k * sizeof(float), xyz_number_[k] = layout.xyz_number[k];
+      numbers_ = layout.numbers;
+    } else {
+      step_ = layout.step;
+      for (int k = 0; k < 3; ++k) offset_[k] = layout.xyz[k];
+    }
     data_offset_ = layout.data_offset;
     chunk_ = std::max<std::int64_t>(1, limits.chunk_points);
     streamed_ = true;
@@ -96,6 +106,9 @@ CloudReader::~CloudReader() = default;
 void CloudReader::rewind() {
   given_ = false;
   at_ = 0;
+  text_buffer_.clear();
+  text_at_ = 0;
+  lines_ = 0;
 }
 
 bool CloudReader::next(RawPoints& chunk) {
@@ -113,6 +126,13 @@ bool CloudReader::next(RawPoints& chunk) {
   const std::int64_t n = std::min(chunk_, count_ - at_);
   const auto bytes = static_cast<std::size_t>(n) * step_;
   if (buffer_.size() < bytes) buffer_.resize(bytes);
+  if (text_) {
+    read_text_chunk(n);
+    chunk.data = buffer_.data();
+    chunk.count = n;
+    at_ += n;
+    return true;
+  }
   file_.clear();
   file_.seekg(static_cast<std::streamoff>(data_offset_ + static_cast<std::uint64_t>(at_) * step_));
   file_.read(reinterpret_cast<char*>(buffer_.data()), static_cast<std::streamsize>(bytes));
@@ -123,9 +143,83 @@ bool CloudReader::next(RawPoints& chunk) {
   return true;
 }
 
+namespace {
+
+constexpr std::size_t kTextBlock = std::size_t{1} << 20;  // read at a time
+constexpr std::size_t kLongestLine = 65536;               // 4096 numbers a field allow long lines; not longer
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+}  // namespace
+
+bool CloudReader::next_line(std::string_view& line) {
+  for (;;) {
+    const std::size_t end = text_buffer_.find('\n', text_at_);
+    if (end != std::string::npos) {
+      line = std::string_view(text_buffer_).substr(text_at_, end - text_at_);
+      text_at_ = end + 1;
+      return true;
+    }
+    text_buffer_.erase(0, text_at_);
+    text_at_ = 0;
+    if (text_buffer_.size() > kLongestLine) {
+      bad_cloud_file(path_, "data line " + std::to_string(lines_ + 1) + " is longer than " + std::to_string(kLongestLine) + " bytes");
+    }
+    if (lines_ == 0 && text_buffer_.empty()) {
+      file_.clear();
+      file_.seekg(static_cast<std::streamoff>(data_offset_));
+    }
+    const std::size_t had = text_buffer_.size();
+    text_buffer_.resize(had + kTextBlock);
+    file_.read(text_buffer_.data() + had, static_cast<std::streamsize>(kTextBlock));
+    text_buffer_.resize(had + static_cast<std::size_t>(file_.gcount()));
+    if (text_buffer_.size() == had) {  // the end of the file: a last line without its newline
+      if (had == 0) return false;
+      line = std::string_view(text_buffer_);
+      text_at_ = had;
+      return true;
+    }
+  }
+}
+
+void CloudReader::read_text_chunk(std::int64_t n) {
+  for (std::int64_t k = 0; k < n;) {
+    std::string_view line;
+    if (!next_line(line)) bad_cloud_file(path_, "it holds fewer points than its header says");
+    ++lines_;
+    const char *p = line.data(), *end = p + line.size();
+    std::size_t number = 0;
+    float xyz[3] = {0.0f, 0.0f, 0.0f};
+    for (;;) {
+      while (p < end && is_blank(*p)) ++p;
+      if (p == end) break;
+      const char* from = p;
+      while (p < end && !is_blank(*p)) ++p;
+      for (int a = 0; a < 3; ++a) {
+        if (number != xyz_number_[a]) continue;
+        const char* at = from + (*from == '+');
+        const auto [stop, ec] = std::from_chars(at, p, xyz[a]);
+        if (ec != std::errc() || stop != p) {
+          bad_cloud_file(path_, "data line " + std::to_string(lines_) + ": '" + std::string(from, std::min<std::size_t>(24, static_cast<std::size_t>(p - from))) +
+                                    "' is not a number for " + std::string(1, "xyz"[a]));
+        }
+      }
+      ++number;
+    }
+    if (number == 0) continue;  // a blank line
+    if (number != numbers_) {
+      bad_cloud_file(path_, "data line " + std::to_string(lines_) + " holds " + std::to_string(number) + " numbers; the header's fields have " +
+                                std::to_string(numbers_));
+    }
+    std::memcpy(buffer_.data() + static_cast<std::size_t>(k) * sizeof xyz, xyz, sizeof xyz);
+    ++k;
+  }
+}
+
 void CloudReader::release() {
   blob_.reset();
   buffer_ = {};
+  text_buffer_ = {};
   count_ = 0;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 // A cloud file's points, read a chunk at a time where its records are fixed (binary PCD, a
-// little-endian PLY's vertices: never held whole), else whole with PCL's PCD or PLY reader
-// (any fields; its float x, y, z are found), its header checked first.
+// little-endian PLY's vertices) or a line a point (ASCII PCD): never held whole; else whole
+// with PCL's PCD or PLY reader (any fields; its float x, y, z are found), its header checked
+// first.
 #include <cstdint>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/cloud/import_params.hpp"
@@ -48,6 +50,15 @@ class CloudReader : public PointChunks {
   std::uint64_t data_offset_ = 0;
   std::int64_t chunk_ = 0, at_ = 0;
   std::vector<std::uint8_t> buffer_;
+  // Streamed text: the numbers on a line, which are x, y and z; the file's text read and not
+  // yet parsed, from `text_at_`; the data lines read.
+  bool text_ = false;
+  std::size_t numbers_ = 0, xyz_number_[3] = {0, 0, 0};
+  std::string text_buffer_;
+  std::size_t text_at_ = 0;
+  std::int64_t lines_ = 0;
+  bool next_line(std::string_view& line);
+  void read_text_chunk(std::int64_t n);
 };
 
 }  // namespace drift

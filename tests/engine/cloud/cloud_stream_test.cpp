@@ -3,8 +3,10 @@
 // writers; the voxels and the import it feeds are those of the file read whole.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <tuple>
 
@@ -82,7 +84,7 @@ class CloudStream : public ::testing::Test {
 };
 
 TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
-  for (const char* name : {"scan.pcd", "scan.ply", "scan_rgb.pcd"}) {
+  for (const char* name : {"scan.pcd", "scan.ply", "scan_rgb.pcd", "scan_ascii.pcd"}) {
     CloudReader pcl(file(name), whole());
     CloudReader ours(file(name), chunked(7001));
     EXPECT_FALSE(pcl.streamed()) << name;
@@ -100,8 +102,7 @@ TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
     // A second pass reads the same.
     EXPECT_EQ(read_all(ours).size(), a.size()) << name;
   }
-  // Text and compressed files are read whole, by PCL.
-  EXPECT_FALSE(CloudReader(file("scan_ascii.pcd"), {}).streamed());
+  // A compressed PCD is one block, all the x first: it is read whole, by PCL.
   EXPECT_FALSE(CloudReader(kScan, {}).streamed());
 }
 
@@ -157,6 +158,47 @@ TEST_F(CloudStream, AFileCutShortWhileReadIsRefused) {
   }
 }
 
+// An ASCII PCD's lines, read in chunks: a bad number, a line short of the header's fields, or
+// too few lines is refused naming the line; blank lines, a last line without its newline,
+// CRLF ends and a leading '+' are read as PCL reads them.
+TEST_F(CloudStream, AsciiLinesAreCheckedAsTheyAreRead) {
+  const std::string header = "VERSION .7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+  auto write = [&](const std::string& name, const std::string& body) {
+    std::ofstream(file(name), std::ios::binary) << header << body;
+    return file(name);
+  };
+  const std::string good = write("good.pcd", "1.5 -2 +3e-1 7\r\n\n  4 5 6 8\r\nnan 0.25 1 9");
+  CloudReader pcl(good, whole()), ours(good, chunked(2));
+  EXPECT_TRUE(ours.streamed());
+  const std::vector<Xyz> a = read_all(pcl), b = read_all(ours);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::isnan(a[i].v[k])) EXPECT_TRUE(std::isnan(b[i].v[k])) << i << " " << k;
+      else EXPECT_EQ(a[i].v[k], b[i].v[k]) << i << " " << k;
+    }
+  }
+  EXPECT_EQ(b[0].v[2], 0.3f);
+  const std::pair<std::string, std::string> bad[] = {
+      {"1 2 3 4\n1 2 x3 4\n1 2 3 4\n", "data line 2: 'x3' is not a number for z"},
+      {"1 2 3 4\n1 2 3\n1 2 3 4\n", "data line 2 holds 3 numbers; the header's fields have 4"},
+      {"1 2 3 4\n1 2 3 4\n", "fewer points than its header says"},
+      {"1 2 3 4\n1e99 2 3 4\n1 2 3 4\n", "data line 2: '1e99' is not a number for x"},
+  };
+  for (const auto& [body, why] : bad) {
+    CloudReader reader(write("bad.pcd", body), chunked(2));
+    try {
+      read_all(reader);
+      FAIL() << "read: " << body;
+    } catch (const EngineError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(CloudStream, LimitsHoldForEachWayOfReading) {
   auto code_and_message = [](const std::string& path, const ImportParams& p) {
     try {
@@ -174,7 +216,7 @@ TEST_F(CloudStream, LimitsHoldForEachWayOfReading) {
   // A file read whole is held to the whole-read limit, streamed or not.
   ImportParams held;
   held.read.max_whole_points = 1000;
-  std::tie(code, message) = code_and_message(file("scan_ascii.pcd"), held);
+  std::tie(code, message) = code_and_message(kScan, held);
   EXPECT_EQ(code, ErrorCode::TooLarge);
   EXPECT_NE(message.find("over the limit of 1000 for a file read whole"), std::string::npos) << message;
   // Read in chunks, the voxels held are.
