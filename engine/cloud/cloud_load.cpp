@@ -146,7 +146,8 @@ bool CloudReader::next(RawPoints& chunk) {
 namespace {
 
 constexpr std::size_t kTextBlock = std::size_t{1} << 20;  // read at a time
-constexpr std::size_t kLongestLine = 65536;               // 4096 numbers a field allow long lines; not longer
+// The header allows 64 fields of up to 4096 numbers each: lines of a few MB, not longer.
+constexpr std::size_t kLongestLine = std::size_t{8} << 20;
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 

@@ -40,13 +40,6 @@ void OccupancyGrid::fill(const CellBox& box, CellState s) {
   if (b.x0 <= b.x1 && b.y0 <= b.y1) cells_.fill(b.x0, b.y0, b.x1, b.y1, s);
 }
 
-bool OccupancyGrid::same_cells(const OccupancyGrid& other) const {
-  if (width_ != other.width_ || height_ != other.height_) return false;
-  bool same = true;
-  cells_.for_each_difference(other.cells_, [&](Cell) { same = false; });
-  return same;
-}
-
 Cell OccupancyGrid::cell_towards(Point2 p) const {
   // Saturated: a point far outside the grid (or NaN) gives a cell far outside it, never an
   // overflowing conversion.

@@ -87,8 +87,6 @@ class OccupancyGrid {
   const TiledField<CellState>& cells() const { return cells_; }
   // Row y's cells from x0 on, n of them, into out.
   void copy_row(int y, int x0, int n, CellState* out) const { cells_.copy_row(y, x0, n, out); }
-  // The same size and the same state in every cell (not the same origin or resolution).
-  bool same_cells(const OccupancyGrid& other) const;
 
   std::int64_t count(CellState s) const;
   // The cells in each state, in one pass.
