@@ -19,6 +19,7 @@ add_library(drift_engine_inputs OBJECT
   cloud/cloud_import.cpp
   cloud/cloud_file_checks.cpp
   cloud/cloud_load.cpp
+  cloud/lzf_stream.cpp
   cloud/level_plane.cpp
   cloud/height_bands.cpp
   cloud/cloud_raster.cpp

@@ -142,6 +142,10 @@ CloudLayout check_pcd_header(const std::string& path, std::int64_t max_points) {
       return bad("the compressed data's size does not match the header");
     }
     if (sizes_in_front[0] + sizeof sizes_in_front > body) return bad("it holds less compressed data than it says");
+    layout.compressed_block = found == 7;
+    layout.compressed = sizes_in_front[0];
+    layout.decompressed = sizes_in_front[1];
+    offset += sizeof sizes_in_front;
   }
   layout.points = points;
   layout.fields = fields;

@@ -18,8 +18,8 @@ struct CloudLayout {
   std::int64_t points = 0;
   // Fixed records of `step` bytes from `data_offset` in the file, holding float x, y, z at
   // `xyz`: binary PCD, or a little-endian PLY's vertices. Such a file can be read in chunks,
-  // and so can an ASCII PCD's lines; any other (binary_compressed, whose one block holds all
-  // the x first; an ASCII or big-endian PLY) only whole, by PCL.
+  // and so can an ASCII PCD's lines and a binary_compressed PCD's block; an ASCII or
+  // big-endian PLY only whole, by PCL.
   bool fixed_records = false;
   std::uint64_t data_offset = 0;
   std::size_t step = 0;
@@ -29,6 +29,11 @@ struct CloudLayout {
   bool text_lines = false;
   std::size_t numbers = 0;
   std::size_t xyz_number[3] = {0, 0, 0};
+  // A binary_compressed PCD with float x, y, z: one LZF block of `compressed` bytes from
+  // `data_offset`, `decompressed` once decompressed, holding each field's values together in
+  // the fields' order (all the x, at points x xyz[0] bytes in, then all the y, ...).
+  bool compressed_block = false;
+  std::uint64_t compressed = 0, decompressed = 0;
   std::vector<std::string> fields;  // of a point (a PLY's vertex properties)
 };
 

@@ -60,16 +60,23 @@ CloudReader::CloudReader(const std::string& path, const CloudReadLimits& limits)
   const bool ply = is_ply(path);
   const std::int64_t most = std::max(limits.max_whole_points, limits.max_streamed_points);
   const CloudLayout layout = ply ? check_ply_header(path, most) : check_pcd_header(path, most);
-  if ((layout.fixed_records || layout.text_lines) && !limits.whole) {
+  if ((layout.fixed_records || layout.text_lines || layout.compressed_block) && !limits.whole) {
     if (layout.points > limits.max_streamed_points) too_many(path, layout.points, limits.max_streamed_points, "read in chunks");
     count_ = layout.points;
     fields_ = layout.fields;
     text_ = layout.text_lines;
-    if (text_) {
-      // Parsed into float x, y, z records.
+    compressed_ = layout.compressed_block;
+    if (text_ || compressed_) {
+      // Parsed, or gathered from the block, into float x, y, z records.
       step_ = 3 * sizeof(float);
-      for (int k = 0; k < 3; ++k) offset_[k] = k * sizeof(float), xyz_number_[k] = layout.xyz_number[k];
+      for (int k = 0; k < 3; ++k) {
+        offset_[k] = k * sizeof(float);
+        xyz_number_[k] = layout.xyz_number[k];
+        field_at_[k] = static_cast<std::uint64_t>(layout.points) * layout.xyz[k];
+      }
       numbers_ = layout.numbers;
+      compressed_bytes_ = layout.compressed;
+      decompressed_bytes_ = layout.decompressed;
     } else {
       step_ = layout.step;
       for (int k = 0; k < 3; ++k) offset_[k] = layout.xyz[k];
@@ -109,6 +116,7 @@ void CloudReader::rewind() {
   text_buffer_.clear();
   text_at_ = 0;
   lines_ = 0;
+  axes_.clear();
 }
 
 bool CloudReader::next(RawPoints& chunk) {
@@ -126,8 +134,9 @@ bool CloudReader::next(RawPoints& chunk) {
   const std::int64_t n = std::min(chunk_, count_ - at_);
   const auto bytes = static_cast<std::size_t>(n) * step_;
   if (buffer_.size() < bytes) buffer_.resize(bytes);
-  if (text_) {
-    read_text_chunk(n);
+  if (text_ || compressed_) {
+    if (text_) read_text_chunk(n);
+    else read_compressed_chunk(n);
     chunk.data = buffer_.data();
     chunk.count = n;
     at_ += n;
@@ -217,10 +226,30 @@ void CloudReader::read_text_chunk(std::int64_t n) {
   }
 }
 
+void CloudReader::read_compressed_chunk(std::int64_t n) {
+  if (axes_.empty()) {
+    for (int k = 0; k < 3; ++k) {
+      axes_.emplace_back(path_, data_offset_, compressed_bytes_, decompressed_bytes_);
+      axes_.back().skip(field_at_[k]);
+    }
+  }
+  const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(float);
+  if (axis_values_.size() < bytes) axis_values_.resize(bytes);
+  for (int k = 0; k < 3; ++k) {
+    axes_[static_cast<std::size_t>(k)].read(axis_values_.data(), bytes);
+    for (std::int64_t i = 0; i < n; ++i) {
+      std::memcpy(buffer_.data() + static_cast<std::size_t>(i) * step_ + offset_[k], axis_values_.data() + static_cast<std::size_t>(i) * sizeof(float),
+                  sizeof(float));
+    }
+  }
+}
+
 void CloudReader::release() {
   blob_.reset();
   buffer_ = {};
   text_buffer_ = {};
+  axes_.clear();
+  axis_values_ = {};
   count_ = 0;
 }
 

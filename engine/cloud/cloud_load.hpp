@@ -1,8 +1,8 @@
 #pragma once
 // A cloud file's points, read a chunk at a time where its records are fixed (binary PCD, a
-// little-endian PLY's vertices) or a line a point (ASCII PCD): never held whole; else whole
-// with PCL's PCD or PLY reader (any fields; its float x, y, z are found), its header checked
-// first.
+// little-endian PLY's vertices), a line a point (ASCII PCD) or in one LZF block
+// (binary_compressed PCD): never held whole; else (an ASCII or big-endian PLY) whole with
+// PCL's PLY reader (any fields; its float x, y, z are found), its header checked first.
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/cloud/import_params.hpp"
+#include "engine/cloud/lzf_stream.hpp"
 #include "engine/cloud/voxel_thinning.hpp"
 
 namespace pcl {
@@ -59,6 +60,12 @@ class CloudReader : public PointChunks {
   std::int64_t lines_ = 0;
   bool next_line(std::string_view& line);
   void read_text_chunk(std::int64_t n);
+  // Streamed from a compressed block: a stream each for the x, the y and the z.
+  bool compressed_ = false;
+  std::uint64_t compressed_bytes_ = 0, decompressed_bytes_ = 0, field_at_[3] = {0, 0, 0};
+  std::vector<LzfStream> axes_;
+  std::vector<std::uint8_t> axis_values_;
+  void read_compressed_chunk(std::int64_t n);
 };
 
 }  // namespace drift

@@ -60,8 +60,8 @@ class CloudStream : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_.emplace("cloud_stream");
-    // The real scan (binary_compressed, so read whole by PCL), with an intensity of its order.
-    CloudReader scan(kScan, {});
+    // The real scan (binary_compressed) as PCL reads it, with an intensity of its order.
+    CloudReader scan(kScan, whole());
     ASSERT_FALSE(scan.streamed());
     const std::vector<Xyz> xyz = read_all(scan);
     points_ = new std::vector<CloudPoint>();
@@ -72,6 +72,7 @@ class CloudStream : public ::testing::Test {
     write_cloud(file("scan.ply"), *points_, CloudEncoding::Ply);
     write_cloud(file("scan_rgb.pcd"), *points_, CloudEncoding::PcdBinary, CloudExtraField::Rgb);
     write_cloud(file("scan_ascii.pcd"), *points_, CloudEncoding::PcdAscii);
+    write_cloud(file("scan_rgb_compressed.pcd"), *points_, CloudEncoding::PcdBinaryCompressed, CloudExtraField::Rgb);
   }
   static void TearDownTestSuite() {
     delete points_;
@@ -84,9 +85,10 @@ class CloudStream : public ::testing::Test {
 };
 
 TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
-  for (const char* name : {"scan.pcd", "scan.ply", "scan_rgb.pcd", "scan_ascii.pcd"}) {
-    CloudReader pcl(file(name), whole());
-    CloudReader ours(file(name), chunked(7001));
+  for (const std::string name : {"scan.pcd", "scan.ply", "scan_rgb.pcd", "scan_ascii.pcd", "scan_rgb_compressed.pcd", "real"}) {
+    const std::string path = name == "real" ? kScan : file(name);  // the real scan as it was recorded
+    CloudReader pcl(path, whole());
+    CloudReader ours(path, chunked(7001));
     EXPECT_FALSE(pcl.streamed()) << name;
     EXPECT_TRUE(ours.streamed()) << name;
     EXPECT_EQ(ours.fields(), pcl.fields()) << name;
@@ -102,8 +104,6 @@ TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
     // A second pass reads the same.
     EXPECT_EQ(read_all(ours).size(), a.size()) << name;
   }
-  // A compressed PCD is one block, all the x first: it is read whole, by PCL.
-  EXPECT_FALSE(CloudReader(kScan, {}).streamed());
 }
 
 TEST_F(CloudStream, VoxelsThinnedInChunksAreTheVoxelsThinnedWhole) {
@@ -145,16 +145,69 @@ TEST_F(CloudStream, AnImportReadInChunksIsTheImportReadWhole) {
 }
 
 TEST_F(CloudStream, AFileCutShortWhileReadIsRefused) {
-  const std::string cut = file("cut.pcd");
-  std::filesystem::copy_file(file("scan.pcd"), cut);
-  CloudReader reader(cut, chunked(10000));
-  std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
-  try {
-    read_all(reader);
-    FAIL() << "a cut file was read";
-  } catch (const EngineError& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-    EXPECT_NE(std::string(e.what()).find("fewer points than its header says"), std::string::npos) << e.what();
+  const std::pair<std::string, std::string> files[] = {{file("scan.pcd"), "fewer points than its header says"},
+                                                       {kScan, "its compressed data is shorter than its header says"}};
+  for (const auto& [from, why] : files) {
+    const std::string cut = file("cut.pcd");
+    std::filesystem::remove(cut);
+    std::filesystem::copy_file(from, cut);
+    CloudReader reader(cut, chunked(10000));
+    std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
+    try {
+      read_all(reader);
+      FAIL() << "a cut file was read: " << from;
+    } catch (const EngineError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A compressed block is checked as it is decompressed: one that refers back before its
+// start, or holds more than its header says, is refused; a good one reads as PCL reads it.
+TEST_F(CloudStream, ACompressedBlockIsCheckedAsItIsRead) {
+  auto write = [&](const std::string& name, const std::vector<std::uint8_t>& block, std::uint32_t decompressed) {
+    std::ofstream out(file(name), std::ios::binary);
+    out << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary_compressed\n";
+    const std::uint32_t sizes[2] = {static_cast<std::uint32_t>(block.size()), decompressed};
+    out.write(reinterpret_cast<const char*>(sizes), sizeof sizes);
+    out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size()));
+    return file(name);
+  };
+  // The two x (1.0f twice), the two y (2.0f, then 1.0f again by a back-reference of 4 bytes
+  // 12 back) and the two z (0.5f twice: a literal, then a reference to it).
+  const float one = 1.0f, two = 2.0f, half = 0.5f;
+  std::vector<std::uint8_t> block{7};  // a literal of 8 bytes: 1.0f, 1.0f
+  for (int k = 0; k < 2; ++k) block.insert(block.end(), reinterpret_cast<const std::uint8_t*>(&one), reinterpret_cast<const std::uint8_t*>(&one) + 4);
+  block.push_back(3);  // a literal of 4 bytes: 2.0f
+  block.insert(block.end(), reinterpret_cast<const std::uint8_t*>(&two), reinterpret_cast<const std::uint8_t*>(&two) + 4);
+  block.insert(block.end(), {(2 << 5) | 0, 11});  // 4 bytes from 12 back: 1.0f
+  block.push_back(3);  // a literal of 4 bytes: 0.5f
+  block.insert(block.end(), reinterpret_cast<const std::uint8_t*>(&half), reinterpret_cast<const std::uint8_t*>(&half) + 4);
+  block.insert(block.end(), {(2 << 5) | 0, 3});  // 4 bytes from 4 back: 0.5f
+  CloudReader pcl(write("good.pcd", block, 24), whole()), ours(file("good.pcd"), chunked(1));
+  EXPECT_TRUE(ours.streamed());
+  const std::vector<Xyz> a = read_all(pcl), b = read_all(ours);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(std::memcmp(a[i].v, b[i].v, sizeof a[i].v), 0) << i;
+  EXPECT_EQ(b[1].v[1], 1.0f);
+  EXPECT_EQ(b[1].v[2], 0.5f);
+  const std::pair<std::vector<std::uint8_t>, std::string> bad[] = {
+      {{(2 << 5) | 0, 3}, "refers back before its start"},
+      {{31}, "holds more than its header says"},
+  };
+  for (const auto& [data, why] : bad) {
+    std::vector<std::uint8_t> padded = data;
+    padded.resize(40, 0);
+    CloudReader reader(write("bad.pcd", padded, 24), chunked(2));
+    try {
+      read_all(reader);
+      FAIL() << why;
+    } catch (const EngineError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -216,10 +269,12 @@ TEST_F(CloudStream, LimitsHoldForEachWayOfReading) {
   // A file read whole is held to the whole-read limit, streamed or not.
   ImportParams held;
   held.read.max_whole_points = 1000;
-  std::tie(code, message) = code_and_message(kScan, held);
+  held.read.whole = true;
+  std::tie(code, message) = code_and_message(file("scan.pcd"), held);
   EXPECT_EQ(code, ErrorCode::TooLarge);
   EXPECT_NE(message.find("over the limit of 1000 for a file read whole"), std::string::npos) << message;
   // Read in chunks, the voxels held are.
+  held.read.whole = false;
   std::tie(code, message) = code_and_message(file("scan.pcd"), held);
   EXPECT_EQ(code, ErrorCode::TooLarge);
   EXPECT_NE(message.find("more than 1000 voxels"), std::string::npos) << message;
