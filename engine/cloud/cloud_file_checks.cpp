@@ -170,6 +170,7 @@ CloudLayout check_ply_header(const std::string& path, std::int64_t max_points) {
     std::int64_t count = 0;
     std::int64_t bytes = 0;  // fixed bytes an item; -1: it has a list
     int xyz[3] = {-1, -1, -1};  // offsets of float x, y, z in an item
+    int xyz_number[3] = {-1, -1, -1};  // their places among its properties
     std::vector<std::string> properties;
   };
   std::vector<Element> elements;
@@ -208,7 +209,10 @@ CloudLayout check_ply_header(const std::string& path, std::int64_t max_points) {
       Element& e = elements.back();
       e.properties.push_back(name);
       const int axis = axis_of(name);
-      if (axis >= 0 && e.bytes >= 0 && (word == "float" || word == "float32")) e.xyz[axis] = static_cast<int>(e.bytes);
+      if (axis >= 0 && e.bytes >= 0 && (word == "float" || word == "float32")) {
+        e.xyz[axis] = static_cast<int>(e.bytes);
+        e.xyz_number[axis] = static_cast<int>(e.properties.size()) - 1;
+      }
       e.bytes = (bytes < 0 || e.bytes < 0) ? -1 : e.bytes + bytes;
     } else if (key == "end_header") {
       ended = true;
@@ -222,19 +226,28 @@ CloudLayout check_ply_header(const std::string& path, std::int64_t max_points) {
   std::error_code ec;
   const std::uint64_t file_size = std::filesystem::file_size(path, ec);
   if (file_size < offset || file_size - offset < static_cast<std::uint64_t>(need)) bad("it holds fewer elements than its header says");
-  // The vertices are fixed records when they and every element before them have no list.
+  // The vertices are fixed records (in binary) or lines of as many numbers as they have
+  // properties (in ASCII) when they and every element before them have no list.
   CloudLayout layout;
   std::uint64_t before = 0;
+  std::int64_t lines_before = 0;
   for (const Element& e : elements) {
     if (e.name != "vertex") {
       if (e.bytes < 0) break;
       before += static_cast<std::uint64_t>(e.count * e.bytes);
+      lines_before += e.count;
       continue;
     }
     layout.points = e.count;
     layout.fields = e.properties;
-    layout.fixed_records = format == "binary_little_endian" && e.bytes > 0 && e.xyz[0] >= 0 && e.xyz[1] >= 0 && e.xyz[2] >= 0;
-    layout.data_offset = offset + before;
+    const bool xyz = e.bytes > 0 && e.xyz[0] >= 0 && e.xyz[1] >= 0 && e.xyz[2] >= 0;
+    layout.fixed_records = (format == "binary_little_endian" || format == "binary_big_endian") && xyz;
+    layout.big_endian = format == "binary_big_endian";
+    layout.text_lines = format == "ascii" && xyz;
+    layout.lines_before = lines_before;
+    layout.numbers = e.properties.size();
+    for (int k = 0; k < 3; ++k) layout.xyz_number[k] = static_cast<std::size_t>(std::max(0, e.xyz_number[k]));
+    layout.data_offset = offset + (layout.text_lines ? 0 : before);
     layout.step = static_cast<std::size_t>(std::max<std::int64_t>(0, e.bytes));
     for (int k = 0; k < 3; ++k) layout.xyz[k] = static_cast<std::size_t>(std::max(0, e.xyz[k]));
     break;

@@ -17,16 +17,20 @@ int axis_of(const std::string& field);
 struct CloudLayout {
   std::int64_t points = 0;
   // Fixed records of `step` bytes from `data_offset` in the file, holding float x, y, z at
-  // `xyz`: binary PCD, or a little-endian PLY's vertices. Such a file can be read in chunks,
-  // and so can an ASCII PCD's lines and a binary_compressed PCD's block; an ASCII or
-  // big-endian PLY only whole, by PCL.
+  // `xyz`: binary PCD, or a binary PLY's vertices (big-endian when `big_endian`). Such a
+  // file can be read in chunks, and so can an ASCII PCD's or PLY's lines and a
+  // binary_compressed PCD's block; any other (a PLY whose vertices, or an element before
+  // them, have lists) only whole, by PCL.
   bool fixed_records = false;
+  bool big_endian = false;
   std::uint64_t data_offset = 0;
   std::size_t step = 0;
   std::size_t xyz[3] = {0, 0, 0};
-  // An ASCII PCD with float x, y, z: a line a point from `data_offset`, of `numbers` numbers,
+  // An ASCII PCD or PLY with float x, y, z: a line a point from `data_offset` (past
+  // `lines_before` lines of the PLY's elements before its vertices), of `numbers` numbers,
   // x, y and z the numbers at `xyz_number`.
   bool text_lines = false;
+  std::int64_t lines_before = 0;
   std::size_t numbers = 0;
   std::size_t xyz_number[3] = {0, 0, 0};
   // A binary_compressed PCD with float x, y, z: one LZF block of `compressed` bytes from

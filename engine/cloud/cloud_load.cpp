@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 #include "engine/cloud/cloud_file_checks.hpp"
 #include "engine/core/engine_error.hpp"
@@ -75,11 +76,13 @@ CloudReader::CloudReader(const std::string& path, const CloudReadLimits& limits)
         field_at_[k] = static_cast<std::uint64_t>(layout.points) * layout.xyz[k];
       }
       numbers_ = layout.numbers;
+      lines_before_ = layout.lines_before;
       compressed_bytes_ = layout.compressed;
       decompressed_bytes_ = layout.decompressed;
     } else {
       step_ = layout.step;
       for (int k = 0; k < 3; ++k) offset_[k] = layout.xyz[k];
+      big_endian_ = layout.big_endian;
     }
     data_offset_ = layout.data_offset;
     chunk_ = std::max<std::int64_t>(1, limits.chunk_points);
@@ -146,6 +149,15 @@ bool CloudReader::next(RawPoints& chunk) {
   file_.seekg(static_cast<std::streamoff>(data_offset_ + static_cast<std::uint64_t>(at_) * step_));
   file_.read(reinterpret_cast<char*>(buffer_.data()), static_cast<std::streamsize>(bytes));
   if (file_.gcount() != static_cast<std::streamsize>(bytes)) bad_cloud_file(path_, "it holds fewer points than its header says");
+  if (big_endian_) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      for (const std::size_t at : offset_) {
+        std::uint8_t* v = buffer_.data() + static_cast<std::size_t>(i) * step_ + at;
+        std::swap(v[0], v[3]);
+        std::swap(v[1], v[2]);
+      }
+    }
+  }
   chunk.data = buffer_.data();
   chunk.count = n;
   at_ += n;
@@ -193,6 +205,9 @@ bool CloudReader::next_line(std::string_view& line) {
 }
 
 void CloudReader::read_text_chunk(std::int64_t n) {
+  for (std::string_view line; lines_ < lines_before_; ++lines_) {
+    if (!next_line(line)) bad_cloud_file(path_, "it holds fewer elements than its header says");
+  }
   for (std::int64_t k = 0; k < n;) {
     std::string_view line;
     if (!next_line(line)) bad_cloud_file(path_, "it holds fewer points than its header says");

@@ -1,8 +1,9 @@
 #pragma once
 // A cloud file's points, read a chunk at a time where its records are fixed (binary PCD, a
-// little-endian PLY's vertices), a line a point (ASCII PCD) or in one LZF block
-// (binary_compressed PCD): never held whole; else (an ASCII or big-endian PLY) whole with
-// PCL's PLY reader (any fields; its float x, y, z are found), its header checked first.
+// binary PLY's vertices), a line a point (ASCII PCD or PLY) or in one LZF block
+// (binary_compressed PCD): never held whole; else (a PLY with lists before or in its
+// vertices) whole with PCL's PLY reader (any fields; its float x, y, z are found), its
+// header checked first.
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -54,7 +55,9 @@ class CloudReader : public PointChunks {
   // Streamed text: the numbers on a line, which are x, y and z; the file's text read and not
   // yet parsed, from `text_at_`; the data lines read.
   bool text_ = false;
+  std::int64_t lines_before_ = 0;  // a PLY's lines of elements before its vertices
   std::size_t numbers_ = 0, xyz_number_[3] = {0, 0, 0};
+  bool big_endian_ = false;  // a big-endian PLY's records, turned round as they are read
   std::string text_buffer_;
   std::size_t text_at_ = 0;
   std::int64_t lines_ = 0;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -73,6 +74,27 @@ class CloudStream : public ::testing::Test {
     write_cloud(file("scan_rgb.pcd"), *points_, CloudEncoding::PcdBinary, CloudExtraField::Rgb);
     write_cloud(file("scan_ascii.pcd"), *points_, CloudEncoding::PcdAscii);
     write_cloud(file("scan_rgb_compressed.pcd"), *points_, CloudEncoding::PcdBinaryCompressed, CloudExtraField::Rgb);
+    write_other_plys();
+  }
+  // PCL writes PLY binary in this machine's order and ASCII only without other elements: an
+  // ASCII PLY with an element before its vertices, and a big-endian one, written here.
+  static void write_other_plys() {
+    const std::string head = "element info 2\nproperty uchar a\nelement vertex " + std::to_string(points_->size()) +
+                             "\nproperty float intensity\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    std::ofstream text(file("scan_ascii.ply"), std::ios::binary), big(file("scan_big.ply"), std::ios::binary);
+    text << "ply\nformat ascii 1.0\n" << head << "7\n9\n";
+    big << "ply\nformat binary_big_endian 1.0\n" << head;
+    big.put(7).put(9);
+    char number[160];
+    for (const CloudPoint& p : *points_) {
+      std::snprintf(number, sizeof number, "%.9g %.9g %.9g %.9g\n", p.intensity, p.x, p.y, p.z);
+      text << number;
+      for (const float v : {p.intensity, p.x, p.y, p.z}) {
+        std::uint8_t b[4];
+        std::memcpy(b, &v, 4);
+        big.put(static_cast<char>(b[3])).put(static_cast<char>(b[2])).put(static_cast<char>(b[1])).put(static_cast<char>(b[0]));
+      }
+    }
   }
   static void TearDownTestSuite() {
     delete points_;
@@ -85,7 +107,8 @@ class CloudStream : public ::testing::Test {
 };
 
 TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
-  for (const std::string name : {"scan.pcd", "scan.ply", "scan_rgb.pcd", "scan_ascii.pcd", "scan_rgb_compressed.pcd", "real"}) {
+  for (const std::string name :
+       {"scan.pcd", "scan.ply", "scan_rgb.pcd", "scan_ascii.pcd", "scan_rgb_compressed.pcd", "scan_ascii.ply", "scan_big.ply", "real"}) {
     const std::string path = name == "real" ? kScan : file(name);  // the real scan as it was recorded
     CloudReader pcl(path, whole());
     CloudReader ours(path, chunked(7001));
