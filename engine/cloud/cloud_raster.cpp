@@ -45,29 +45,34 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   }
   const int w = static_cast<int>(wx), h = static_cast<int>(wy);
   const Point2 origin{x0 - res, y0 - res};
-  cv::Mat floor_hits(h, w, CV_32S, cv::Scalar(0)), wall_hits(h, w, CV_32S, cv::Scalar(0));
-  // Where a person's head could be and where something stands higher: a byte a cell is
-  // enough (whether any point is there), which keeps a kilometre's grid small.
-  cv::Mat head_seen(h, w, CV_8U, cv::Scalar(0)), above_seen(h, w, CV_8U, cv::Scalar(0));
+  // The wall band's points a cell, counted to 65535 (far past any wall threshold: the counts
+  // are only compared with it); whether the floor, a person's head height or something higher
+  // has a point there, a byte a cell. That keeps a kilometre's grid small.
+  cv::Mat wall_hits(h, w, CV_16U, cv::Scalar(0));
+  cv::Mat floor_seen(h, w, CV_8U, cv::Scalar(0)), head_seen(h, w, CV_8U, cv::Scalar(0)), above_seen(h, w, CV_8U, cv::Scalar(0));
   auto cell_of = [&](const ScanPoint& q) {
     return std::pair{static_cast<int>((q.x - origin.x) / res), static_cast<int>((q.y - origin.y) / res)};
   };
   auto inside = [&](std::pair<int, int> c) { return c.first >= 0 && c.second >= 0 && c.first < w && c.second < h; };
   auto bin = [&](const ScanPoint& q, cv::Mat& m) {
-    if (const auto c = cell_of(q); inside(c)) ++m.at<int>(c.second, c.first);
+    if (const auto c = cell_of(q); inside(c)) {
+      std::uint16_t& n = m.at<std::uint16_t>(c.second, c.first);
+      n += n < 65535;
+    }
   };
   auto mark = [&](const ScanPoint& q, cv::Mat& m) {
     if (const auto c = cell_of(q); inside(c)) m.at<std::uint8_t>(c.second, c.first) = 255;
   };
-  for (const ScanPoint& q : bands.floor) bin(q, floor_hits);
+  for (const ScanPoint& q : bands.floor) mark(q, floor_seen);
   for (const ScanPoint& q : bands.walls) bin(q, wall_hits);
   for (const ScanPoint& q : bands.head) mark(q, head_seen);
   for (const ScanPoint& q : bands.above) mark(q, above_seen);
   if (report.evidence_radius_cells > 0) {
     const int k = 2 * report.evidence_radius_cells + 1;
-    cv::boxFilter(floor_hits, floor_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
-    cv::boxFilter(wall_hits, wall_hits, CV_32S, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    // Sums saturate at 65535, as the counts do.
+    cv::boxFilter(wall_hits, wall_hits, CV_16U, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
     const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, {k, k});
+    cv::dilate(floor_seen, floor_seen, square);
     cv::dilate(head_seen, head_seen, square);
     cv::dilate(above_seen, above_seen, square);
   }
@@ -78,12 +83,13 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
   const double spacing = std::max(report.point_spacing_m, leaf);
   const int window = 2 * report.evidence_radius_cells + 1;
   const double expected = window * (res / spacing) * ((params.wall_max - params.wall_min) / spacing);
-  report.wall_threshold = std::max(params.min_wall_points, static_cast<int>(std::lround(0.2 * expected)));
+  // At most 65535, where the counts stop: that many points in a cell are a wall whatever the density.
+  report.wall_threshold = std::max(params.min_wall_points, static_cast<int>(std::min(65535.0, std::round(0.2 * expected))));
   cv::Mat free_mask(h, w, CV_8U, cv::Scalar(0)), wall_mask(h, w, CV_8U, cv::Scalar(0));
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      if (wall_hits.at<int>(y, x) >= report.wall_threshold) wall_mask.at<std::uint8_t>(y, x) = 255;
-      else if (floor_hits.at<int>(y, x) > 0) free_mask.at<std::uint8_t>(y, x) = 255;
+      if (wall_hits.at<std::uint16_t>(y, x) >= report.wall_threshold) wall_mask.at<std::uint8_t>(y, x) = 255;
+      else if (floor_seen.at<std::uint8_t>(y, x)) free_mask.at<std::uint8_t>(y, x) = 255;
     }
   }
   // Holes in the floor's points (a sparse scan pattern) inside the ground, away from its
@@ -126,7 +132,7 @@ OccupancyGrid rasterise(const HeightBands& bands, const GroundMap& ground, const
       cv::dilate(kept, kept, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
     }
     kept |= over;
-    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_hits, head_seen, kept, params.max_passer_m2, geometry);
+    report.passer_cells = clear_passers_by(wall_mask, free_mask, floor_seen, head_seen, kept, params.max_passer_m2, geometry);
   }
   if (params.max_speck_m2 > 0.0) report.speck_cells = drop_specks(wall_mask, free_mask, over, params.max_speck_m2, geometry);
   if (params.close_holes > 0) {

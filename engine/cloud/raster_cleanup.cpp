@@ -77,7 +77,7 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
   }
 }
 
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
+std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
                               const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   // Wall cells that reach over a person's height are kept; the rest are candidates, in parts
@@ -86,7 +86,7 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
   const int n = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 4, CV_32S);
   // The floor seen at a cell: within its 3 x 3 cells at the least, since at about a point a
   // cell a dense cloud leaves a third of the bare floor's cells without one.
-  cv::Mat floor_near = floor_hits > 0;
+  cv::Mat floor_near = floor_seen > 0;
   if (g.evidence_radius == 0) cv::dilate(floor_near, floor_near, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   // Free beside it: a free cell within one (the floor's points leave single cells unseen).
   cv::Mat free_near;

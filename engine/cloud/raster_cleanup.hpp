@@ -37,9 +37,9 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
 // Wall cells not `over` (reaching_over) form candidate parts (4-connected); a part of at most max_m2 and at most 0.6 m thick, with
 // the floor seen under at least 80 % of its cells and a head's height in at least 30 % of
 // them, bordered by free space (at most 15 % of its open border unknown), is cleared to
-// free. floor_hits are points a cell (CV_32S); head_seen where any point of that band is
-// (8-bit), widened as the walls are. Returns the cells cleared.
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_hits, const cv::Mat& head_seen,
+// free. floor_seen and head_seen are where any point of those bands is (8-bit), widened as
+// the walls are. Returns the cells cleared.
+std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
                               const cv::Mat& over, double max_m2, const CleanupGeometry& g);
 
 // Occupied islands of at most max_m2 that touch no unknown cell and no cell `over` become
