@@ -45,6 +45,17 @@ std::vector<Xyz> read_all(CloudReader& reader, int* chunks = nullptr) {
   return out;
 }
 
+// Reading all of reader's points is refused as a bad file, with a message holding `why`.
+void expect_refused(CloudReader& reader, const std::string& why) {
+  try {
+    read_all(reader);
+    ADD_FAILURE() << "read, where it should be refused: " << why;
+  } catch (const EngineError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+  }
+}
+
 CloudReadLimits whole() {
   CloudReadLimits l;
   l.whole = true;
@@ -176,13 +187,7 @@ TEST_F(CloudStream, AFileCutShortWhileReadIsRefused) {
     std::filesystem::copy_file(from, cut);
     CloudReader reader(cut, chunked(10000));
     std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2);
-    try {
-      read_all(reader);
-      FAIL() << "a cut file was read: " << from;
-    } catch (const EngineError& e) {
-      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    expect_refused(reader, why);
   }
 }
 
@@ -224,13 +229,7 @@ TEST_F(CloudStream, ACompressedBlockIsCheckedAsItIsRead) {
     std::vector<std::uint8_t> padded = data;
     padded.resize(40, 0);
     CloudReader reader(write("bad.pcd", padded, 24), chunked(2));
-    try {
-      read_all(reader);
-      FAIL() << why;
-    } catch (const EngineError& e) {
-      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    expect_refused(reader, why);
   }
 }
 
@@ -265,13 +264,7 @@ TEST_F(CloudStream, AsciiLinesAreCheckedAsTheyAreRead) {
   };
   for (const auto& [body, why] : bad) {
     CloudReader reader(write("bad.pcd", body), chunked(2));
-    try {
-      read_all(reader);
-      FAIL() << "read: " << body;
-    } catch (const EngineError& e) {
-      EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    expect_refused(reader, why);
   }
 }
 
