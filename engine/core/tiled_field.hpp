@@ -28,8 +28,8 @@ class TiledField {
 
   TiledField() = default;
   TiledField(int width, int height, T fill)
-      : width_(width), height_(height), tiles_x_((width + kSide - 1) >> kShift), tiles_y_((height + kSide - 1) >> kShift),
-        tiles_(static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_)), one_(tiles_.size(), fill) {}
+      : width_(width), height_(height), tiles_x_((width + kSide - 1) >> kShift),
+        tiles_(static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>((height + kSide - 1) >> kShift)), one_(tiles_.size(), fill) {}
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -51,16 +51,16 @@ class TiledField {
   void fill(int x0, int y0, int x1, int y1, T v) {
     for (int ty = y0 >> kShift; ty <= y1 >> kShift; ++ty) {
       for (int tx = x0 >> kShift; tx <= x1 >> kShift; ++tx) {
-        const int cx0 = tx << kShift, cy0 = ty << kShift;
-        const int cx1 = std::min(cx0 + kSide, width_) - 1, cy1 = std::min(cy0 + kSide, height_) - 1;
-        const std::size_t i = static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(tx);
-        if (x0 <= cx0 && y0 <= cy0 && x1 >= cx1 && y1 >= cy1) {
+        const Cell o{tx << kShift, ty << kShift};
+        const std::size_t i = tile_of(o);
+        const int cx1 = std::min(o.x + kSide, width_) - 1, cy1 = std::min(o.y + kSide, height_) - 1;
+        if (x0 <= o.x && y0 <= o.y && x1 >= cx1 && y1 >= cy1) {
           tiles_[i].reset();
           one_[i] = v;
           continue;
         }
-        for (int y = std::max(y0, cy0); y <= std::min(y1, cy1); ++y) {
-          for (int x = std::max(x0, cx0); x <= std::min(x1, cx1); ++x) set({x, y}, v);
+        for (int y = std::max(y0, o.y); y <= std::min(y1, cy1); ++y) {
+          for (int x = std::max(x0, o.x); x <= std::min(x1, cx1); ++x) set({x, y}, v);
         }
       }
     }
@@ -70,9 +70,8 @@ class TiledField {
     for (std::size_t i = 0; i < tiles_.size(); ++i) {
       const T* t = tiles_[i].get();
       if (!t) continue;
-      const int x0 = static_cast<int>(i % static_cast<std::size_t>(tiles_x_)) << kShift;
-      const int y0 = static_cast<int>(i / static_cast<std::size_t>(tiles_x_)) << kShift;
-      const int nx = std::min(kSide, width_ - x0), ny = std::min(kSide, height_ - y0);
+      const Cell o = origin_of(i);
+      const int nx = std::min(kSide, width_ - o.x), ny = std::min(kSide, height_ - o.y);
       const T v = t[0];
       bool uniform = true;
       for (int y = 0; y < ny && uniform; ++y) {
@@ -118,10 +117,9 @@ class TiledField {
     for (std::size_t i = 0; i < tiles_.size(); ++i) {
       const T* t = tiles_[i].get();
       if (!t) continue;
-      const int x0 = static_cast<int>(i % static_cast<std::size_t>(tiles_x_)) << kShift;
-      const int y0 = static_cast<int>(i / static_cast<std::size_t>(tiles_x_)) << kShift;
-      for (int y = y0; y < y0 + kSide && y < height_; ++y) {
-        for (int x = x0; x < x0 + kSide && x < width_; ++x) f(Cell{x, y}, t[cell_in_tile({x, y})]);
+      const Cell o = origin_of(i);
+      for (int y = o.y; y < o.y + kSide && y < height_; ++y) {
+        for (int x = o.x; x < o.x + kSide && x < width_; ++x) f(Cell{x, y}, t[cell_in_tile({x, y})]);
       }
     }
   }
@@ -149,10 +147,9 @@ class TiledField {
     for (std::size_t i = 0; i < tiles_.size(); ++i) {
       const T *a = tiles_[i].get(), *b = other.tiles_[i].get();
       if (a == b && (a || one_[i] == other.one_[i])) continue;
-      const int x0 = static_cast<int>(i % static_cast<std::size_t>(tiles_x_)) << kShift;
-      const int y0 = static_cast<int>(i / static_cast<std::size_t>(tiles_x_)) << kShift;
-      for (int y = y0; y < y0 + kSide && y < height_; ++y) {
-        for (int x = x0; x < x0 + kSide && x < width_; ++x) {
+      const Cell o = origin_of(i);
+      for (int y = o.y; y < o.y + kSide && y < height_; ++y) {
+        for (int x = o.x; x < o.x + kSide && x < width_; ++x) {
           const std::size_t j = cell_in_tile({x, y});
           if ((a ? a[j] : one_[i]) != (b ? b[j] : other.one_[i])) f(Cell{x, y});
         }
@@ -170,6 +167,10 @@ class TiledField {
  private:
   std::size_t tile_of(Cell c) const {
     return static_cast<std::size_t>(c.y >> kShift) * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(c.x >> kShift);
+  }
+  Cell origin_of(std::size_t tile) const {  // a tile's lower-left cell
+    return {static_cast<int>(tile % static_cast<std::size_t>(tiles_x_)) << kShift,
+            static_cast<int>(tile / static_cast<std::size_t>(tiles_x_)) << kShift};
   }
   static std::size_t cell_in_tile(Cell c) {
     return static_cast<std::size_t>(((c.y & (kSide - 1)) << kShift) | (c.x & (kSide - 1)));
@@ -189,7 +190,7 @@ class TiledField {
     return t.get();
   }
 
-  int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
+  int width_ = 0, height_ = 0, tiles_x_ = 0;
   std::vector<std::shared_ptr<T[]>> tiles_;  // row-major by tile; null: not stored
   std::vector<T> one_;                       // a tile not stored: the value of all its cells
 };
