@@ -16,6 +16,7 @@
 #include "engine/cloud/cloud_load.hpp"
 #include "engine/core/cancel_token.hpp"
 #include "engine/core/engine_error.hpp"
+#include "tests/support/engine_error_check.hpp"
 #include "tests/support/scoped_dir.hpp"
 
 namespace drift {
@@ -47,13 +48,7 @@ std::vector<Xyz> read_all(CloudReader& reader, int* chunks = nullptr) {
 
 // Reading all of reader's points is refused as a bad file, with a message holding `why`.
 void expect_refused(CloudReader& reader, const std::string& why) {
-  try {
-    read_all(reader);
-    ADD_FAILURE() << "read, where it should be refused: " << why;
-  } catch (const EngineError& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-  }
+  test::expect_engine_error([&] { read_all(reader); }, ErrorCode::InvalidFormat, why);
 }
 
 CloudReadLimits whole() {

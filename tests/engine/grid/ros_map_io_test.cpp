@@ -11,6 +11,7 @@
 #include "engine/core/engine_error.hpp"
 #include "engine/core/file_io.hpp"
 #include "engine/grid/roadway_generator.hpp"
+#include "tests/support/engine_error_check.hpp"
 #include "tests/support/scoped_dir.hpp"
 
 namespace drift {
@@ -118,13 +119,8 @@ TEST(RosMapIo, NegateInvertsTheImage) {
 }
 
 void expect_format_error(const std::string& yaml, const std::string& needle) {
-  try {
-    parse_ros_map_yaml(yaml);
-    FAIL() << "expected an error for: " << yaml;
-  } catch (const EngineError& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidFormat);
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
+  SCOPED_TRACE(yaml);
+  test::expect_engine_error([&] { parse_ros_map_yaml(yaml); }, ErrorCode::InvalidFormat, needle);
 }
 
 TEST(RosMapIo, MalformedYamlNamesTheProblem) {
