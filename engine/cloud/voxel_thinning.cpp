@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <string>
 #include <unordered_map>
 
@@ -81,23 +82,40 @@ struct SummedVoxel {
   std::uint32_t n;
 };
 
-// Two runs sorted by key, one voxel an entry, into one.
-std::vector<SummedVoxel> merge_runs(const std::vector<SummedVoxel>& a, const std::vector<SummedVoxel>& b) {
-  std::vector<SummedVoxel> out;
-  out.reserve(a.size() + b.size());
-  std::size_t i = 0, j = 0;
-  while (i < a.size() || j < b.size()) {
-    if (j == b.size() || (i < a.size() && a[i].key < b[j].key)) {
-      out.push_back(a[i++]);
-    } else if (i == a.size() || b[j].key < a[i].key) {
-      out.push_back(b[j++]);
-    } else {
-      SummedVoxel v = a[i++];
-      const SummedVoxel& w = b[j++];
-      for (int k = 0; k < 3; ++k) v.sum[k] += w.sum[k];
-      v.n += w.n;
-      out.push_back(v);
+// A run of voxels sorted by key, one voxel an entry, in blocks: a merge frees each block of
+// the old run once read, so the old run and the new are never both held whole.
+using VoxelRun = std::deque<std::vector<SummedVoxel>>;
+
+std::size_t run_size(const VoxelRun& run) {
+  std::size_t n = 0;
+  for (const auto& b : run) n += b.size();
+  return n;
+}
+
+// The run so far and a chunk's sorted voxels, into one run of blocks of `block`; `run` is emptied.
+VoxelRun merge_runs(VoxelRun& run, const std::vector<SummedVoxel>& fresh, std::size_t block) {
+  VoxelRun out;
+  auto put = [&](const SummedVoxel& v) {
+    if (out.empty() || out.back().size() == block) {
+      out.emplace_back();
+      out.back().reserve(block);
     }
+    out.back().push_back(v);
+  };
+  std::size_t i = 0, j = 0;  // i in run's front block
+  while (!run.empty() || j < fresh.size()) {
+    const bool from_run = !run.empty() && (j == fresh.size() || run.front()[i].key <= fresh[j].key);
+    if (!from_run) {
+      put(fresh[j++]);
+      continue;
+    }
+    SummedVoxel v = run.front()[i];
+    if (++i == run.front().size()) run.pop_front(), i = 0;
+    if (j < fresh.size() && fresh[j].key == v.key) {
+      for (int k = 0; k < 3; ++k) v.sum[k] += fresh[j].sum[k];
+      v.n += fresh[j++].n;
+    }
+    put(v);
   }
   return out;
 }
@@ -168,7 +186,8 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
     std::uint16_t at[3];
   };
   std::vector<Keyed> keyed;
-  std::vector<SummedVoxel> run, fresh;
+  std::vector<SummedVoxel> fresh;
+  VoxelRun run;
   const double per_leaf = 1.0 / leaf;
   points.rewind();
   while (points.next(chunk)) {
@@ -212,9 +231,8 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
       for (int a = 0; a < 3; ++a) v.sum[a] += k.at[a];
       ++v.n;
     }
-    if (run.empty()) run.swap(fresh);
-    else run = merge_runs(run, fresh);
-    if (static_cast<std::int64_t>(run.size()) > limits.max_voxels) {
+    run = merge_runs(run, fresh, std::max<std::size_t>(1, limits.run_block));
+    if (static_cast<std::int64_t>(run_size(run)) > limits.max_voxels) {
       throw EngineError(ErrorCode::TooLarge, "the cloud's points fill more than " + std::to_string(limits.max_voxels) +
                                                  " voxels, over the limit");
     }
@@ -222,19 +240,22 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
   }
   keyed = {};
   fresh = {};
-  out.keys.reserve(run.size());
-  out.points.reserve(run.size());
-  out.counts.reserve(run.size());
-  for (const SummedVoxel& v : run) {
-    const double n = static_cast<double>(v.n);
-    const std::uint64_t idx[3] = {v.key & kMask, (v.key >> kBits) & kMask, v.key >> (2 * kBits)};
-    float centre[3];
-    for (int k = 0; k < 3; ++k) {
-      centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(v.sum[k]) / n + 0.5) / 65536.0) * leaf);
+  const std::size_t voxels = run_size(run);
+  out.keys.reserve(voxels);
+  out.points.reserve(voxels);
+  out.counts.reserve(voxels);
+  for (; !run.empty(); run.pop_front()) {  // each block freed once read
+    for (const SummedVoxel& v : run.front()) {
+      const double n = static_cast<double>(v.n);
+      const std::uint64_t idx[3] = {v.key & kMask, (v.key >> kBits) & kMask, v.key >> (2 * kBits)};
+      float centre[3];
+      for (int k = 0; k < 3; ++k) {
+        centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(v.sum[k]) / n + 0.5) / 65536.0) * leaf);
+      }
+      out.keys.push_back(v.key);
+      out.points.push_back({centre[0], centre[1], centre[2]});
+      out.counts.push_back(v.n);
     }
-    out.keys.push_back(v.key);
-    out.points.push_back({centre[0], centre[1], centre[2]});
-    out.counts.push_back(v.n);
   }
   if (counts) *counts = c;
   return out;

@@ -74,6 +74,9 @@ struct ThinningCounts {
 
 struct ThinningLimits {
   std::int64_t max_voxels = INT64_MAX;  // TooLarge past this
+  // Voxels a block of the run the chunks merge into (a block is freed once merged on): the
+  // default's 40 MB is past glibc's largest mmap threshold, so a freed block goes back.
+  std::size_t run_block = std::size_t{1} << 20;
   // After each chunk of each of the two passes, the fraction done; false stops.
   std::function<bool(double)> progress;
 };

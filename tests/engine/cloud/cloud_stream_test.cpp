@@ -144,10 +144,13 @@ TEST_F(CloudStream, VoxelsThinnedInChunksAreTheVoxelsThinnedWhole) {
   const Box3 all;
   const VoxelCloud ref = thin_to_voxels(raw, 0.1, all, nullptr);
   ASSERT_GT(ref.keys.size(), 10000u);
+  // The chunks merge into a run held in blocks: of 1,000 voxels, a block ends inside each merge.
   for (std::int64_t chunk : {997, 50000}) {
     PointsInMemory in_chunks(raw, chunk);
     ThinningCounts counts;
-    const VoxelCloud v = thin_to_voxels(in_chunks, 0.1, all, &counts);
+    ThinningLimits limits;
+    limits.run_block = chunk == 997 ? 1000 : limits.run_block;
+    const VoxelCloud v = thin_to_voxels(in_chunks, 0.1, all, &counts, limits);
     EXPECT_EQ(counts.kept, raw.count) << chunk;
     EXPECT_EQ(v.keys, ref.keys) << chunk;
     EXPECT_EQ(v.counts, ref.counts) << chunk;
