@@ -165,7 +165,7 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
                               std::to_string(ground.chosen) + " was imported (--level N for another)");
   }
 
-  const HeightBands bands = split_by_height(points, ground, params);
+  HeightBands bands = split_by_height(points, ground, params);
   points = {};
   report.floor_coverage = bands.coverage;
   report.floor_points = static_cast<std::int64_t>(bands.floor.size());
@@ -182,7 +182,10 @@ ImportResult import_cloud(const std::string& path, const ImportParams& params, I
   }
   if (!stages.done("ground", report.floor_points + report.wall_points, 0.85)) return cancelled();
 
-  result.grid = rasterise(bands, ground, params, leaf, report);
+  std::optional<OccupancyGrid> grid =
+      rasterise(bands, ground, params, leaf, report, [&](double f) { return stages.progress("raster", 0.85 + 0.15 * f); });
+  if (!grid) return cancelled();
+  result.grid = std::move(*grid);
   stages.done("raster", report.free_cells, 1.0);
   return result;
 }

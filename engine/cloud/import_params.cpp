@@ -44,6 +44,7 @@ void ImportParams::validate() const {
   require(close_holes >= 0 && close_holes <= 10, "close_holes must be in 0..10");
   require(std::isfinite(max_speck_m2) && max_speck_m2 >= 0.0 && max_speck_m2 <= 4.0, "max_speck_m2 must be in [0, 4] m^2");
   require(std::isfinite(max_passer_m2) && max_passer_m2 >= 0.0 && max_passer_m2 <= 20.0, "max_passer_m2 must be in [0, 20] m^2");
+  require(raster_window >= 64 && raster_window <= 65536, "raster_window must be in 64..65536 cells");
   require(max_cells >= 1 && read.max_whole_points >= 1 && read.max_streamed_points >= 1 && read.chunk_points >= 1,
           "limits must be positive");
 }

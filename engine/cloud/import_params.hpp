@@ -47,6 +47,8 @@ struct ImportParams {
   double max_passer_m2 = 8.0;       // people seen as the scanner went by (floor seen under, nothing over
                                     //   wall_max), up to this size, go [m^2]; 0 = keep them
   bool keep_unknown = false;        // false: unknown cells become occupied (closed)
+  int raster_window = 4096;         // the raster's layers are held a window this many cells a side at a
+                                    //   time (a core and the rules' reach round it), about 14 B a cell
   std::int64_t max_cells = kDefaultMaxCells;
   CloudReadLimits read;              // its max_whole_points also bounds the voxels held
   void validate() const;            // throws EngineError(InvalidArgument) naming the field

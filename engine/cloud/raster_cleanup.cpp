@@ -41,7 +41,20 @@ std::int64_t clear_parts(const cv::Mat& labels, const std::vector<char>& clear, 
   return cleared;
 }
 
+int passer_thickness(const CleanupGeometry& g) { return static_cast<int>(std::lround(0.5 * kPasserWidth / g.resolution)) + g.evidence_radius; }
+
 }  // namespace
+
+int cleanup_reach(double max_speck_m2, double max_passer_m2, const CleanupGeometry& g) {
+  auto cells = [](double n) { return static_cast<int>(std::ceil(n)); };
+  const double pocket = max_speck_m2 / (g.resolution * g.resolution);
+  // Each term: a part's span, the neighbours its counts read, and what those were built from.
+  const int pockets = max_speck_m2 > 0.0 ? cells(pocket) + 2 : 0;
+  const int over = 2;  // reaching_over's 5 x 5
+  const int passers = max_passer_m2 > 0.0 ? cells(island_cells(max_passer_m2, g)) + passer_thickness(g) + 3 : 0;
+  const int specks = max_speck_m2 > 0.0 ? cells(island_cells(max_speck_m2, g)) + 2 : 0;
+  return over + pockets + passers + specks;
+}
 
 cv::Mat reaching_over(const cv::Mat& above_seen) {
   cv::Mat near;
@@ -108,7 +121,7 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
   }
   // Thicker than a person (widening included): a disc that wide fits in the part, so some
   // of it is left after eroding by that disc.
-  const int thickest = static_cast<int>(std::lround(0.5 * kPasserWidth / g.resolution)) + g.evidence_radius;
+  const int thickest = passer_thickness(g);
   cv::Mat core;
   cv::erode(candidate, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * thickest + 1, 2 * thickest + 1}));
   std::vector<char> thick(static_cast<std::size_t>(n), 0);

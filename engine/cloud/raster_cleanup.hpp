@@ -25,6 +25,13 @@ struct CleanupGeometry {
   int evidence_radius = 0;   // cells round each cell whose points count for it (sparse clouds)
 };
 
+// How far, in cells, the three rules below (run in that order, each skipped at a limit of 0)
+// reach: a rule's decision at a cell depends on the masks no farther away, since a part
+// it may change is at most its limit in cells and so spans no more. A window of the masks
+// with this many cells round a core (the grid's own edges excepted) decides the core as the
+// whole grid would; the window's inexact edge cells only ever lie in parts too big to change.
+int cleanup_reach(double max_speck_m2, double max_passer_m2, const CleanupGeometry& g);
+
 // Cells with something over them (a point of the band above the walls, 8-bit) within two
 // cells: a wall leans and a roof comes down, so what stands beside such points reaches
 // higher too. What the two rules below take as `over`.

@@ -20,7 +20,7 @@ constexpr const char* kImportUsage =
     "usage: drift import CLOUD.pcd|CLOUD.ply -o MAP.yaml|MAP.tiles [--resolution M] [--voxel M]\n"
     "                    [--up auto|x|y|z|-x|-y|-z] [--level N] [--max-slope DEG] [--max-step M]\n"
     "                    [--no-level] [--max-speck M2] [--max-passer M2] [--wall-band MIN,MAX]\n"
-    "                    [--keep-unknown] [--image pgm|png] [--quiet]\n"
+    "                    [--keep-unknown] [--max-cells N] [--image pgm|png] [--quiet]\n"
     "  -o            a ROS map (.yaml and its image) or a tile directory (.tiles; docs/map_formats.md)\n"
     "  --up          the cloud's up axis (default: found from its floors and roofs)\n"
     "  --level N     where floors pass over one another, the level to import, 0 the lowest\n"
@@ -30,7 +30,9 @@ constexpr const char* kImportUsage =
     "                it holds a tenth of the scan, is turned level: a tilted scanner)\n"
     "  --max-speck   occupied islands this small alone in free space are dropped (0.3 m^2)\n"
     "  --max-passer  people seen as the scanner went by (floor seen under them, a person's\n"
-    "                height and no higher, no wider) up to this size are dropped (8 m^2; 0 keeps them)\n";
+    "                height and no higher, no wider) up to this size are dropped (8 m^2; 0 keeps them)\n"
+    "  --max-cells   the largest grid made (default 67108864; a 2 km x 1 km level at 0.1 m has\n"
+    "                200 M cells, and a .tiles output stores only its roadways' tiles)\n";
 
 // Progress on stderr, one line a stage, so a long import shows it is moving.
 class StderrProgress : public ImportObserver {
@@ -48,7 +50,8 @@ class StderrProgress : public ImportObserver {
 
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return run_command("import", kImportUsage, err, [&]() -> int {
-    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "max-passer", "neighbours"},
+    const CliArgs a(args, {"out", "resolution", "voxel", "wall-band", "image", "up", "level", "max-slope", "max-step", "max-speck", "max-passer", "neighbours",
+                            "max-cells"},
                     {"keep-unknown", "help", "quiet", "no-level"});
     if (a.has("help")) {
       out << kImportUsage;
@@ -74,6 +77,7 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
     params.max_speck_m2 = a.number("max-speck", params.max_speck_m2);
     params.max_passer_m2 = a.number("max-passer", params.max_passer_m2);
     params.outlier_neighbours = static_cast<int>(a.integer_in("neighbours", params.outlier_neighbours, 0, 26));
+    params.max_cells = a.integer_in("max-cells", params.max_cells, 1, 1LL << 31);
     const std::string image = a.get_or("image", "png");
     if (image != "pgm" && image != "png") throw UsageError("--image must be pgm or png");
     StderrProgress progress(err);

@@ -3,7 +3,9 @@
 // from top-down renders of the raw points, independently of the importer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -135,6 +137,36 @@ TEST(RealScan, ADriftUpARampIsFollowedAndMatchesItsOutline) {
   // people under a roof 3.3 m up (the roof taken for something standing over them) and by
   // people beside the steep ground (measured with it, too large to be a person).
   EXPECT_TRUE(s.joined);
+}
+
+// The raster holds its layers a window at a time. Cut into windows with cores 64 cells wide,
+// so that seams cross the drift every 12.8 m and cut through the people and specks the
+// clean-up clears, each real scan makes the same grid, cell for cell, as in one window.
+TEST(RealScan, TheRasterCutIntoWindowsMakesTheWholeGridsCells) {
+  struct Case {
+    const char* name;
+    double max_passer_m2;
+    int reach;  // the rules' reach at 0.2 m, cells each side of a core
+  };
+  // The 75 m drift is narrower than a window at the default 8 m^2, so it is cut at 2 m^2.
+  for (const Case& c : {Case{"2025-04-21-11-04-46", 2.0, 82}, Case{"2025-05-13-10-25-38", 8.0, 232}}) {
+    ImportParams p;
+    p.resolution = 0.2;
+    p.max_passer_m2 = c.max_passer_m2;
+    const ImportResult whole = import_cloud(kData + c.name + ".pcd", p);
+    ASSERT_LT(std::max(whole.grid.width(), whole.grid.height()), p.raster_window) << c.name << ": one window";
+    p.raster_window = 2 * c.reach + 64;
+    const ImportResult cut = import_cloud(kData + c.name + ".pcd", p);
+    ASSERT_GT(whole.grid.width(), p.raster_window) << c.name << ": windows side by side";
+    EXPECT_EQ(cut.grid.cells().dense(), whole.grid.cells().dense()) << c.name;
+    EXPECT_EQ(cut.grid.counts(), whole.grid.counts()) << c.name;
+    EXPECT_GT(whole.report.passer_cells, 100) << c.name;
+    EXPECT_GT(whole.report.speck_cells, 0) << c.name;
+    EXPECT_EQ(cut.report.passer_cells, whole.report.passer_cells) << c.name;
+    EXPECT_EQ(cut.report.speck_cells, whole.report.speck_cells) << c.name;
+    std::printf("%s at 0.2 m: %d x %d cells; %lld cleared as passers, %lld as specks, cut as whole\n", c.name, whole.grid.width(),
+                whole.grid.height(), static_cast<long long>(whole.report.passer_cells), static_cast<long long>(whole.report.speck_cells));
+  }
 }
 
 }  // namespace

@@ -51,6 +51,11 @@ TEST(ImportCommand, BadArgumentsAndFiles) {
     EXPECT_NE(run_import({cloud, "-o", "/tmp/x.yaml", "--max-passer", bad}, out, e5), 0) << bad;
     EXPECT_TRUE(e5.str().find("max_passer_m2") != std::string::npos || e5.str().find("--max-passer") != std::string::npos) << bad << ": " << e5.str();
   }
+  // A grid over the cell limit is refused, naming it; a limit that is no number is a usage error.
+  std::ostringstream e6, e7;
+  EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--max-cells", "100000"}, out, e6), 1);
+  EXPECT_NE(e6.str().find("over the limit of 100000"), std::string::npos) << e6.str();
+  EXPECT_EQ(run_import({cloud, "-o", "/tmp/x.yaml", "--max-cells", "0"}, out, e7), 2) << e7.str();
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo.yaml", "-o", "/tmp/x.yaml"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--resolution", "0"}, out, err), 1);
   EXPECT_EQ(run_import({std::string(DRIFT_MAPS_DIR) + "/demo_cloud.pcd", "-o", "/tmp/x.yaml", "--wall-band", "2,1"}, out, err), 1);
