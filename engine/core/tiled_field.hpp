@@ -124,12 +124,21 @@ class TiledField {
     }
   }
 
+  // Calls f(x0, y0, x1, y1, value) for each tile not stored: every cell from (x0, y0) to
+  // (x1, y1), inclusive, holds value.
+  template <class F>
+  void for_each_unstored_tile(F&& f) const {
+    for (std::size_t i = 0; i < tiles_.size(); ++i) {
+      if (tiles_[i]) continue;
+      const Cell o = origin_of(i);
+      f(o.x, o.y, std::min(o.x + kSide, width_) - 1, std::min(o.y + kSide, height_) - 1, one_[i]);
+    }
+  }
+
   // The largest value of any cell (T's lowest for a field of no cells).
   T largest() const {
     T m = std::numeric_limits<T>::lowest();
-    for (std::size_t i = 0; i < tiles_.size(); ++i) {
-      if (!tiles_[i]) m = std::max(m, one_[i]);
-    }
+    for_each_unstored_tile([&m](int, int, int, int, T v) { m = std::max(m, v); });
     for_each_stored_cell([&m](Cell, T v) { m = std::max(m, v); });
     return m;
   }

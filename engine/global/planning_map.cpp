@@ -7,6 +7,13 @@
 
 namespace drift {
 
+namespace {
+
+// The one rule of the traversable grid: free where some grid heading fits the footprint.
+CellState traversable_state(std::uint8_t mask) { return mask != 0 ? CellState::Free : CellState::Occupied; }
+
+}  // namespace
+
 PlanningMapParams PlanningMapParams::for_robot(const RobotParams& robot) {
   PlanningMapParams p;
   p.footprint = robot.footprint;
@@ -78,19 +85,19 @@ void PlanningMap::build_fields() {
   clearance_ = DistanceField(grid_);
   width_ = RoadwayWidth(grid_);
   headings_ = heading_masks(grid_, clearance_, params_.footprint, params_.margin);
-  // Free where some heading fits: only the masks' stored tiles can hold one.
+  // Tile by tile: a masks' tile not stored is one state, only a stored one is read a cell at
+  // a time; the tiles that come out all one state are then not stored.
   traversable_ = grid_;
-  traversable_.fill({0, 0, grid_.width() - 1, grid_.height() - 1}, CellState::Occupied);
-  headings_.for_each_stored_cell([&](Cell c, std::uint8_t mask) {
-    if (mask != 0) traversable_.set(c, CellState::Free);
-  });
+  headings_.for_each_unstored_tile([&](int x0, int y0, int x1, int y1, std::uint8_t mask) { traversable_.fill({x0, y0, x1, y1}, traversable_state(mask)); });
+  headings_.for_each_stored_cell([&](Cell c, std::uint8_t mask) { traversable_.set(c, traversable_state(mask)); });
+  traversable_.compact();
   penalty_ = width_penalty(width_, params_.penalty);
   add_turning_room_penalty(penalty_, clearance_, params_.footprint, params_.margin, params_.penalty);
 }
 
 void PlanningMap::update_traversable(OccupancyGrid::CellBox box) {
   for (int y = box.y0; y <= box.y1; ++y) {
-    for (int x = box.x0; x <= box.x1; ++x) traversable_.set({x, y}, headings_.at({x, y}) != 0 ? CellState::Free : CellState::Occupied);
+    for (int x = box.x0; x <= box.x1; ++x) traversable_.set({x, y}, traversable_state(headings_.at({x, y})));
   }
 }
 
