@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "engine/cloud/cloud_file.hpp"
 #include "engine/cloud/roadway_cloud.hpp"
@@ -231,25 +232,42 @@ TEST_F(CloudImport, BadFilesGiveClearErrors) {
 
 class Cancelling : public ImportObserver {
  public:
-  explicit Cancelling(CancelToken& t) : token_(t) {}
+  Cancelling(CancelToken& t, std::string at, int calls = 1) : token_(t), at_(std::move(at)), calls_(calls) {}
   void on_progress(const std::string& stage, double fraction) override {
     last_fraction = fraction;
     stages.push_back(stage);
-    if (stage == "downsample") token_.cancel();
+    if (stage == at_ && --calls_ == 0) token_.cancel();
   }
   double last_fraction = 0;
   std::vector<std::string> stages;
 
  private:
   CancelToken& token_;
+  std::string at_;
+  int calls_;
 };
 
 TEST_F(CloudImport, ProgressIsReportedAndCancelStopsIt) {
   CancelToken token;
-  Cancelling obs(token);
+  Cancelling obs(token, "downsample");
   const ImportResult r = import_cloud(file("roadway.pcd"), {}, &obs, &token);
   EXPECT_EQ(r.status, ImportStatus::Cancelled);
   EXPECT_EQ(obs.stages.back(), "downsample");
+  EXPECT_LT(obs.last_fraction, 1.0);
+}
+
+// The raster reports its windows as it goes and stops between them when cancelled.
+TEST_F(CloudImport, TheRasterReportsEachWindowAndCancelStopsItBetweenThem) {
+  ImportParams p;
+  p.raster_window = 1800;  // cores of 48 cells at 0.1 m: windows side by side
+  CancelToken token;
+  Cancelling obs(token, "raster", 3);
+  const ImportResult r = import_cloud(file("roadway.pcd"), p, &obs, &token);
+  EXPECT_EQ(r.status, ImportStatus::Cancelled);
+  ASSERT_GE(obs.stages.size(), 3u);
+  EXPECT_EQ(obs.stages.back(), "raster");
+  EXPECT_EQ(obs.stages[obs.stages.size() - 3], "raster");
+  EXPECT_GT(obs.last_fraction, 0.85);
   EXPECT_LT(obs.last_fraction, 1.0);
 }
 
