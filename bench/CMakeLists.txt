@@ -14,6 +14,10 @@ target_link_libraries(drift_import_bench PRIVATE drift_test_support benchmark::b
 target_include_directories(drift_import_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(drift_import_bench PRIVATE ${PCL_DEFINITIONS})
 
+# The free space of an import against the generator's truth (bench/import_level.sh).
+add_executable(drift_free_iou free_iou.cpp)
+target_link_libraries(drift_free_iou PRIVATE drift_test_support)
+
 add_executable(drift_graph_bench graph_bench.cpp ratio_reporter.cpp)
 target_link_libraries(drift_graph_bench PRIVATE drift_test_support benchmark::benchmark opencv_ximgproc)
 target_include_directories(drift_graph_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
