@@ -74,13 +74,28 @@ bool PointsInMemory::next(RawPoints& chunk) {
 
 namespace {
 
-// A voxel's points so far: where in the voxel they lie summed (in 1/65536ths of the leaf),
-// so chunks merge exactly, in any number.
+// Where in its voxel a point lies, in 1/256ths of the leaf (0.4 mm at 0.1 m), so a voxel's
+// sums fit 32 bits for up to 2^24 points (255 x 2^24 < 2^32) and a voxel takes 24 bytes.
+constexpr double kSteps = 256.0;
+constexpr std::uint32_t kMostInVoxel = std::uint32_t{1} << 24;
+
+// A voxel's points so far: where in the voxel they lie, summed, so chunks merge exactly, in
+// any number.
 struct SummedVoxel {
   std::uint64_t key;
-  std::uint64_t sum[3];
+  std::uint32_t sum[3];
   std::uint32_t n;
 };
+
+// Adds w's points to v's; a voxel holding more than kMostInVoxel points is refused.
+void add_to(SummedVoxel& v, const SummedVoxel& w) {
+  if (w.n > kMostInVoxel - v.n) {
+    throw EngineError(ErrorCode::InvalidArgument, "more than " + std::to_string(kMostInVoxel) +
+                                                      " points lie in one voxel: not a scan of a roadway (thin a scanner's standing returns first)");
+  }
+  for (int k = 0; k < 3; ++k) v.sum[k] += w.sum[k];
+  v.n += w.n;
+}
 
 // A run of voxels sorted by key, one voxel an entry, in blocks: a merge frees each block of
 // the old run once read, so the old run and the new are never both held whole.
@@ -111,10 +126,7 @@ VoxelRun merge_runs(VoxelRun& run, const std::vector<SummedVoxel>& fresh, std::s
     }
     SummedVoxel v = run.front()[i];
     if (++i == run.front().size()) run.pop_front(), i = 0;
-    if (j < fresh.size() && fresh[j].key == v.key) {
-      for (int k = 0; k < 3; ++k) v.sum[k] += fresh[j].sum[k];
-      v.n += fresh[j++].n;
-    }
+    if (j < fresh.size() && fresh[j].key == v.key) add_to(v, fresh[j++]);
     put(v);
   }
   return out;
@@ -183,7 +195,7 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
   // gathered out of the file's order, a cache miss each), then merged into the run so far.
   struct Keyed {
     std::uint64_t key;
-    std::uint16_t at[3];
+    std::uint8_t at[3];
   };
   std::vector<Keyed> keyed;
   std::vector<SummedVoxel> fresh;
@@ -206,12 +218,12 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
         continue;
       }
       std::int64_t idx[3];
-      std::uint16_t at[3];
+      std::uint8_t at[3];
       bool ok = true;
       for (int k = 0; k < 3; ++k) {
         const double u = (v[k] - out.origin[k]) * per_leaf, whole = std::floor(u);
         idx[k] = static_cast<std::int64_t>(whole);
-        at[k] = static_cast<std::uint16_t>(std::min(65535.0, (u - whole) * 65536.0));
+        at[k] = static_cast<std::uint8_t>(std::min(kSteps - 1.0, (u - whole) * kSteps));
         ok = ok && idx[k] >= 2 && idx[k] <= kSpan - 3;
       }
       if (!ok) {
@@ -227,9 +239,7 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
     fresh.clear();
     for (const Keyed& k : keyed) {
       if (fresh.empty() || fresh.back().key != k.key) fresh.push_back({k.key, {0, 0, 0}, 0});
-      SummedVoxel& v = fresh.back();
-      for (int a = 0; a < 3; ++a) v.sum[a] += k.at[a];
-      ++v.n;
+      add_to(fresh.back(), {k.key, {k.at[0], k.at[1], k.at[2]}, 1});
     }
     run = merge_runs(run, fresh, std::max<std::size_t>(1, limits.run_block));
     if (static_cast<std::int64_t>(run_size(run)) > limits.max_voxels) {
@@ -250,7 +260,7 @@ VoxelCloud thin_to_voxels(PointChunks& points, double leaf, const Box3& crop, Th
       const std::uint64_t idx[3] = {v.key & kMask, (v.key >> kBits) & kMask, v.key >> (2 * kBits)};
       float centre[3];
       for (int k = 0; k < 3; ++k) {
-        centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(v.sum[k]) / n + 0.5) / 65536.0) * leaf);
+        centre[k] = static_cast<float>(out.origin[k] + (static_cast<double>(idx[k]) + (static_cast<double>(v.sum[k]) / n + 0.5) / kSteps) * leaf);
       }
       out.keys.push_back(v.key);
       out.points.push_back({centre[0], centre[1], centre[2]});

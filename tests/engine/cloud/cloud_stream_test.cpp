@@ -135,6 +135,28 @@ TEST_F(CloudStream, ChunksHoldThePointsPclReadsFromTheWholeFile) {
   }
 }
 
+// A voxel's sums hold 2^24 points (each where in the voxel it lies, in 256ths of the leaf):
+// that many in one voxel give its centroid, one more is refused, never a wrapped sum. One
+// point read over and over (a record step of 0), in chunks.
+TEST_F(CloudStream, AVoxelHoldsUpTo2To24PointsAndOneMoreIsRefused) {
+  const float p[3] = {12.34f, -5.67f, 1.5f};
+  RawPoints raw;
+  raw.data = reinterpret_cast<const std::uint8_t*>(p);
+  raw.step = 0;
+  raw.offset[0] = 0, raw.offset[1] = 4, raw.offset[2] = 8;
+  raw.count = std::int64_t{1} << 24;
+  PointsInMemory full(raw, 4'000'000);
+  const VoxelCloud v = thin_to_voxels(full, 0.1, Box3{}, nullptr);
+  ASSERT_EQ(v.points.size(), 1u);
+  EXPECT_EQ(v.counts[0], std::uint32_t{1} << 24);
+  EXPECT_NEAR(v.points[0].x, p[0], 0.0004);
+  EXPECT_NEAR(v.points[0].y, p[1], 0.0004);
+  EXPECT_NEAR(v.points[0].z, p[2], 0.0004);
+  raw.count += 1;
+  PointsInMemory over(raw, 4'000'000);
+  test::expect_engine_error([&] { thin_to_voxels(over, 0.1, Box3{}, nullptr); }, ErrorCode::InvalidArgument, "points lie in one voxel");
+}
+
 TEST_F(CloudStream, VoxelsThinnedInChunksAreTheVoxelsThinnedWhole) {
   RawPoints raw;
   raw.data = reinterpret_cast<const std::uint8_t*>(points_->data());
