@@ -18,15 +18,7 @@ t0=$(date +%s%N)
 "$bin" generate --cloud "$cloud" --density 7200 --size 160x110 --seed 11 --encoding binary >/dev/null
 echo "generate: $(( ($(date +%s%N) - t0) / 1000000 )) ms, $(( $(stat -c %s "$cloud") / 1000000 )) MB"
 
-/usr/bin/time -f '%e %M' -o "$dir/time" "$bin" import "$cloud" -o "$dir/m.yaml" --voxel 0.1 >"$dir/report.json" 2>/dev/null
-read -r secs kb <"$dir/time"
-python3 - "$dir/report.json" "$secs" "$kb" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-print("drift import: %s s, peak RSS %.2f GB, streamed %s" % (sys.argv[2], int(sys.argv[3]) / 1048576, r["streamed"]))
-print("  stages: " + ", ".join("%s %.0f ms (%d)" % (s["stage"], s["ms"], s["points"]) for s in r["stages"]))
-print("  grid %dx%d, %d free cells" % (r["width"], r["height"], r["free_cells"]))
-PY
+bench/timed_import.sh "$dir" "$cloud" -o "$dir/m.yaml" --voxel 0.1
 
 DRIFT_BENCH_CLOUD=$cloud build/release/bench/drift_import_bench 2>/dev/null | grep -E '^(pcl_read|import)/|ratio'
 

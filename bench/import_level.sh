@@ -18,14 +18,5 @@ t0=$(date +%s%N)
 "$bin" generate --mine-level --cloud "$cloud" -o "$dir/truth.yaml" --resolution 0.2 --size "$size" --seed 7 --density 100 --tilt 0,0 >/dev/null
 echo "generate: $(( ($(date +%s%N) - t0) / 1000000 )) ms, $(( $(stat -c %s "$cloud") / 1000000 )) MB"
 
-/usr/bin/time -f '%e %M' -o "$dir/time" "$bin" import "$cloud" -o "$dir/level.tiles" --resolution 0.2 --voxel 0.2 \
-  --max-cells 60000000 >"$dir/report.json" 2>/dev/null
-read -r secs kb <"$dir/time"
-python3 - "$dir/report.json" "$secs" "$kb" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-print("drift import: %s s, peak RSS %.2f GB, streamed %s" % (sys.argv[2], int(sys.argv[3]) / 1048576, r["streamed"]))
-print("  stages: " + ", ".join("%s %.0f ms (%d)" % (s["stage"], s["ms"], s["points"]) for s in r["stages"]))
-print("  grid %dx%d, %d free cells" % (r["width"], r["height"], r["free_cells"]))
-PY
+bench/timed_import.sh "$dir" "$cloud" -o "$dir/level.tiles" --resolution 0.2 --voxel 0.2 --max-cells 60000000
 build/release/bench/drift_free_iou "$dir/truth.yaml" "$dir/level.tiles"
