@@ -110,12 +110,14 @@ std::size_t run_size(const VoxelRun& run) {
 // The run so far and a chunk's sorted voxels, into one run of blocks of `block`; `run` is emptied.
 VoxelRun merge_runs(VoxelRun& run, const std::vector<SummedVoxel>& fresh, std::size_t block) {
   VoxelRun out;
+  std::size_t most = run_size(run) + fresh.size();  // voxels the merge may still put
   auto put = [&](const SummedVoxel& v) {
     if (out.empty() || out.back().size() == block) {
       out.emplace_back();
-      out.back().reserve(block);
+      out.back().reserve(std::min(block, most));  // a small cloud's run stays small
     }
     out.back().push_back(v);
+    --most;
   };
   std::size_t i = 0, j = 0;  // i in run's front block
   while (!run.empty() || j < fresh.size()) {
