@@ -14,7 +14,7 @@ namespace drift {
 
 namespace {
 
-// Smallest core a window keeps, however far the rules reach [cells].
+// Smallest core a window keeps [cells].
 constexpr int kMinBlock = 16;
 
 // The grid's cells over the points, cut into blocks: each block is one window's core.
@@ -268,7 +268,10 @@ std::optional<OccupancyGrid> rasterise(HeightBands& bands, const GroundMap& grou
   // with no point in it stays as the grid's fill.
   const int r = report.evidence_radius_cells;
   const int halo = r + cleanup_reach(params.max_speck_m2, params.max_passer_m2, {res, r}) + 2 * params.close_holes + 1;
-  f.block = std::max(kMinBlock, params.raster_window - 2 * halo);
+  // A core at least two thirds of the margin, so the windows never work more than 16 times
+  // the grid's cells, however far the rules reach (fine cells, large limits): the window
+  // then grows past raster_window, and at most to the whole grid.
+  f.block = std::max({kMinBlock, params.raster_window - 2 * halo, (2 * halo + 2) / 3});
   f.blocks_x = (f.w + f.block - 1) / f.block, f.blocks_y = (f.h + f.block - 1) / f.block;
   Bands blocked{order_by_block(bands.floor, f), order_by_block(bands.walls, f), order_by_block(bands.head, f), order_by_block(bands.above, f)};
   OccupancyGrid grid(f.w, f.h, res, f.origin, params.keep_unknown ? CellState::Unknown : CellState::Occupied, params.max_cells);
@@ -281,6 +284,7 @@ std::optional<OccupancyGrid> rasterise(HeightBands& bands, const GroundMap& grou
                                  points_under(blocked.head, f, area) + points_under(blocked.above, f, area);
       if (points > 0) {
         const WindowMasks m = raster_window(blocked, ground, params, f, report, area, core - area.tl());
+        ++report.raster_windows;
         report.passer_cells += m.passer_cells;
         report.speck_cells += m.speck_cells;
         // The grid's own edge keeps the fill: a cell of margin.

@@ -48,7 +48,8 @@ struct ImportParams {
                                     //   wall_max), up to this size, go [m^2]; 0 = keep them
   bool keep_unknown = false;        // false: unknown cells become occupied (closed)
   int raster_window = 4096;         // the raster's layers are held a window this many cells a side at a
-                                    //   time (a core and the rules' reach round it), about 14 B a cell
+                                    //   time (a core and the rules' reach round it), about 14 B a cell;
+                                    //   wider where the reach passes 1,536 cells (a core keeps 2/3 of it)
   std::int64_t max_cells = kDefaultMaxCells;
   CloudReadLimits read;              // its max_whole_points also bounds the voxels held
   void validate() const;            // throws EngineError(InvalidArgument) naming the field
@@ -93,6 +94,7 @@ struct ImportReport {
   int wall_threshold = 0;           // wall-band points that made a cell occupied, after the density
   std::int64_t speck_cells = 0;     // occupied cells of small islands alone in free space, made free
   std::int64_t passer_cells = 0;    // occupied cells of people seen as the scanner went by, made free
+  int raster_windows = 0;           // windows the raster worked (those with no point are skipped)
   double grade_p50_deg = 0.0, grade_p95_deg = 0.0, grade_max_deg = 0.0;
   std::int64_t steep_patches = 0;   // ground steeper than max_slope
   std::vector<ImportLevel> levels;

@@ -102,6 +102,7 @@ json to_json(const ImportReport& r) {
           {"wall_threshold", r.wall_threshold},
           {"speck_cells", r.speck_cells},
           {"passer_cells", r.passer_cells},
+          {"raster_windows", r.raster_windows},
           {"grade_deg", {{"p50", r.grade_p50_deg}, {"p95", r.grade_p95_deg}, {"max", r.grade_max_deg}}},
           {"steep_patches", r.steep_patches},
           {"levels", std::move(levels)},

@@ -5,6 +5,7 @@
 #include <optional>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -259,16 +260,33 @@ TEST_F(CloudImport, ProgressIsReportedAndCancelStopsIt) {
 // The raster reports its windows as it goes and stops between them when cancelled.
 TEST_F(CloudImport, TheRasterReportsEachWindowAndCancelStopsItBetweenThem) {
   ImportParams p;
-  p.raster_window = 1800;  // cores of 48 cells at 0.1 m: windows side by side
+  p.max_passer_m2 = 1.0;  // the rules reach 177 cells at 0.1 m
+  p.raster_window = 400;  // cores of 118 cells (two thirds of the reach): 20 windows
+  CancelToken never;
+  Cancelling all(never, "none");
+  ASSERT_EQ(import_cloud(file("roadway.pcd"), p, &all, &never).status, ImportStatus::Done);
+  const auto first = std::find(all.stages.begin(), all.stages.end(), "raster");
+  EXPECT_GE(std::count(first, all.stages.end(), "raster"), 10) << "a report a window, then the stage's end";
   CancelToken token;
-  Cancelling obs(token, "raster", 3);
+  Cancelling obs(token, "raster", 2);
   const ImportResult r = import_cloud(file("roadway.pcd"), p, &obs, &token);
   EXPECT_EQ(r.status, ImportStatus::Cancelled);
-  ASSERT_GE(obs.stages.size(), 3u);
   EXPECT_EQ(obs.stages.back(), "raster");
-  EXPECT_EQ(obs.stages[obs.stages.size() - 3], "raster");
   EXPECT_GT(obs.last_fraction, 0.85);
   EXPECT_LT(obs.last_fraction, 1.0);
+}
+
+// Where the rules reach far (fine cells, the largest passer-by), a core keeps two thirds of
+// the reach whatever the window asked: at 0.05 m the reach passes the grid, one window.
+TEST_F(CloudImport, AReachPastTheWindowWidensItAndNeverCutsItIntoSlivers) {
+  ImportParams p;
+  p.resolution = 0.05;
+  p.max_passer_m2 = 20.0;
+  p.raster_window = 64;
+  const ImportResult r = import_cloud(file("roadway.pcd"), p);
+  ASSERT_EQ(r.status, ImportStatus::Done);
+  EXPECT_EQ(r.report.raster_windows, 1);
+  EXPECT_GT(r.report.free_cells, 100000);
 }
 
 }  // namespace

@@ -139,9 +139,10 @@ TEST(RealScan, ADriftUpARampIsFollowedAndMatchesItsOutline) {
   EXPECT_TRUE(s.joined);
 }
 
-// The raster holds its layers a window at a time. Cut into windows with cores 64 cells wide,
-// so that seams cross the drift every 12.8 m and cut through the people and specks the
-// clean-up clears, each real scan makes the same grid, cell for cell, as in one window.
+// The raster holds its layers a window at a time. Cut into windows with cores of 64 and 155
+// cells (at least two thirds of the rules' reach), so that seams cross the drift every 12.8
+// and 31 m and cut through the people and specks the clean-up clears, each real scan makes
+// the same grid, cell for cell, as in one window.
 TEST(RealScan, TheRasterCutIntoWindowsMakesTheWholeGridsCells) {
   struct Case {
     const char* name;
