@@ -26,19 +26,16 @@ bool touches_edge(const cv::Mat& stats, int l, int w, int h) {
   return left == 0 || top == 0 || left + stats.at<int>(l, cv::CC_STAT_WIDTH) == w || top + stats.at<int>(l, cv::CC_STAT_HEIGHT) == h;
 }
 
-// Clears every cell of the labelled parts marked in `clear`; returns the cells.
-std::int64_t clear_parts(const cv::Mat& labels, const std::vector<char>& clear, cv::Mat& wall_mask, cv::Mat& free_mask) {
-  std::int64_t cleared = 0;
+// Clears every cell of the labelled parts marked in `clear`.
+void clear_parts(const cv::Mat& labels, const std::vector<char>& clear, cv::Mat& wall_mask, cv::Mat& free_mask) {
   for (int y = 0; y < labels.rows; ++y) {
     for (int x = 0; x < labels.cols; ++x) {
       const int l = labels.at<int>(y, x);
       if (l <= 0 || !clear[static_cast<std::size_t>(l)]) continue;
       wall_mask.at<std::uint8_t>(y, x) = 0;
       free_mask.at<std::uint8_t>(y, x) = kSet;
-      ++cleared;
     }
   }
-  return cleared;
 }
 
 int passer_thickness(const CleanupGeometry& g) { return static_cast<int>(std::lround(0.5 * kPasserWidth / g.resolution)) + g.evidence_radius; }
@@ -90,8 +87,8 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
   }
 }
 
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
-                              const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
+void clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
+                      const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   // Wall cells that reach over a person's height are kept; the rest are candidates, in parts
   // joined side to side (so that people beside a wall part from it).
@@ -140,10 +137,10 @@ std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::
                 static_cast<double>(head[i]) >= 0.3 * area && open > 0 &&
                 static_cast<double>(unknown_side[i]) <= 0.15 * open;
   }
-  return clear_parts(labels, passer, wall_mask, free_mask);
+  clear_parts(labels, passer, wall_mask, free_mask);
 }
 
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
+void drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g) {
   const int w = wall_mask.cols, h = wall_mask.rows;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(wall_mask, labels, stats, centroids, 8, CV_32S);
@@ -163,7 +160,7 @@ std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& 
   const double most = island_cells(max_m2, g);
   alone[0] = 0;
   for (int l = 1; l < n; ++l) alone[static_cast<std::size_t>(l)] &= stats.at<int>(l, cv::CC_STAT_AREA) <= most;
-  return clear_parts(labels, alone, wall_mask, free_mask);
+  clear_parts(labels, alone, wall_mask, free_mask);
 }
 
 }  // namespace drift

@@ -45,12 +45,13 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
 // the floor seen under at least 80 % of its cells and a head's height in at least 30 % of
 // them, bordered by free space (at most 15 % of its open border unknown), is cleared to
 // free. floor_seen and head_seen are where any point of those bands is (8-bit), widened as
-// the walls are. Returns the cells cleared.
-std::int64_t clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
-                              const cv::Mat& over, double max_m2, const CleanupGeometry& g);
+// the walls are.
+void clear_passers_by(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& floor_seen, const cv::Mat& head_seen,
+                      const cv::Mat& over, double max_m2, const CleanupGeometry& g);
 
 // Occupied islands of at most max_m2 that touch no unknown cell and no cell `over` become
-// free. Returns the cells.
-std::int64_t drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g);
+// free. (The passer-by and speck rules only ever turn wall cells free: what they clear in a
+// region is the walls it loses.)
+void drop_specks(cv::Mat& wall_mask, cv::Mat& free_mask, const cv::Mat& over, double max_m2, const CleanupGeometry& g);
 
 }  // namespace drift
