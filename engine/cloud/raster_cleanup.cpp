@@ -15,10 +15,13 @@ constexpr double kPasserWidth = 0.6;
 
 bool set(const cv::Mat& m, int x, int y) { return m.at<std::uint8_t>(y, x) != 0; }
 
+// A pocket of `m2` in cells (unseen cells are not widened).
+double pocket_cells(double m2, const CleanupGeometry& g) { return m2 / (g.resolution * g.resolution); }
+
 // An island of `m2` as the mask holds it: the sparse-cloud widening adds a ring of
 // evidence_radius cells round what was there.
 double island_cells(double m2, const CleanupGeometry& g) {
-  return m2 / (g.resolution * g.resolution) + 4.0 * g.evidence_radius * std::sqrt(m2) / g.resolution;
+  return pocket_cells(m2, g) + 4.0 * g.evidence_radius * std::sqrt(m2) / g.resolution;
 }
 
 bool touches_edge(const cv::Mat& stats, int l, int w, int h) {
@@ -44,9 +47,8 @@ int passer_thickness(const CleanupGeometry& g) { return static_cast<int>(std::lr
 
 int cleanup_reach(double max_speck_m2, double max_passer_m2, const CleanupGeometry& g) {
   auto cells = [](double n) { return static_cast<int>(std::ceil(n)); };
-  const double pocket = max_speck_m2 / (g.resolution * g.resolution);
   // Each term: a part's span, the neighbours its counts read, and what those were built from.
-  const int pockets = max_speck_m2 > 0.0 ? cells(pocket) + 2 : 0;
+  const int pockets = max_speck_m2 > 0.0 ? cells(pocket_cells(max_speck_m2, g)) + 2 : 0;
   const int over = 2;  // reaching_over's 5 x 5
   const int passers = max_passer_m2 > 0.0 ? cells(island_cells(max_passer_m2, g)) + passer_thickness(g) + 3 : 0;
   const int specks = max_speck_m2 > 0.0 ? cells(island_cells(max_speck_m2, g)) + 2 : 0;
@@ -63,7 +65,7 @@ void fill_unseen_pockets(const cv::Mat& wall_mask, cv::Mat& free_mask, double ma
   const int w = wall_mask.cols, h = wall_mask.rows;
   cv::Mat unknown = (wall_mask == 0) & (free_mask == 0), labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(unknown, labels, stats, centroids, 4, CV_32S);
-  const double pocket = max_m2 / (g.resolution * g.resolution);
+  const double pocket = pocket_cells(max_m2, g);
   // A pocket among walls is rock, not floor: only those bordered more by free cells.
   std::vector<int> free_side(static_cast<std::size_t>(n), 0), wall_side(static_cast<std::size_t>(n), 0);
   for (int y = 1; y + 1 < h; ++y) {
