@@ -257,8 +257,8 @@ std::optional<OccupancyGrid> rasterise(HeightBands& bands, const GroundMap& grou
   // is a wall, less is the scatter of returns in the air of a real scan (dust, the person
   // carrying the scanner), which was seen to dot a real drift with false obstacles.
   const double spacing = std::max(report.point_spacing_m, leaf);
-  const int window = 2 * report.evidence_radius_cells + 1;
-  const double expected = window * (res / spacing) * ((params.wall_max - params.wall_min) / spacing);
+  const int evidence_side = 2 * report.evidence_radius_cells + 1;  // the cells whose points count for a cell, a side
+  const double expected = evidence_side * (res / spacing) * ((params.wall_max - params.wall_min) / spacing);
   // At most 65535, where the counts stop: that many points in a cell are a wall whatever the density.
   report.wall_threshold = std::max(params.min_wall_points, static_cast<int>(std::min(65535.0, std::round(0.2 * expected))));
 
